@@ -1,0 +1,106 @@
+"""A collocated stride on its mesh: times, polynomial interpolation and mesh redistribution."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from optim.collocation import RadauScheme
+
+__all__ = ["CollocatedStride", "equidistribute"]
+
+
+@dataclass
+class CollocatedStride:
+    """States and controls on a Radau mesh of one stride.
+
+    Attributes:
+        widths: (N,) mesh interval widths, fractions of the stride, summing to 1.
+        degree: collocation points per interval, d.
+        states: (16, N d + 1) states at interval starts and Radau points.
+        controls: (n_u, N d) controls at the Radau points.
+        footfalls: (4,) trailing footfall positions f_LH, f_RHT, f_LFT, f_RFT [l_B].
+    """
+
+    widths: np.ndarray
+    degree: int
+    states: np.ndarray
+    controls: np.ndarray
+    footfalls: np.ndarray
+
+    @property
+    def scheme(self) -> RadauScheme:
+        return RadauScheme(self.degree)
+
+    @property
+    def interval_starts(self) -> np.ndarray:
+        """(N + 1,) mesh points, from 0 to 1."""
+        return np.concatenate([[0.0], np.cumsum(self.widths)])
+
+    @property
+    def state_times(self) -> np.ndarray:
+        """(N d + 1,) times t' of the state columns."""
+        starts = self.interval_starts[:-1]
+        tau = self.scheme.points[1:]
+        return np.concatenate([[0.0], (starts[:, None] + self.widths[:, None] * tau).ravel()])
+
+    @property
+    def control_times(self) -> np.ndarray:
+        """(N d,) times t' of the control columns (the Radau points)."""
+        return self.state_times[1:]
+
+    def _locate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+        edges = self.interval_starts
+        k = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, len(self.widths) - 1)
+        return k, (t - edges[k]) / self.widths[k]
+
+    def sample_states(self, t) -> np.ndarray:
+        """(16, len(t)) states from each interval's collocation polynomial."""
+        k, tau = self._locate(t)
+        d = self.degree
+        basis = self.scheme.state_basis(tau)  # (n, d + 1)
+        cols = k[:, None] * d + np.arange(d + 1)[None, :]
+        return np.einsum("snj,nj->sn", self.states[:, cols], basis)
+
+    def sample_state_rates(self, t) -> np.ndarray:
+        """(16, len(t)) d/dt' of the state polynomials."""
+        k, tau = self._locate(t)
+        d = self.degree
+        basis = self.scheme.state_basis_derivative(tau)
+        cols = k[:, None] * d + np.arange(d + 1)[None, :]
+        return np.einsum("snj,nj->sn", self.states[:, cols], basis) / self.widths[k]
+
+    def sample_controls(self, t) -> np.ndarray:
+        """(n_u, len(t)) controls from each interval's polynomial through its Radau points."""
+        k, tau = self._locate(t)
+        d = self.degree
+        basis = self.scheme.control_basis(tau)  # (n, d)
+        cols = k[:, None] * d + np.arange(d)[None, :]
+        return np.einsum("unj,nj->un", self.controls[:, cols], basis)
+
+    def dense_times(self, per_interval: int = 8) -> np.ndarray:
+        """Sample times with ``per_interval`` points in each mesh interval, plus t' = 1."""
+        tau = np.arange(per_interval) / per_interval
+        starts = self.interval_starts[:-1]
+        return np.append((starts[:, None] + self.widths[:, None] * tau).ravel(), 1.0)
+
+
+def equidistribute(widths: np.ndarray, errors: np.ndarray, order: int, n_new: int,
+                   floor: float = 0.2) -> np.ndarray:
+    """New mesh widths that spread the discretisation error evenly over ``n_new`` intervals.
+
+    The error density of interval k is taken as (e_k)^(1/(order+1)) / h_k (the error of a
+    method of this order scales as h^(order+1)); it is floored at ``floor`` times its mean so
+    that smooth stretches keep some resolution, and its cumulative integral is split evenly.
+    """
+    widths = np.asarray(widths, dtype=float)
+    density = np.maximum(np.asarray(errors, dtype=float), 1e-16) ** (1.0 / (order + 1)) / widths
+    density = np.maximum(density, floor * np.average(density, weights=widths))
+    cumulative = np.concatenate([[0.0], np.cumsum(density * widths)])
+    edges = np.concatenate([[0.0], np.cumsum(widths)])
+    targets = np.linspace(0.0, cumulative[-1], n_new + 1)
+    new_edges = np.interp(targets, cumulative, edges)
+    new_edges[0], new_edges[-1] = 0.0, 1.0
+    return np.diff(new_edges)

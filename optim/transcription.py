@@ -1,0 +1,315 @@
+"""Direct collocation of one stride as an IPOPT problem (Eq 6-16, 20-27).
+
+The NLP is built once per structure (number of mesh intervals, collocation degree, how Eq 21 is
+imposed, whether the relaxed complementarity constraints Eq 22-24 are present) and reused for
+every guess, stage and condition: the morphology, speed, stride, cost coefficients and the mesh
+interval widths are NLP parameters, so a worker pays the build once (see ``build_nlp``).
+
+Decision variables, as shaped matrices (column-major when flattened):
+    X: (16, N d + 1) states at the interval starts and the Radau points (t' = 0 ... 1);
+    U: (n_u, N d) controls at the Radau points: F'dot (7), p (7), q (7) and, when relaxed,
+       s_a (7), s_b (3), s_c (7);
+    f: (4,) trailing footfall positions f_LH, f_RHT, f_LFT, f_RFT [l_B].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cache
+
+import casadi as ca
+import numpy as np
+
+from optim.collocation import RadauScheme
+from optim.model import (
+    FORCE_IS_LEADING,
+    N_FORCES,
+    N_STATES,
+    N_TRUNK,
+    PAIRS,
+    ModelParameters,
+    dynamics,
+    path_terms,
+)
+
+__all__ = ["Bounds", "NLPStructure", "Transcription", "build_nlp", "PARAMETER_NAMES"]
+
+#: Scalar NLP parameters, in order; the N mesh interval widths (fractions of T) follow.
+PARAMETER_NAMES = ("fore_mass", "hind_leg_length", "fore_leg_length", "t_hat", "stride_length",
+                   "c1", "c2", "c3a", "c3b", "c3c")
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Variable bounds in the spirit of the paper's S1 Table (the authors' public code).
+
+    Attributes:
+        max_force: |F'| <= max_force [m g] (authors: 10).
+        max_force_rate: |F'dot| <= max_force_rate [m g / T] (authors: 100).
+        max_pitch: |theta| <= max_pitch [rad] (authors: pi / 2).
+        max_slack: power slacks and relaxation parameters in [0, max_slack] (authors: 1000).
+        max_pitch_rate: |theta dot| <= max_pitch_rate [rad / T] (authors: 4).
+    """
+
+    max_force: float = 10.0
+    max_force_rate: float = 100.0
+    max_pitch: float = math.pi / 2
+    max_slack: float = 1000.0
+    max_pitch_rate: float = 4.0
+
+
+@dataclass(frozen=True)
+class NLPStructure:
+    """What fixes the NLP's sparsity: mesh size, degree, Eq 21 handling, relaxation.
+
+    Attributes:
+        intervals: N, number of mesh intervals.
+        degree: d, Radau collocation points per interval.
+        complementarity: how Eq 21 (p q = 0) is imposed: "equality" (the paper's stage 1),
+            "inequality" (p q <= 0, equivalent and less degenerate) or "penalty" (only through
+            c_2 p q in the cost, Eq 26, the paper's later stages).
+        relaxed: whether Eq 22-24 are imposed through relaxation parameters s_a, s_b, s_c.
+            Without them (stage 1, where the paper sets c_3 = 0 and lets s take any value in
+            its bounds) those constraints are inactive and left out.
+    """
+
+    intervals: int
+    degree: int = 3
+    complementarity: str = "penalty"
+    relaxed: bool = True
+
+    def __post_init__(self):
+        if not (isinstance(self.intervals, int) and 2 <= self.intervals <= 1000):
+            raise ValueError(f"intervals must be an integer in [2, 1000], got {self.intervals!r}")
+        if not (isinstance(self.degree, int) and 1 <= self.degree <= 9):
+            raise ValueError(f"degree must be an integer in [1, 9], got {self.degree!r}")
+        if self.complementarity not in ("equality", "inequality", "penalty"):
+            raise ValueError("complementarity must be 'equality', 'inequality' or 'penalty', "
+                             f"got {self.complementarity!r}")
+
+    @property
+    def n_controls(self) -> int:
+        return 3 * N_FORCES + (2 * N_FORCES + len(PAIRS) if self.relaxed else 0)
+
+    @property
+    def n_points(self) -> int:
+        return self.intervals * self.degree
+
+
+#: Control row blocks: name -> slice into U's rows.
+def control_rows(relaxed: bool) -> dict[str, slice]:
+    rows = {"force_rate": slice(0, 7), "p": slice(7, 14), "q": slice(14, 21)}
+    if relaxed:
+        rows |= {"s_a": slice(21, 28), "s_b": slice(28, 31), "s_c": slice(31, 38)}
+    return rows
+
+
+@dataclass
+class Transcription:
+    """A built NLP: the IPOPT solver, the variable layout and the constraint blocks.
+
+    Attributes:
+        structure: the structure it was built for.
+        nlp: the symbolic problem {x, p, f, g} handed to ``nlpsol``.
+        constraint_blocks: name -> (slice into g, lower bound, upper bound) for validation.
+        functions: CasADi functions of (w, p) used to validate a solution: g, cost parts.
+    """
+
+    structure: NLPStructure
+    nlp: dict[str, ca.SX]
+    constraint_blocks: dict[str, tuple[slice, float, float]]
+    functions: dict[str, ca.Function]
+    _solvers: dict[tuple, ca.Function] = field(default_factory=dict, repr=False)
+
+    def solver(self, **ipopt_options) -> ca.Function:
+        """IPOPT on this NLP with ``ipopt_options`` (cached per set of options)."""
+        key = tuple(sorted(ipopt_options.items()))
+        if key not in self._solvers:
+            options = {"print_level": 0, "sb": "yes", **ipopt_options}
+            self._solvers[key] = ca.nlpsol("stride", "ipopt", self.nlp,
+                                           {"print_time": False, "ipopt": options})
+        return self._solvers[key]
+
+    # -- layout ------------------------------------------------------------------------------
+    @property
+    def n_state_columns(self) -> int:
+        return self.structure.n_points + 1
+
+    def pack(self, states: np.ndarray, controls: np.ndarray, footfalls: np.ndarray) -> np.ndarray:
+        """Flatten (X, U, f) into the NLP vector w (column-major, as ``ca.vec``)."""
+        return np.concatenate([np.asarray(states).ravel(order="F"),
+                               np.asarray(controls).ravel(order="F"), np.asarray(footfalls)])
+
+    def unpack(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Split the NLP vector w into X (16, Nd+1), U (n_u, Nd), f (4,)."""
+        w = np.asarray(w, dtype=float).ravel()
+        nx = N_STATES * self.n_state_columns
+        nu = self.structure.n_controls * self.structure.n_points
+        states = w[:nx].reshape((N_STATES, self.n_state_columns), order="F")
+        controls = w[nx:nx + nu].reshape((self.structure.n_controls, self.structure.n_points),
+                                         order="F")
+        return states, controls, w[nx + nu:]
+
+    def variable_bounds(self, stride_length: float, leg_lengths: tuple[float, float],
+                        bounds: Bounds) -> tuple[np.ndarray, np.ndarray]:
+        """lbx, ubx for one condition (S1 Table in spirit; endpoint bounds Eq 13-15)."""
+        d_ = stride_length
+        reach = 1.0 + sum(leg_lengths)
+        lo_x = np.array([0, 0, -bounds.max_pitch, -4 * d_, -4 * d_, -bounds.max_pitch_rate]
+                        + [0] * (N_FORCES + len(PAIRS)), dtype=float)
+        hi_x = np.array([d_, 4 * max(leg_lengths), bounds.max_pitch, 4 * d_, 4 * d_,
+                         bounds.max_pitch_rate] + [bounds.max_force] * (N_FORCES + len(PAIRS)),
+                        dtype=float)
+        lbx = np.tile(lo_x[:, None], (1, self.n_state_columns))
+        ubx = np.tile(hi_x[:, None], (1, self.n_state_columns))
+        ubx[0, 0] = 0.0  # Eq 13: x'(0) = 0
+        lbx[0, -1] = d_  # Eq 14: x'(1) = D'
+        leading = np.flatnonzero(FORCE_IS_LEADING)
+        trailing = np.flatnonzero(~FORCE_IS_LEADING)
+        # Eq 15: F_ijL(0) = F_ijT(1) = 0; the reference limb (index 0, "trailing") is in swing
+        # at both ends (NOTES erratum 3), and the Eq 8 integrals start at zero.
+        ubx[N_TRUNK + leading, 0] = 0.0
+        ubx[N_TRUNK + trailing, -1] = 0.0
+        ubx[N_TRUNK, 0] = 0.0
+        ubx[N_TRUNK + N_FORCES:, 0] = 0.0
+        rows = control_rows(self.structure.relaxed)
+        lo_u = np.zeros(self.structure.n_controls)
+        hi_u = np.full(self.structure.n_controls, bounds.max_slack)
+        lo_u[rows["force_rate"]] = -bounds.max_force_rate
+        hi_u[rows["force_rate"]] = bounds.max_force_rate
+        lbu = np.tile(lo_u[:, None], (1, self.structure.n_points))
+        ubu = np.tile(hi_u[:, None], (1, self.structure.n_points))
+        lbf = np.full(4, -reach)
+        ubf = np.full(4, d_ + reach)
+        return (self.pack(lbx, lbu, lbf), self.pack(ubx, ubu, ubf))
+
+    def constraint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """lbg, ubg assembled from the constraint blocks."""
+        n = max(s.stop for s, _, _ in self.constraint_blocks.values())
+        lbg, ubg = np.zeros(n), np.zeros(n)
+        for s, lo, hi in self.constraint_blocks.values():
+            lbg[s], ubg[s] = lo, hi
+        return lbg, ubg
+
+
+def _point_function(relaxed: bool) -> ca.Function:
+    """Per-collocation-point model: state derivative, path terms, cost integrand parts."""
+    x = ca.SX.sym("x", N_STATES)
+    n_u = 3 * N_FORCES + (2 * N_FORCES + len(PAIRS) if relaxed else 0)
+    u = ca.SX.sym("u", n_u)
+    f = ca.SX.sym("f", 4)
+    p = ca.SX.sym("p", len(PARAMETER_NAMES))
+    par = ModelParameters(p[0], p[1], p[2], p[3], p[4])
+    c1, c2, c3a, c3b, c3c = (p[i] for i in range(5, 10))
+    rows = control_rows(relaxed)
+    rate, pos, neg = u[rows["force_rate"]], u[rows["p"]], u[rows["q"]]
+    terms = path_terms(x, f, par)
+    work = ca.sum1(pos + neg)
+    force_rate = c1 * ca.sumsqr(rate)
+    penalty = c2 * ca.dot(pos, neg)  # Eq 26
+    if relaxed:
+        s_a, s_b, s_c = u[rows["s_a"]], u[rows["s_b"]], u[rows["s_c"]]
+        penalty += c3a * ca.sum1(s_a) + c3b * ca.sum1(s_b) + c3c * ca.sum1(s_c)  # Eq 25
+        reach = terms["reach"] + s_a  # Eq 22
+        order = terms["order"] - s_b  # Eq 23 (sign corrected, NOTES erratum 1)
+        ventral = terms["ventral"] + s_c  # Eq 24
+    else:
+        reach, order, ventral = terms["reach"], terms["order"], terms["ventral"]
+    outputs = {
+        "dynamics": dynamics(x, rate, f, par),
+        "power": terms["power"] - pos + neg,  # Eq 20
+        "pq": pos * neg,  # Eq 21
+        "reach": reach,
+        "order": order,
+        "ventral": ventral,
+        "height": terms["height"],
+        "grf": terms["grf"],
+        "work": work,
+        "force_rate": force_rate,
+        "penalty": penalty,
+        # Unrelaxed complementarity terms, for validation (Eq 7, 8, 10, 21).
+        "raw_reach": terms["reach"],
+        "raw_order": terms["order"],
+        "raw_ventral": terms["ventral"],
+    }
+    return ca.Function("point", [x, u, f, p], list(outputs.values()),
+                       ["x", "u", "f", "p"], list(outputs.keys()))
+
+
+@cache
+def build_nlp(structure: NLPStructure) -> Transcription:
+    """Build the collocation NLP for ``structure`` (cached: once per process and structure)."""
+    n, d = structure.intervals, structure.degree
+    scheme = RadauScheme(d)
+    m = structure.n_points
+    X = ca.SX.sym("X", N_STATES, m + 1)
+    U = ca.SX.sym("U", structure.n_controls, m)
+    f = ca.SX.sym("f", 4)
+    P = ca.SX.sym("P", len(PARAMETER_NAMES) + n)
+    scalars, widths = P[: len(PARAMETER_NAMES)], P[len(PARAMETER_NAMES):]
+    point = _point_function(structure.relaxed).map(m)
+    out = point(x=X[:, 1:], u=U, f=ca.repmat(f, 1, m), p=ca.repmat(scalars, 1, m))
+
+    # Collocation: the state polynomial's slope matches h_k times Eq 6 at each Radau point.
+    C = ca.DM(scheme.derivative)
+    defects = []
+    quad_weights = []
+    for k in range(n):
+        cols = slice(k * d, k * d + d + 1)
+        defects.append(X[:, cols] @ C - widths[k] * out["dynamics"][:, k * d:(k + 1) * d])
+        quad_weights.append(widths[k] * ca.DM(scheme.weights).T)
+    weights = ca.horzcat(*quad_weights)  # (1, m): integral_0^1 g dt' ~ weights @ g
+
+    def integral(values):
+        return ca.mtimes(values, weights.T)
+
+    stride = scalars[4]
+    work = integral(out["work"]) / stride
+    force_rate = integral(out["force_rate"]) / stride
+    penalty = integral(out["penalty"]) / stride  # Eq 27 (every term divided by m g D)
+    # Endpoint constraints.
+    periodic = X[1:N_TRUNK, -1] - X[1:N_TRUNK, 0]  # Eq 11
+    continuity = ca.vertcat(*[X[N_TRUNK + lead, -1] - X[N_TRUNK + trail, 0]
+                              for trail, lead in PAIRS])  # Eq 12
+    symmetry = integral(out["grf"])  # Eq 16
+
+    inf = math.inf
+    blocks: list[tuple[str, ca.SX, float, float]] = [
+        ("collocation", ca.vec(ca.horzcat(*defects)), 0.0, 0.0),
+        ("power", ca.vec(out["power"]), 0.0, 0.0),
+        ("height", ca.vec(out["height"]), 0.0, inf),  # Eq 9
+        ("periodic", periodic, 0.0, 0.0),
+        ("continuity", continuity, 0.0, 0.0),
+        ("symmetry", symmetry, 0.0, 0.0),
+    ]
+    if structure.complementarity == "equality":
+        blocks.append(("pq", ca.vec(out["pq"]), 0.0, 0.0))
+    elif structure.complementarity == "inequality":
+        blocks.append(("pq", ca.vec(out["pq"]), -inf, 0.0))
+    if structure.relaxed:
+        blocks += [
+            ("reach", ca.vec(out["reach"]), 0.0, inf),
+            ("order", ca.vec(out["order"]), -inf, 0.0),
+            ("ventral", ca.vec(out["ventral"]), 0.0, inf),
+        ]
+    g_parts, constraint_blocks, start = [], {}, 0
+    for name, expr, lo, hi in blocks:
+        constraint_blocks[name] = (slice(start, start + expr.numel()), lo, hi)
+        start += expr.numel()
+        g_parts.append(expr)
+    g = ca.vertcat(*g_parts)
+    w = ca.vertcat(ca.vec(X), ca.vec(U), f)
+    objective = work + force_rate + penalty
+    functions = {
+        "g": ca.Function("g", [w, P], [g]),
+        "cost": ca.Function("cost", [w, P], [work, force_rate, penalty],
+                            ["w", "p"], ["work", "force_rate", "penalty"]),
+        "complementarity": ca.Function(
+            "complementarity", [w, P],
+            [out["raw_reach"], out["raw_order"], out["raw_ventral"], out["pq"]],
+            ["w", "p"], ["reach", "order", "ventral", "pq"]),
+        "dynamics": _point_function(structure.relaxed),
+    }
+    nlp = {"x": w, "p": P, "f": objective, "g": g}
+    return Transcription(structure, nlp, constraint_blocks, functions)

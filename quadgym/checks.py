@@ -1,0 +1,23 @@
+"""Input validation with error messages that name the parameter and its allowed range."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["check_range"]
+
+
+def check_range(name: str, value: float, low: float, high: float, *, open_low: bool = True,
+                open_high: bool = True) -> None:
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite number in the range.
+
+    The range is (low, high) by default; ``open_low=False`` / ``open_high=False`` close an end.
+    """
+    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    ok_low = value > low if open_low else value >= low
+    ok_high = value < high if open_high else value <= high
+    if not (ok_low and ok_high):
+        left = "(" if open_low else "["
+        right = ")" if open_high else "]"
+        raise ValueError(f"{name} must lie in {left}{low}, {high}{right}, got {value!r}")

@@ -1,0 +1,371 @@
+"""Gait readout of a one-stride periodic trajectory: footfalls, phase lags, class, GRF, stiffness.
+
+Time is normalised so that one stride is the trajectory's time span: a sample's stride phase is
+``(t - t[0]) / (t[-1] - t[0])`` in [0, 1], and every signal is periodic over it (the last sample,
+at phase 1, is the first one's periodic image). The readout follows the paper's "Gait
+terminology" section:
+
+* footfalls: a limb is in stance while its axial force exceeds a contact threshold [m g]; the
+  threshold crossings are interpolated linearly between samples;
+* phase lags relative to left-hind touchdown (LHTD at phase 0): Hind Lag HL = RH - LH, Pair Lag
+  PL = LF - LH, Fore Lag FL = RF - LF, all mod 1 (Table 1, Fig 5B, Fig 9);
+* the left/right transformation that makes two-beat gaits trots and four-beat symmetrical gaits
+  lateral sequence, chosen by phase distance (NOTES.md, "Gait readout"; see :func:`phase_lags`);
+* Hildebrand's symmetrical classes on the transformed PL (Methods, "Gait terminology");
+* GRF hump count, double in walking and single in trotting (Fig 3A, Fig 5);
+* apparent stiffness k' = -dF'/d(l'/l'_max) near resting leg length (Table 1, Fig 3B, Fig 7).
+
+Sample densely (a few hundred samples a stride, as the optimiser's collocation grid gives): the
+crossings, hump counts and stiffness fits all read individual samples. Duty factors depend on the
+threshold itself, by about 0.03 between 0.01 and 0.05 m g on optimised gaits (NOTES.md), so
+report the threshold with the numbers; :class:`GaitSummary` carries it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.signal import find_peaks
+
+from quadgym.checks import check_range
+from quadgym.trajectory import LIMBS, Trajectory
+
+__all__ = [
+    "GaitSummary",
+    "PhaseLags",
+    "analyse_gait",
+    "apparent_stiffness",
+    "classify_gait",
+    "contact_intervals",
+    "duty_factors",
+    "grf_humps",
+    "longest_stance",
+    "phase_lags",
+    "stance_samples",
+]
+
+Interval = tuple[float, float]
+
+#: Half-width of the trot and pace classes in phase (Hildebrand, paper "Gait terminology").
+TWO_BEAT_TOLERANCE = 1 / 16
+
+#: Upper edges of Hildebrand's Pair Lag classes, each class being (previous edge, edge].
+_CLASS_EDGES = np.arange(1, 16, 2) / 16
+_CLASS_NAMES = (
+    "pace",
+    "lateral couplets",
+    "singlefoot",
+    "diagonal couplets",
+    "trot",
+    "diagonal-sequence diagonal couplets",
+    "diagonal-sequence singlefoot",
+    "diagonal-sequence lateral couplets",
+    "pace",
+)
+
+#: Column order that relabels LF as RF and RF as LF.
+_SWAP_FORELIMBS = (0, 1, 3, 2)
+
+
+def _check_samples(time, force) -> tuple[np.ndarray, np.ndarray]:
+    """``time`` (n,) strictly increasing, n >= 2, and ``force`` (n, 4), as float arrays."""
+    time = np.asarray(time, dtype=float)
+    force = np.asarray(force, dtype=float)
+    if time.ndim != 1 or time.size < 2 or np.any(np.diff(time) <= 0):
+        raise ValueError(f"time must be a 1-D array of at least two strictly increasing samples "
+                         f"[T], got shape {time.shape}")
+    if force.shape != (time.size, len(LIMBS)):
+        raise ValueError(f"force must have shape ({time.size}, {len(LIMBS)}) (samples, limbs "
+                         f"{LIMBS}) [m g], got {force.shape}")
+    return time, force
+
+
+def _phase(time: np.ndarray) -> np.ndarray:
+    """Stride phase in [0, 1] of each sample."""
+    return (time - time[0]) / (time[-1] - time[0])
+
+
+def _stance_length(interval: Interval) -> float:
+    """Fraction of the stride spent in the stance ``interval`` (touchdown, lift-off)."""
+    on, off = interval
+    return 1.0 if off - on >= 1.0 else (off - on) % 1.0
+
+
+def _limb_intervals(phase: np.ndarray, excess: np.ndarray) -> list[Interval]:
+    """Stance intervals of one limb from its force in excess of the threshold."""
+    contact = excess > 0
+    if contact.all():
+        return [(0.0, 1.0)]
+    if not contact.any():
+        return []
+    i = np.flatnonzero(contact[1:] != contact[:-1])
+    crossing = phase[i] + (phase[i + 1] - phase[i]) * excess[i] / (excess[i] - excess[i + 1])
+    rising = contact[i + 1]
+    if contact[0] != contact[-1]:  # the force jumps across the stride end
+        crossing = np.append(0.0, crossing)
+        rising = np.append(contact[0], rising)
+    touchdown = crossing[rising] % 1.0
+    liftoff = crossing[~rising] % 1.0
+    if not rising[0]:  # the first event is a lift-off: its stance began in the previous stride
+        liftoff = np.roll(liftoff, -1)
+    return sorted((float(on), float(off)) for on, off in zip(touchdown, liftoff, strict=True))
+
+
+def contact_intervals(time, force, threshold: float = 0.01) -> list[list[Interval]]:
+    """Stance intervals of each limb as (touchdown phase, lift-off phase) pairs.
+
+    Contact is ``force > threshold``; each crossing is placed by linear interpolation between the
+    two samples that straddle it, so phases stay accurate on coarse, non-uniform samples of a
+    force that is smooth through the threshold. A stance that wraps across the stride end has
+    lift-off phase < touchdown phase.
+
+    Args:
+        time: (n,) increasing sample times; one stride is their span [T].
+        force: (n, 4) axial force of each limb in :data:`~quadgym.trajectory.LIMBS` order [m g].
+        threshold: contact threshold, > 0 [m g].
+
+    Returns:
+        Per limb, its stance intervals sorted by touchdown, phases in [0, 1): an empty list for
+        a limb never in contact, ``[(0.0, 1.0)]`` for a limb always in contact.
+    """
+    time, force = _check_samples(time, force)
+    check_range("threshold (m g)", threshold, 0.0, math.inf)
+    phase = _phase(time)
+    return [_limb_intervals(phase, column - threshold) for column in force.T]
+
+
+def duty_factors(intervals: Sequence[Sequence[Interval]]) -> np.ndarray:
+    """Duty factor of each limb: its total stance fraction of the stride (Fig 4, Fig 8A)."""
+    return np.array([sum(map(_stance_length, limb)) for limb in intervals])
+
+
+def longest_stance(limb_intervals: Sequence[Interval]) -> Interval | None:
+    """The longest of one limb's stance intervals (first on ties), ``None`` if it has none."""
+    return max(limb_intervals, key=_stance_length, default=None)
+
+
+def stance_samples(time, interval: Interval) -> np.ndarray:
+    """Indices of the samples inside a stance ``interval``, ordered from touchdown to lift-off.
+
+    The stance is rolled so it is contiguous even when it wraps across the stride end; the last
+    sample is left out, being the first one's periodic image.
+    """
+    time = np.asarray(time, dtype=float)
+    on, _ = interval
+    since = (_phase(time)[:-1] - on) % 1.0
+    inside = np.flatnonzero(since <= _stance_length(interval))
+    return inside[np.argsort(since[inside], kind="stable")]
+
+
+@dataclass(frozen=True)
+class PhaseLags:
+    """Phase lags between touchdowns, as fractions of the stride (Table 1, Fig 9).
+
+    Attributes:
+        hind: Hind Lag HL, RH touchdown - LH touchdown, mod 1.
+        pair: Pair Lag PL, LF touchdown - LH touchdown, mod 1.
+        fore: Fore Lag FL, RF touchdown - LF touchdown, mod 1.
+        forelimbs_swapped: whether LF and RF were relabelled to get ``pair`` and ``fore``.
+    """
+
+    hind: float
+    pair: float
+    fore: float
+    forelimbs_swapped: bool
+
+
+def _circular_distance(a: float, b: float) -> float:
+    """Distance between two phases on the unit circle."""
+    d = (a - b) % 1.0
+    return min(d, 1.0 - d)
+
+
+def _prefer_swapped(labelled: float, swapped: float) -> bool:
+    """Whether the transformation takes the Pair Lag with LF and RF swapped (ties: labelled)."""
+    off_half = (abs(labelled - 0.5), abs(swapped - 0.5))
+    if min(off_half) <= TWO_BEAT_TOLERANCE:  # two-beat: make it a trot rather than a pace
+        return off_half[1] < off_half[0]
+    lateral = (0.0 < labelled <= 0.5, 0.0 < swapped <= 0.5)
+    if lateral[0] != lateral[1]:  # four-beat: make it lateral sequence
+        return lateral[1]
+    return _circular_distance(swapped, 0.25) < _circular_distance(labelled, 0.25)
+
+
+def phase_lags(touchdowns: Sequence[float], transform: bool = True) -> PhaseLags:
+    """Hind, Pair and Fore Lag from the touchdown phases of LH, RH, LF, RF.
+
+    With ``transform`` the paper's left/right transformation is applied ("Gait terminology"),
+    chosen by phase distance rather than by the literal "later forelimb" rule, which misreads a
+    forelimb touchdown just before LH touchdown (NOTES.md): the planar model cannot tell left
+    from right, so PL is taken with the forelimbs as labelled or swapped. If either candidate is
+    within 1/16 of 0.5 the gait is two-beat and the candidate nearer 0.5 is taken (a trot, not a
+    pace); otherwise the candidate in (0, 0.5] (lateral sequence), or, if both or neither are
+    there, the one nearer 0.25. FL follows the chosen labelling. A NaN touchdown gives NaN lags.
+    """
+    lh, rh, lf, rf = touchdowns
+    labelled = ((lf - lh) % 1.0, (rf - lf) % 1.0)
+    swapped = ((rf - lh) % 1.0, (lf - rf) % 1.0)
+    swap = transform and _prefer_swapped(labelled[0], swapped[0])
+    pair, fore = swapped if swap else labelled
+    return PhaseLags(float((rh - lh) % 1.0), float(pair), float(fore), bool(swap))
+
+
+def _check_symmetry_tolerance(value: float):
+    """Raise ``ValueError`` unless ``value`` is a usable symmetry tolerance, in (0, 0.5]."""
+    check_range("symmetry_tolerance", value, 0.0, 0.5, open_high=False)
+
+
+def classify_gait(lags: PhaseLags, symmetry_tolerance: float = 0.1) -> str:
+    """Hildebrand's class of a gait from its (transformed) phase lags ("Gait terminology").
+
+    ``"asymmetric"`` when |HL - 0.5| or |FL - 0.5| exceeds ``symmetry_tolerance``; otherwise by
+    PL: pace PL <= 1/16 or PL > 15/16, lateral couplets (1/16, 3/16], singlefoot (3/16, 5/16],
+    diagonal couplets (5/16, 7/16], trot (7/16, 9/16], and their diagonal-sequence mirrors
+    (9/16, 11/16] diagonal couplets, (11/16, 13/16] singlefoot, (13/16, 15/16] lateral couplets.
+    """
+    _check_symmetry_tolerance(symmetry_tolerance)
+    if max(abs(lags.hind - 0.5), abs(lags.fore - 0.5)) > symmetry_tolerance:
+        return "asymmetric"
+    return _CLASS_NAMES[int(np.searchsorted(_CLASS_EDGES, lags.pair, side="left"))]
+
+
+def grf_humps(vertical_force, relative_prominence: float = 0.05) -> int:
+    """Number of humps (local maxima) of a vertical GRF over one contiguous stance (Fig 3A, 5).
+
+    Counted by :func:`scipy.signal.find_peaks` on the stance samples padded with a zero at
+    each end (so a maximum at touchdown or lift-off counts), keeping peaks whose prominence is
+    at least ``relative_prominence`` (in (0, 1)) times the stance peak.
+    """
+    check_range("relative_prominence", relative_prominence, 0.0, 1.0)
+    f = np.asarray(vertical_force, dtype=float)
+    if f.size == 0 or f.max() <= 0:
+        return 0
+    peaks, _ = find_peaks(np.pad(f, 1), prominence=relative_prominence * f.max())
+    return int(peaks.size)
+
+
+def apparent_stiffness(force, leg_length, max_length: float) -> float:
+    """Apparent stiffness k' = -dF' / d(l'/l'_max) near resting length (Table 1, Fig 3B, 7).
+
+    Over one stance's samples the relative length change is x = (l' - l'_max) / l'_max. The
+    samples nearest resting length are kept: those with |x| at most the median |x| over the
+    stance (about half of them). k' is minus the least-squares slope of F' against x over the
+    kept samples, fitted with an intercept, in [m g] per unit relative length change.
+
+    Args:
+        force: (m,) axial force over the stance [m g].
+        leg_length: (m,) leg length over the stance [l_B].
+        max_length: l'_max, the limb's standing length [l_B], > 0.
+
+    Returns:
+        k' [m g], or NaN when fewer than two distinct leg lengths are kept.
+    """
+    check_range("max_length (l'_max)", max_length, 0.0, math.inf)
+    force = np.asarray(force, dtype=float)
+    x = (np.asarray(leg_length, dtype=float) - max_length) / max_length
+    if force.shape != x.shape or force.ndim != 1:
+        raise ValueError(f"force and leg_length must be 1-D arrays of one shape, got "
+                         f"{force.shape} and {x.shape}")
+    if x.size == 0:
+        return math.nan
+    near = np.abs(x) <= np.median(np.abs(x))
+    if np.ptp(x[near]) <= 0:
+        return math.nan
+    return float(-np.polyfit(x[near], force[near], 1)[0])
+
+
+@dataclass(frozen=True)
+class GaitSummary:
+    """Gait readout of one stride, limbs labelled after the left/right transformation.
+
+    Attributes:
+        threshold: contact threshold used [m g].
+        gait: Hildebrand class (:func:`classify_gait`), or ``"incomplete (N limbs)"`` when only
+            N < 4 limbs touch down (a limb never in contact, or never lifting off, has no
+            touchdown).
+        hind_lag, pair_lag, fore_lag: HL, PL, FL (:class:`PhaseLags`), fractions of the stride.
+        forelimbs_swapped: whether the transformation relabelled LF and RF.
+        touchdown, liftoff: phase of each limb's longest stance, keyed by limb (NaN: none).
+        duty_factor: total stance fraction of each limb.
+        grf_humps: hump count of the vertical GRF over the longest stance of LF ("fore") and
+            LH ("hind") (:func:`grf_humps`).
+        stiffness: apparent stiffness k' of LF ("fore") and LH ("hind") over their longest
+            stance (:func:`apparent_stiffness`) [m g].
+    """
+
+    threshold: float
+    gait: str
+    hind_lag: float
+    pair_lag: float
+    fore_lag: float
+    forelimbs_swapped: bool
+    touchdown: dict[str, float]
+    liftoff: dict[str, float]
+    duty_factor: dict[str, float]
+    grf_humps: dict[str, int]
+    stiffness: dict[str, float]
+
+    def as_dict(self) -> dict:
+        """JSON-ready values: plain floats, ints, bools and strings, NaN as ``None``."""
+        def clean(value):
+            if isinstance(value, dict):
+                return {key: clean(v) for key, v in value.items()}
+            if isinstance(value, float) and math.isnan(value):
+                return None
+            return value
+
+        return clean(asdict(self))
+
+
+def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
+                 symmetry_tolerance: float = 0.1) -> GaitSummary:
+    """Read footfalls, phase lags, class, GRF humps and apparent stiffness off one stride.
+
+    Pass a densely sampled stride (see the module docstring): duty factors move by about 0.03
+    between thresholds of 0.01 and 0.05 m g, and hump counts and stiffness read single samples.
+
+    Args:
+        trajectory: one stride; its time span is the stride.
+        threshold: contact threshold on the axial force, > 0 [m g].
+        symmetry_tolerance: largest |HL - 0.5| and |FL - 0.5| of a symmetrical gait, in (0, 0.5].
+    """
+    _check_symmetry_tolerance(symmetry_tolerance)
+    intervals = contact_intervals(trajectory.time, trajectory.force, threshold)
+    longest = [longest_stance(limb) for limb in intervals]
+    has_touchdown = [s is not None and _stance_length(s) < 1.0 for s in longest]
+    touchdown = [s[0] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
+    liftoff = [s[1] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
+    lags = phase_lags(touchdown)
+    n_down = sum(has_touchdown)
+    gait = (classify_gait(lags, symmetry_tolerance) if n_down == len(LIMBS)
+            else f"incomplete ({n_down} limbs)")
+    column = _SWAP_FORELIMBS if lags.forelimbs_swapped else range(len(LIMBS))
+    duty = duty_factors(intervals)
+    vertical = trajectory.grf[..., 1]
+    length = trajectory.leg_length
+    morphology = trajectory.morphology
+    humps, stiffness = {}, {}
+    for pair, limb, max_length in (("fore", 2, morphology.fore_leg_length),
+                                   ("hind", 0, morphology.hind_leg_length)):
+        j = column[limb]
+        stance = longest[j]
+        samples = stance_samples(trajectory.time, stance) if stance else np.array([], dtype=int)
+        humps[pair] = grf_humps(vertical[samples, j])
+        stiffness[pair] = apparent_stiffness(trajectory.force[samples, j], length[samples, j],
+                                             max_length)
+    return GaitSummary(
+        threshold=float(threshold),
+        gait=gait,
+        hind_lag=lags.hind,
+        pair_lag=lags.pair,
+        fore_lag=lags.fore,
+        forelimbs_swapped=lags.forelimbs_swapped,
+        touchdown={name: float(touchdown[j]) for name, j in zip(LIMBS, column, strict=True)},
+        liftoff={name: float(liftoff[j]) for name, j in zip(LIMBS, column, strict=True)},
+        duty_factor={name: float(duty[j]) for name, j in zip(LIMBS, column, strict=True)},
+        grf_humps=humps,
+        stiffness=stiffness,
+    )

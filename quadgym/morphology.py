@@ -1,0 +1,194 @@
+"""Morphology and locomotion condition of the two-point-mass quadruped (Polet & Bertram 2019).
+
+This module is the single source of truth for the model's inputs (paper, Table 2 and Eq 1, 28):
+everything else (optimiser, environment, training, reports) takes a :class:`Morphology` and a
+:class:`Condition` from here.
+
+Units: lengths are normalised by the shoulder-to-hip length ``l_B``, time by the stride period
+``T``, masses by the body mass ``m`` and forces by the body weight ``m g`` (primed quantities in
+the paper). Only ``body_length`` (``l_B``, metres) carries a physical unit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from quadgym.checks import check_range
+
+__all__ = [
+    "DALMATIAN_FORCE_RATE_COEFFICIENT",
+    "DALMATIAN_T_HAT",
+    "Condition",
+    "Morphology",
+    "PRESETS",
+    "Preset",
+    "StrideRelation",
+    "preset",
+]
+
+#: Best-fit force-rate coefficient c'_1D for the Dalmatian case (paper, Results, Fig 3-4).
+DALMATIAN_FORCE_RATE_COEFFICIENT = 3e-3
+
+
+@dataclass(frozen=True)
+class Morphology:
+    """Body proportions of the planar two-point-mass quadruped (paper, Fig 1, Table 2).
+
+    Attributes:
+        fore_mass: m'_F, fraction of body mass carried at the shoulder, in (0, 1). The hip
+            carries m'_H = 1 - m'_F.
+        hind_leg_length: l'_Hmax, hip-to-pes length in standing [l_B], in (0.05, 5].
+        fore_leg_length: l'_Fmax, shoulder-to-manus length in standing [l_B], in (0.05, 5].
+        body_length: l_B, shoulder-to-hip length [m], in (0, 10]. It sets physical units only;
+            the normalised problem does not depend on it.
+    """
+
+    fore_mass: float
+    hind_leg_length: float
+    fore_leg_length: float
+    body_length: float = 1.0
+
+    def __post_init__(self):
+        check_range("fore_mass (m'_F)", self.fore_mass, 0.0, 1.0)
+        # A leg shorter than 0.05 l_B cannot hold the trunk off the ground while the trunk
+        # pitches: the optimiser's torso-above-ground constraint (Eq 9) becomes infeasible.
+        check_range("hind_leg_length (l'_Hmax)", self.hind_leg_length, 0.05, 5.0, open_high=False)
+        check_range("fore_leg_length (l'_Fmax)", self.fore_leg_length, 0.05, 5.0, open_high=False)
+        check_range("body_length (l_B, m)", self.body_length, 0.0, 10.0, open_high=False)
+
+    @property
+    def hind_mass(self) -> float:
+        """m'_H = 1 - m'_F, fraction of body mass carried at the hip."""
+        return 1.0 - self.fore_mass
+
+    @property
+    def pitch_inertia(self) -> float:
+        """I' = m'_F m'_H, trunk pitch moment of inertia about the COM [m l_B^2] (Table 1)."""
+        return self.fore_mass * self.hind_mass
+
+    @property
+    def shoulder_offset(self) -> float:
+        """|r'_F| = m'_H, distance from the COM to the shoulder [l_B] (Eq 2)."""
+        return self.hind_mass
+
+    @property
+    def hip_offset(self) -> float:
+        """|r'_H| = m'_F, distance from the COM to the hip [l_B] (Eq 3)."""
+        return self.fore_mass
+
+
+def _t_hat(speed: float, stride_length: float, hind_leg_length: float) -> float:
+    """T_hat = T sqrt(g / l_B) = D' / (U'_H sqrt(l'_Hmax)) (Eq 1 with Eq 28; NOTES erratum 2)."""
+    return stride_length / (speed * math.sqrt(hind_leg_length))
+
+
+#: T_hat of the Dalmatian case (Table 2: U'_H = 0.39, D' = 1.21, l'_Hmax = 0.89), about 3.29.
+DALMATIAN_T_HAT = _t_hat(0.39, 1.21, 0.89)
+
+
+@dataclass(frozen=True)
+class Condition:
+    """A steady locomotion task: speed, stride length and force-rate penalty.
+
+    Attributes:
+        speed: U'_H = U / sqrt(g l_Hmax), mean speed as the square root of the hind-leg Froude
+            number (Eq 28), in (0, 10].
+        stride_length: D' = D / l_B, distance travelled in one stride [l_B], in (0, 20].
+        force_rate_coefficient_dalmatian: c'_1D, the force-rate coefficient expressed at the
+            Dalmatian's time constant; the coefficient used is scaled by the paper's rule
+            c'_1 = c'_1D T_hat_D / T_hat. In [0, 10].
+        force_rate_coefficient_override: c'_1 to use as is (no T_hat scaling), or ``None``.
+    """
+
+    speed: float
+    stride_length: float
+    force_rate_coefficient_dalmatian: float = DALMATIAN_FORCE_RATE_COEFFICIENT
+    force_rate_coefficient_override: float | None = None
+
+    def __post_init__(self):
+        check_range("speed (U'_H)", self.speed, 0.0, 10.0, open_high=False)
+        check_range("stride_length (D')", self.stride_length, 0.0, 20.0, open_high=False)
+        check_range(
+            "force_rate_coefficient_dalmatian (c'_1D)",
+            self.force_rate_coefficient_dalmatian,
+            0.0,
+            10.0,
+            open_low=False,
+            open_high=False,
+        )
+        if self.force_rate_coefficient_override is not None:
+            check_range(
+                "force_rate_coefficient_override (c'_1)",
+                self.force_rate_coefficient_override,
+                0.0,
+                10.0,
+                open_low=False,
+                open_high=False,
+            )
+
+    def t_hat(self, morphology: Morphology) -> float:
+        """Dimensionless stride period T_hat = T sqrt(g / l_B) (Eq 1)."""
+        return _t_hat(self.speed, self.stride_length, morphology.hind_leg_length)
+
+    def force_rate_coefficient(self, morphology: Morphology) -> float:
+        """c'_1 [l_B T / (m g)] used in Eq 18, scaled as c'_1D T_hat_D / T_hat (Methods)."""
+        if self.force_rate_coefficient_override is not None:
+            return self.force_rate_coefficient_override
+        return self.force_rate_coefficient_dalmatian * DALMATIAN_T_HAT / self.t_hat(morphology)
+
+    def period_seconds(self, morphology: Morphology, g: float = 9.81) -> float:
+        """Stride period T [s] for the morphology's physical body length."""
+        return self.t_hat(morphology) * math.sqrt(morphology.body_length / g)
+
+
+@dataclass(frozen=True)
+class StrideRelation:
+    """Stride length as a function of speed, D'(U'_H) = intercept + slope U'_H [l_B]."""
+
+    intercept: float
+    slope: float = 0.0
+
+    def __call__(self, speed: float) -> float:
+        return self.intercept + self.slope * speed
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A Table 2 case: a morphology, its measured speed and its stride-length relation."""
+
+    name: str
+    morphology: Morphology
+    speed: float
+    stride: StrideRelation
+    source: str = field(default="", compare=False)
+
+    def condition(self, speed: float | None = None, **kwargs) -> Condition:
+        """The condition at ``speed`` (default: the measured one), D' from the stride relation."""
+        u = self.speed if speed is None else speed
+        check_range("speed (U'_H)", u, 0.0, 10.0, open_high=False)
+        return Condition(speed=u, stride_length=self.stride(u), **kwargs)
+
+
+#: The four test cases of the paper's Table 2 (bold entries are the model inputs).
+PRESETS: dict[str, Preset] = {
+    p.name: p
+    for p in (
+        Preset("ridgeback_mix", Morphology(0.63, 0.91, 0.75, 0.63), 0.34, StrideRelation(1.3),
+               "Table 2, [41]: 50% Rhodesian Ridgeback mix, slow walk"),
+        Preset("dalmatian", Morphology(0.61, 0.89, 0.79, 0.61), 0.39, StrideRelation(1.21),
+               "Table 2, [37]: Dalmatian, singlefoot walk"),
+        Preset("labrador", Morphology(0.66, 0.86, 0.72, 0.52), 1.15, StrideRelation(2.0),
+               "Table 2, [42]: Labrador Retriever, running trot"),
+        Preset("malinois", Morphology(0.63, 1.01, 0.92, 0.48), 1.0, StrideRelation(1.04, 1.36),
+               "Table 2, [40]: Belgian Malinois, D' = 1.04 + 1.36 U'_H"),
+    )
+}
+
+
+def preset(name: str) -> Preset:
+    """Look up a Table 2 preset by name, with an error listing the valid names."""
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {name!r}") from None
