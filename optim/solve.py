@@ -16,7 +16,7 @@ import numpy as np
 from optim.errors import discretisation_errors
 from optim.guess import Guess
 from optim.mesh import CollocatedStride, equidistribute
-from optim.model import N_FORCES, N_STATES, PAIRS
+from optim.model import N_STATES
 from optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.morphology import Condition, Morphology
 
@@ -49,13 +49,18 @@ class Stage:
         return NLPStructure(self.intervals, degree, self.complementarity, self.relaxed)
 
 
-#: The paper's four stages (Methods): stage 1 with Eq 21 enforced and c_2 = c_3 = 0, then
-#: c_2 = 1e-3 with c_3 = [100, 10, 10], then twice c_3 = [1000, 100, 100]; meshes grow between.
+#: The paper's continuation (Methods): stage 1 without complementarity penalties
+#: (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then c_3 = [1000, 100, 100] on
+#: successively finer meshes, the last with mesh refinement. Two measured departures: stage 1
+#: imposes Eq 21 through the cost (minimising p + q with p - q fixed by Eq 20 puts one of them
+#: at zero) instead of as p q = 0, which is degenerate for an interior-point solver (NOTES 5;
+#: measured on Dalmatian guesses 0-7: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and
+#: often failed); and the paper's stages 3 and 4, which share c_3, are one stage here whose
+#: mesh is redistributed twice.
 PAPER_STAGES = (
-    Stage(16, complementarity="inequality", relaxed=False, max_iter=1500),
-    Stage(24, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
-    Stage(32, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
-    Stage(40, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=1),
+    Stage(8, complementarity="penalty", relaxed=False, max_iter=1500),
+    Stage(16, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
+    Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=2),
 )
 
 
@@ -68,14 +73,22 @@ class SolverSettings:
         degree: Radau collocation points per mesh interval.
         bounds: variable bounds.
         tol: IPOPT convergence tolerance.
-        ipopt: further IPOPT options, as (name, value) pairs.
+        ipopt: further IPOPT options, as (name, value) pairs. Approximate minimum degree
+            ordering for MUMPS (mumps_pivot_order 0) factorises this KKT system fastest
+            (measured: 31 ms against 54 ms per iteration at 40 intervals).
+        warm_start: IPOPT options added when a solve starts from the multipliers of a
+            previous solve of the same NLP.
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
     degree: int = 3
     bounds: Bounds = field(default_factory=Bounds)
     tol: float = 1e-6
-    ipopt: tuple[tuple[str, object], ...] = (("mu_strategy", "adaptive"),)
+    ipopt: tuple[tuple[str, object], ...] = (("mu_strategy", "adaptive"),
+                                              ("mumps_pivot_order", 0))
+    warm_start: tuple[tuple[str, object], ...] = (
+        ("warm_start_init_point", "yes"), ("mu_init", 1e-5),
+        ("warm_start_bound_push", 1e-6), ("warm_start_mult_bound_push", 1e-6))
 
 
 @dataclass
@@ -147,7 +160,26 @@ def _resample(stride: CollocatedStride, widths: np.ndarray) -> CollocatedStride:
     return replace(target, states=states, controls=controls)
 
 
-def _solve_on_mesh(stage_index, stage, stride, morphology, condition, settings):
+@dataclass
+class _Iterate:
+    """A stride with the multipliers of the solve that produced it (for warm starts)."""
+
+    stride: CollocatedStride
+    structure: NLPStructure
+    parameters: np.ndarray
+    lam_x: np.ndarray | None = None
+    lam_g: np.ndarray | None = None
+
+
+def _solve_on_mesh(stage_index: int, stage: Stage, stride: CollocatedStride,
+                   morphology: Morphology, condition: Condition, settings: SolverSettings,
+                   warm: _Iterate | None = None) -> tuple[_Iterate, StageReport]:
+    """One IPOPT solve of ``stage`` from ``stride``.
+
+    With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
+    previous optimum (warm_start_init_point), which saves most iterations after a small mesh
+    change or a change of penalty weights.
+    """
     structure = stage.structure(settings.degree)
     transcription = build_nlp(structure)
     parameters = parameter_vector(morphology, condition, stage, stride.widths)
@@ -158,11 +190,15 @@ def _solve_on_mesh(stage_index, stage, stride, morphology, condition, settings):
         condition.stride_length, (morphology.hind_leg_length, morphology.fore_leg_length),
         settings.bounds)
     lbg, ubg = transcription.constraint_bounds()
-    solver = transcription.solver(max_iter=stage.max_iter, tol=settings.tol,
-                                  **dict(settings.ipopt))
+    options = {"max_iter": stage.max_iter, "tol": settings.tol, **dict(settings.ipopt)}
+    kwargs = {}
+    if warm is not None and warm.structure == structure and warm.lam_x is not None:
+        options |= dict(settings.warm_start)
+        kwargs = {"lam_x0": warm.lam_x, "lam_g0": warm.lam_g}
+    solver = transcription.solver(**options)
     w0 = np.clip(transcription.pack(stride.states, stride.controls, stride.footfalls), lbw, ubw)
     start = time.perf_counter()
-    result = solver(x0=w0, p=parameters, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
+    result = solver(x0=w0, p=parameters, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, **kwargs)
     seconds = time.perf_counter() - start
     stats = solver.stats()
     states, controls, footfalls = transcription.unpack(np.array(result["x"]))
@@ -170,34 +206,40 @@ def _solve_on_mesh(stage_index, stage, stride, morphology, condition, settings):
     report = StageReport(stage_index, stage.intervals, stats["return_status"],
                          bool(stats["success"]), int(stats["iter_count"]), seconds,
                          float(result["f"]))
-    return solved, structure, parameters, report
+    return _Iterate(solved, structure, parameters, np.array(result["lam_x"]).ravel(),
+                    np.array(result["lam_g"]).ravel()), report
 
 
 def solve_stride(morphology: Morphology, condition: Condition, guess: Guess,
                  settings: SolverSettings | None = None) -> StrideSolution:
-    """Run the continuation stages from ``guess``; stops early if a stage fails to converge."""
+    """Run the continuation stages from ``guess``; stops early if a stage fails to converge.
+
+    Between stages the stride is resampled onto the next stage's uniform mesh; a stage with
+    ``redistributions`` then moves its mesh points to equalise the discretisation error
+    (:func:`optim.mesh.equidistribute`) and solves again, warm-started.
+    """
     settings = settings or SolverSettings()
     reports: list[StageReport] = []
-    stride = None
-    for i, stage in enumerate(settings.stages):
-        widths = np.full(stage.intervals, 1.0 / stage.intervals)
-        if stride is None:
+    current: _Iterate | None = None
+    for index, stage in enumerate(settings.stages, start=1):
+        if current is None:
+            widths = np.full(stage.intervals, 1.0 / stage.intervals)
             stride = guess.on_mesh(widths, settings.degree, stage.relaxed)
+        elif current.structure == stage.structure(settings.degree):
+            stride = current.stride  # same NLP: keep the mesh and warm-start
         else:
-            stride = _resample(stride, widths)
-        for _ in range(1 + stage.redistributions):
-            stride, structure, parameters, report = _solve_on_mesh(
-                i + 1, stage, stride, morphology, condition, settings)
+            stride = _resample(current.stride, np.full(stage.intervals, 1.0 / stage.intervals))
+        for redistribution in range(stage.redistributions + 1):
+            if redistribution:
+                errors = discretisation_errors(current.stride, current.structure,
+                                               current.parameters)
+                widths = equidistribute(current.stride.widths, errors, settings.degree,
+                                        stage.intervals)
+                stride = _resample(current.stride, widths)
+            current, report = _solve_on_mesh(index, stage, stride, morphology, condition,
+                                             settings, warm=current)
             reports.append(report)
             if not report.success:
-                return StrideSolution(stride, structure, parameters, reports)
-            errors = discretisation_errors(stride, structure, parameters)
-            widths = equidistribute(stride.widths, errors, settings.degree, stage.intervals)
-            stride = _resample(stride, widths) if _ < stage.redistributions else stride
-    return StrideSolution(stride, structure, parameters, reports)
-
-
-# Names used by validation.
-RELAXED_ROWS = control_rows(True)
-N_PAIRS = len(PAIRS)
-N_FORCES_ = N_FORCES
+                return StrideSolution(current.stride, current.structure, current.parameters,
+                                      reports)
+    return StrideSolution(current.stride, current.structure, current.parameters, reports)

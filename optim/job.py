@@ -1,0 +1,75 @@
+"""One multistart job: solve from one seeded random guess, validate, analyse, store."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from optim.guess import Guess, random_guess
+from optim.solution import to_trajectory
+from optim.solution_file import save_solution
+from optim.solve import SolverSettings, solve_stride
+from optim.store import ResultStore
+from optim.validate import Tolerances, validate
+from quadgym.gait import analyse_gait
+from quadgym.morphology import Condition, Morphology
+
+__all__ = ["Job", "run_job"]
+
+
+@dataclass(frozen=True)
+class Job:
+    """Everything a worker needs to solve one guess and store it.
+
+    Attributes:
+        morphology, condition: the problem.
+        seed: seed of the random guess (the record's key in the store).
+        store: folder of the results store.
+        settings: solver settings; tolerances: validity thresholds.
+        contact_threshold: force above which a limb is in contact, for gait analysis [m g].
+        guess: an initial guess to use instead of the seeded random one.
+    """
+
+    morphology: Morphology
+    condition: Condition
+    seed: int
+    store: str
+    settings: SolverSettings = field(default_factory=SolverSettings)
+    tolerances: Tolerances = field(default_factory=Tolerances)
+    contact_threshold: float = 0.01
+    guess: Guess | None = None
+
+
+def run_job(job: Job) -> dict:
+    """Solve, validate and store one guess; returns the stored record."""
+    start = time.perf_counter()
+    m, c = job.morphology, job.condition
+    guess = job.guess or random_guess(np.random.default_rng(job.seed), c.stride_length,
+                                      (m.hind_leg_length, m.fore_leg_length),
+                                      job.settings.bounds)
+    solution = solve_stride(m, c, guess, job.settings)
+    validity = validate(solution, m, c, job.tolerances)
+    trajectory = to_trajectory(solution.stride, m, c)
+    gait = analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
+    nlp = solution.structure
+    record = {
+        "seed": job.seed,
+        "guess": "given" if job.guess is not None else "random",
+        "valid": validity.valid,
+        "cost_of_transport": validity.cost.total,
+        "validity": validity.as_dict(),
+        "gait": gait,
+        "stages": [asdict(r) for r in solution.reports],
+        "iterations": solution.iterations,
+        "solver_seconds": solution.seconds,
+        "seconds": time.perf_counter() - start,
+        "nlp": {"intervals": nlp.intervals, "degree": nlp.degree},
+    }
+    store = ResultStore(job.store)
+    save_solution(store.solution_path(job.seed), solution.stride, trajectory,
+                  {"morphology": asdict(m), "condition": asdict(c),
+                   "force_rate_coefficient": c.force_rate_coefficient(m), **record})
+    store.write_json(store.record_path(job.seed), record)
+    return record

@@ -1,0 +1,83 @@
+"""The solution file format: one ``.npz`` that others can load without this package.
+
+``numpy.load(path)`` gives these arrays (normalised units: lengths l_B, time T, forces m g):
+
+======================  ==========  ==============================================================
+key                     shape       meaning
+======================  ==========  ==============================================================
+``metadata``            ()          JSON text: morphology, condition, c'_1, cost parts, validity
+                                    figures, gait summary, solver reports, seed, limb and force
+                                    order, units
+``mesh_widths``         (N,)        mesh interval widths [T], summing to 1
+``degree``              ()          Radau collocation points per interval
+``state_times``         (Nd+1,)     times of the collocated states [T]
+``states``              (16, Nd+1)  x', y', theta, x'dot, y'dot, theta dot, the seven contact
+                                    forces (LH, RHT, RHL, LFT, LFL, RFT, RFL) and the integrals
+                                    of the three leading forces (RHL, LFL, RFL)
+``control_times``       (Nd,)       times of the collocated controls [T]
+``controls``            (n_u, Nd)   F'dot (7), p (7), q (7), and when relaxed s_a (7), s_b (3),
+                                    s_c (7)
+``footfalls``           (4,)        trailing footfall positions f_LH, f_RHT, f_LFT, f_RFT [l_B];
+                                    leading ones are f_T + D'
+``time``                (n,)        dense sampling of the collocation polynomials [T]
+``trunk``               (n, 6)      trunk states at ``time``
+``force``               (n, 4)      axial force per limb LH, RH, LF, RF [m g]
+``force_rate``          (n, 4)      its rate [m g / T]
+``foot``                (n, 4)      fore-aft position of the foot each limb acts through [l_B]
+======================  ==========  ==============================================================
+
+Load it back as a :class:`~quadgym.trajectory.Trajectory` with :func:`load_trajectory`.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from optim.mesh import CollocatedStride
+from optim.model import FORCES
+from optim.store import atomic_write
+from quadgym.morphology import Condition, Morphology
+from quadgym.trajectory import LIMBS, Trajectory
+
+__all__ = ["load_trajectory", "read_metadata", "save_solution"]
+
+
+def save_solution(path: Path, stride: CollocatedStride, trajectory: Trajectory,
+                  metadata: dict) -> None:
+    """Write ``stride`` and its dense ``trajectory`` with ``metadata`` to ``path`` atomically."""
+    meta = {"limbs": list(LIMBS), "forces": list(FORCES),
+            "units": {"length": "l_B", "time": "T", "force": "m g"}, **metadata}
+    arrays = {
+        "metadata": np.array(json.dumps(meta, allow_nan=False)),
+        "mesh_widths": stride.widths, "degree": np.array(stride.degree),
+        "state_times": stride.state_times, "states": stride.states,
+        "control_times": stride.control_times, "controls": stride.controls,
+        "footfalls": stride.footfalls,
+        "time": trajectory.time, "trunk": trajectory.trunk, "force": trajectory.force,
+        "force_rate": trajectory.force_rate_or_gradient(), "foot": trajectory.foot,
+    }
+
+    def write(tmp: Path):
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+
+    atomic_write(Path(path), write)
+
+
+def read_metadata(path: Path) -> dict:
+    """The JSON metadata of a solution file."""
+    with np.load(path) as data:
+        return json.loads(str(data["metadata"]))
+
+
+def load_trajectory(path: Path) -> Trajectory:
+    """The dense trajectory stored in a solution file."""
+    meta = read_metadata(path)
+    with np.load(path) as data:
+        return Trajectory(time=data["time"], trunk=data["trunk"], force=data["force"],
+                          foot=data["foot"], force_rate=data["force_rate"],
+                          morphology=Morphology(**meta["morphology"]),
+                          condition=Condition(**meta["condition"]))

@@ -1,0 +1,93 @@
+"""The results store: every solve of a run, written as it completes, safe against kills.
+
+Layout of a store directory::
+
+    DIR/
+      run.json                    the condition, morphology and settings of the run
+      summary.json                guesses, valid, best (rewritten after every solve)
+      solves/guess_000042.json    one record per solve: seed, solver status per stage,
+                                  validity figures, J_tot and its parts, gait summary
+      solves/guess_000042.npz     the full solution (format: :mod:`optim.solution_file`)
+
+Every file is written to a temporary name in the same folder and renamed into place
+(``os.replace`` is atomic on POSIX), the .npz before the .json: a record's .json exists only
+once its solve is complete, so a run killed at any moment leaves no partial or corrupt record,
+and ``completed()`` tells a restarted run exactly which guesses are done.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+__all__ = ["ResultStore", "atomic_write"]
+
+
+def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it to ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def _finite(value):
+    """``value`` with every NaN or infinite float replaced by None (JSON has no NaN)."""
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+class ResultStore:
+    """A folder of solve records keyed by guess seed."""
+
+    def __init__(self, root: str | os.PathLike):
+        self.root = Path(root)
+        self.solves = self.root / "solves"
+
+    def record_path(self, seed: int) -> Path:
+        return self.solves / f"guess_{seed:06d}.json"
+
+    def solution_path(self, seed: int) -> Path:
+        return self.solves / f"guess_{seed:06d}.npz"
+
+    def write_json(self, path: Path, data: dict) -> None:
+        """Write ``data`` as JSON atomically; non-finite numbers are stored as null."""
+        text = json.dumps(_finite(data), indent=1, allow_nan=False)
+        atomic_write(path, lambda tmp: tmp.write_text(text))
+
+    def completed(self) -> set[int]:
+        """Seeds whose record is stored."""
+        if not self.solves.is_dir():
+            return set()
+        return {int(p.stem.split("_")[1]) for p in self.solves.glob("guess_*.json")}
+
+    def records(self) -> list[dict]:
+        """All stored records, by seed."""
+        return [json.loads(self.record_path(s).read_text()) for s in sorted(self.completed())]
+
+    def check_run(self, run: dict) -> None:
+        """Store ``run`` on first use; refuse to mix a different run into the same folder."""
+        path = self.root / "run.json"
+        if path.exists():
+            stored = json.loads(path.read_text())
+            if stored != run:
+                raise ValueError(f"out folder {self.root} holds a different run (see "
+                                 f"{path}); choose another --out or delete it")
+        else:
+            self.write_json(path, run)

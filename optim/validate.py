@@ -1,0 +1,107 @@
+"""Validation of a solved stride (paper, Methods: "Each solution was determined as valid ...").
+
+A solution is valid when the solver converged, its mesh error is below tolerance, the NLP's
+constraints hold on the grid points, and each complementarity condition of the unrelaxed model
+holds within tolerance: Eq 7 (legs push only while no longer than standing length), Eq 8 (the
+trailing contact ends before the leading one starts), Eq 10 (legs ventral) and Eq 21 (p q = 0).
+Each figure is reported separately, so that a user can see why a solution was rejected.
+J_tot (Eq 19, without penalty terms) is recomputed on a dense sampling with the shared cost
+function :func:`quadgym.cost.cost_of_transport`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from optim.errors import discretisation_errors
+from optim.solution import to_trajectory
+from optim.solve import StrideSolution
+from optim.transcription import build_nlp
+from quadgym.cost import CostOfTransport, cost_of_transport
+from quadgym.morphology import Condition, Morphology
+
+__all__ = ["Tolerances", "Validity", "validate"]
+
+#: Constraint blocks that hold the model's equations; the relaxed complementarity blocks
+#: (reach, order, ventral, pq) are judged by their unrelaxed values instead.
+_MODEL_BLOCKS = ("collocation", "power", "height", "periodic", "continuity", "symmetry")
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Validity thresholds.
+
+    Attributes:
+        mesh_error: largest relative discretisation error of any interval (paper: 1e-4 in
+            GPOPS-II's own measure).
+        constraint: largest violation of dynamics, Eq 9, 11, 12, 16, 20 on the grid points.
+        reach: Eq 7, max(0, -(l'_max - l') F') [m g l_B].
+        order: Eq 8, max(F'_T integral F'_L) [(m g)^2 T].
+        ventral: Eq 10, max(0, -r' x F') [m g l_B].
+        pq: Eq 21, max(p q) [(m g l_B / T)^2].
+    """
+
+    mesh_error: float = 1e-3
+    constraint: float = 1e-5
+    reach: float = 1e-3
+    order: float = 1e-3
+    ventral: float = 1e-3
+    pq: float = 1e-3
+
+
+@dataclass(frozen=True)
+class Validity:
+    """Validation figures of one solution; ``valid`` is the verdict, ``reasons`` why not."""
+
+    solver_success: bool
+    mesh_error: float
+    constraint: float
+    reach: float
+    order: float
+    ventral: float
+    pq: float
+    cost: CostOfTransport
+    nlp_cost: float
+    valid: bool
+    reasons: tuple[str, ...]
+
+    def as_dict(self) -> dict:
+        out = asdict(self)
+        out["cost"] = self.cost.as_dict()
+        out["reasons"] = list(self.reasons)
+        return out
+
+
+def validate(solution: StrideSolution, morphology: Morphology, condition: Condition,
+             tolerances: Tolerances | None = None) -> Validity:
+    """Check ``solution`` against ``tolerances`` and recompute its J_tot."""
+    tol = tolerances or Tolerances()
+    transcription = build_nlp(solution.structure)
+    stride, p = solution.stride, solution.parameters
+    w = transcription.pack(stride.states, stride.controls, stride.footfalls)
+    g = np.array(transcription.functions["g"](w, p)).ravel()
+    violation = 0.0
+    for name in _MODEL_BLOCKS:
+        rows, lo, hi = transcription.constraint_blocks[name]
+        violation = max(violation, float(np.max(np.maximum(lo - g[rows], g[rows] - hi),
+                                                initial=0.0)))
+    raw = transcription.functions["complementarity"](w, p)
+    reach, order, ventral, pq = (np.array(v) for v in raw)
+    figures = {
+        "mesh_error": float(np.max(discretisation_errors(stride, solution.structure, p))),
+        "constraint": violation,
+        "reach": float(np.max(-reach, initial=0.0)),
+        "order": float(np.max(order, initial=0.0)),
+        "ventral": float(np.max(-ventral, initial=0.0)),
+        "pq": float(np.max(pq, initial=0.0)),
+    }
+    reasons = [] if solution.success else [f"solver: {solution.reports[-1].status}"]
+    reasons += [f"{name} {value:.2e} > {getattr(tol, name):.0e}"
+                for name, value in figures.items() if not value <= getattr(tol, name)]
+    nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
+    cost = cost_of_transport(to_trajectory(stride, morphology, condition),
+                             distance=condition.stride_length)
+    return Validity(solver_success=solution.success, **figures, cost=cost,
+                    nlp_cost=nlp_work + nlp_rate, valid=not reasons, reasons=tuple(reasons))
