@@ -91,6 +91,18 @@ class SolverSettings:
         ("warm_start_bound_push", 1e-6), ("warm_start_mult_bound_push", 1e-6))
 
 
+    def with_mesh(self, intervals: tuple[int, ...]) -> SolverSettings:
+        """These settings with the stages' mesh intervals replaced by ``intervals``."""
+        if len(intervals) != len(self.stages):
+            raise ValueError(f"mesh must give {len(self.stages)} interval counts, one per "
+                             f"stage, got {len(intervals)}")
+        for n in intervals:
+            if not (isinstance(n, int) and 2 <= n <= 1000):
+                raise ValueError(f"mesh intervals must be integers in [2, 1000], got {n!r}")
+        return replace(self, stages=tuple(replace(st, intervals=n)
+                                          for st, n in zip(self.stages, intervals, strict=True)))
+
+
 @dataclass
 class StageReport:
     """What one IPOPT call did."""

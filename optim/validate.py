@@ -11,6 +11,7 @@ function :func:`quadgym.cost.cost_of_transport`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -19,6 +20,7 @@ from optim.errors import discretisation_errors
 from optim.solution import to_trajectory
 from optim.solve import StrideSolution
 from optim.transcription import build_nlp
+from quadgym.checks import check_range
 from quadgym.cost import CostOfTransport, cost_of_transport
 from quadgym.morphology import Condition, Morphology
 
@@ -49,6 +51,10 @@ class Tolerances:
     order: float = 1e-3
     ventral: float = 1e-3
     pq: float = 1e-3
+
+    def __post_init__(self):
+        for name, value in asdict(self).items():
+            check_range(f"tolerance {name}", value, 0.0, math.inf)
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,12 @@ def _solve_parser(sub) -> None:
                                                        "seed + i")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="worker processes (each builds its own CasADi problem)")
+    p.add_argument("--mesh", default="8,16,24",
+                   help="mesh intervals of the continuation stages (stage 1 without "
+                        "complementarity penalties, c_3 = [100, 10, 10], c_3 = [1000, 100, 100] "
+                        "with mesh redistribution), each with 3 Radau points")
+    p.add_argument("--mesh-tolerance", type=float, default=1e-3,
+                   help="largest relative discretisation error of a valid solution")
     p.add_argument("--threshold", type=float, default=0.01,
                    help="contact threshold for gait analysis [m g]")
     p.add_argument("--out", type=Path, default=Path("runs/dalmatian"),
@@ -80,16 +86,23 @@ def _solve(args) -> int:
     from optim.job import Job
     from optim.multistart import multistart
     from optim.solution_file import load_trajectory
+    from optim.solve import SolverSettings
     from optim.store import ResultStore
     from optim.summary import gait_table
+    from optim.validate import Tolerances
     from quadgym.plots import save_gait_figures
 
     morph, cond = _problem(args)
     print(f"{args.preset}: m'_F={morph.fore_mass}, l'_H={morph.hind_leg_length}, "
           f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
           f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}")
+    try:
+        mesh = tuple(int(n) for n in args.mesh.split(","))
+    except ValueError:
+        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
     job = Job(morph, cond, seed=args.seed, store=str(args.out),
-              contact_threshold=args.threshold)
+              settings=SolverSettings().with_mesh(mesh), contact_threshold=args.threshold,
+              tolerances=Tolerances(mesh_error=args.mesh_tolerance))
     summary = multistart(job, args.guesses, first_seed=args.seed, jobs=args.jobs,
                          progress=not args.no_progress)
     print(gait_table(summary))

@@ -1,0 +1,120 @@
+"""End-to-end solve on a small mesh with a fixed seed, checked against independent physics."""
+
+import numpy as np
+import pytest
+from scipy.integrate import trapezoid
+
+from optim.guess import random_guess
+from optim.solution import to_trajectory
+from optim.solution_file import load_trajectory, read_metadata, save_solution
+from optim.solve import SolverSettings, solve_stride
+from optim.transcription import Bounds
+from optim.validate import Tolerances, validate
+from quadgym import cost_of_transport, preset
+from quadgym.dynamics import integrate_trunk
+from quadgym.gait import analyse_gait
+
+PRESET = preset("dalmatian")
+MORPH, COND = PRESET.morphology, PRESET.condition()
+SMALL = SolverSettings().with_mesh((6, 8, 10))
+
+
+def guess(seed):
+    return random_guess(np.random.default_rng(seed), COND.stride_length,
+                        (MORPH.hind_leg_length, MORPH.fore_leg_length), Bounds())
+
+
+@pytest.fixture(scope="module")
+def solved():
+    solution = solve_stride(MORPH, COND, guess(2), SMALL)
+    return solution, to_trajectory(solution.stride, MORPH, COND)
+
+
+def test_random_guess_is_reproducible_and_within_bounds():
+    a, b = guess(7), guess(7)
+    np.testing.assert_array_equal(a.states, b.states)
+    np.testing.assert_array_equal(a.controls, b.controls)
+    assert not np.array_equal(a.states, guess(8).states)
+    np.testing.assert_allclose(a.states[0], COND.stride_length * a.times)  # x' from 0 to D'
+    assert np.all((a.states[6:13] >= 0) & (a.states[6:13] <= Bounds().max_force))
+
+
+def test_every_stage_converges(solved):
+    solution, _ = solved
+    assert [r.success for r in solution.reports] == [True] * len(solution.reports)
+    assert len(solution.reports) == 5  # three stages, the last redistributed twice
+
+
+def test_trunk_matches_forward_integration_of_eq6(solved):
+    _, trajectory = solved
+    simulated = integrate_trunk(trajectory)
+    position_error = np.abs(simulated[:, :2] - trajectory.trunk[:, :2]).max()
+    pitch_error = np.abs(simulated[:, 2] - trajectory.trunk[:, 2]).max()
+    assert position_error < 5e-3  # l_B, on this coarse mesh
+    assert pitch_error < 5e-3  # rad
+
+
+def test_periodic_stride_supports_the_body_weight(solved):
+    _, tr = solved
+    np.testing.assert_allclose(tr.trunk[-1, 1:], tr.trunk[0, 1:], atol=1e-6)  # Eq 11
+    assert tr.trunk[-1, 0] - tr.trunk[0, 0] == pytest.approx(COND.stride_length)  # Eq 13-14
+    grf = tr.grf.sum(axis=1)
+    # Periodic velocity: the mean GRF over a stride is the weight, vertical, (independent of
+    # the model's code: momentum balance).
+    assert trapezoid(grf[:, 1], tr.time) == pytest.approx(1.0, abs=2e-3)
+    assert trapezoid(grf[:, 0], tr.time) == pytest.approx(0.0, abs=2e-3)
+    left, right = tr.grf[:, [0, 2]].sum(axis=1), tr.grf[:, [1, 3]].sum(axis=1)
+    np.testing.assert_allclose(trapezoid(left - right, tr.time, axis=0), 0.0, atol=2e-3)  # Eq 16
+
+
+def test_legs_push_only_and_only_when_not_overextended(solved):
+    _, tr = solved
+    assert np.all(tr.force >= 0)
+    l_max = np.array([MORPH.hind_leg_length] * 2 + [MORPH.fore_leg_length] * 2)
+    # Eq 7 on the dense samples, between collocation points too: (l_max - l) F >= -tolerance.
+    assert np.min((l_max - tr.leg_length) * tr.force) > -Tolerances().reach
+
+
+def test_validation_reports_each_figure_and_rejects_a_coarse_mesh(solved):
+    solution, _ = solved
+    strict = validate(solution, MORPH, COND)
+    assert strict.mesh_error > 1e-3 and not strict.valid
+    assert any(r.startswith("mesh_error") for r in strict.reasons)
+    loose = validate(solution, MORPH, COND, Tolerances(mesh_error=1e-2))
+    assert loose.valid, loose.reasons
+    for figure in ("constraint", "reach", "order", "ventral", "pq"):
+        assert getattr(loose, figure) <= getattr(Tolerances(), figure)
+    # J_tot recomputed by the shared cost function agrees with the NLP's own quadrature.
+    assert loose.cost.total == pytest.approx(loose.nlp_cost, rel=0.03)
+
+
+def test_validation_catches_a_force_on_an_overextended_leg(solved):
+    solution, _ = solved
+    broken = solution.stride.states.copy()
+    broken[6, :] += 0.5  # reference limb pushes all stride long, also while overextended
+    from dataclasses import replace
+    bad = replace(solution, stride=replace(solution.stride, states=broken))
+    figures = validate(bad, MORPH, COND, Tolerances(mesh_error=1.0))
+    assert not figures.valid
+    assert figures.reach > 1e-3 and figures.constraint > 1e-3
+
+
+def test_gait_of_the_solution_is_read(solved):
+    _, tr = solved
+    gait = analyse_gait(tr)
+    assert set(gait.duty_factor) == {"LH", "RH", "LF", "RF"}
+    assert all(0 <= v <= 1 for v in gait.duty_factor.values())
+    assert cost_of_transport(tr).total > 0
+
+
+def test_solution_file_round_trip(solved, tmp_path):
+    solution, tr = solved
+    path = tmp_path / "s.npz"
+    save_solution(path, solution.stride, tr, {"morphology": MORPH.__dict__,
+                                               "condition": COND.__dict__, "seed": 2})
+    back = load_trajectory(path)
+    np.testing.assert_array_equal(back.trunk, tr.trunk)
+    np.testing.assert_array_equal(back.force, tr.force)
+    assert read_metadata(path)["limbs"] == ["LH", "RH", "LF", "RF"]
+    with np.load(path) as data:  # loadable without this package
+        assert data["states"].shape[0] == 16 and data["footfalls"].shape == (4,)
