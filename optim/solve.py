@@ -35,6 +35,8 @@ class Stage:
         relaxed: whether Eq 22-24 are present (with their relaxation parameters).
         max_iter: IPOPT iteration limit for this stage.
         redistributions: mesh redistribution passes after the first solve of this stage.
+        tol: IPOPT tolerance of this stage; ``None`` for the settings' ``tol``. Stages that
+            only prepare the next need not converge tightly.
     """
 
     intervals: int
@@ -44,6 +46,7 @@ class Stage:
     relaxed: bool = True
     max_iter: int = 1000
     redistributions: int = 0
+    tol: float | None = None
 
     def structure(self, degree: int) -> NLPStructure:
         return NLPStructure(self.intervals, degree, self.complementarity, self.relaxed)
@@ -202,7 +205,8 @@ def _solve_on_mesh(stage_index: int, stage: Stage, stride: CollocatedStride,
         condition.stride_length, (morphology.hind_leg_length, morphology.fore_leg_length),
         settings.bounds)
     lbg, ubg = transcription.constraint_bounds()
-    options = {"max_iter": stage.max_iter, "tol": settings.tol, **dict(settings.ipopt)}
+    options = {"max_iter": stage.max_iter, "tol": stage.tol or settings.tol,
+               **dict(settings.ipopt)}
     kwargs = {}
     if warm is not None and warm.structure == structure and warm.lam_x is not None:
         options |= dict(settings.warm_start)

@@ -26,7 +26,7 @@ def summarise(records: list[dict]) -> dict:
         "valid_cost_of_transport": ({"min": float(costs.min()), "median": float(np.median(costs)),
                                      "max": float(costs.max())} if valid else None),
         "valid_gaits": dict(Counter(r["gait"]["gait"] for r in valid).most_common()),
-        "invalid_reasons": dict(Counter(reason.split(" ")[0] for r in records
+        "invalid_reasons": dict(Counter(reason.split(" ")[0].rstrip(":") for r in records
                                         for reason in r["validity"]["reasons"]).most_common()),
         "median_seconds_per_guess": float(np.median(seconds)) if records else None,
         "median_iterations": float(np.median([r["iterations"] for r in records]))

@@ -109,5 +109,7 @@ def validate(solution: StrideSolution, morphology: Morphology, condition: Condit
     nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
     cost = cost_of_transport(to_trajectory(stride, morphology, condition),
                              distance=condition.stride_length)
+    if not np.isfinite(cost.total):
+        reasons.append("cost: J_tot is not finite")
     return Validity(solver_success=solution.success, **figures, cost=cost,
                     nlp_cost=nlp_work + nlp_rate, valid=not reasons, reasons=tuple(reasons))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 
 __all__ = ["check_range"]
 
@@ -13,11 +14,12 @@ def check_range(name: str, value: float, low: float, high: float, *, open_low: b
 
     The range is (low, high) by default; ``open_low=False`` / ``open_high=False`` close an end.
     """
-    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    left = "(" if open_low else "["
+    right = ")" if open_high else "]"
+    allowed = f"{left}{low}, {high}{right}"
+    if not isinstance(value, numbers.Real) or isinstance(value, bool) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number in {allowed}, got {value!r}")
     ok_low = value > low if open_low else value >= low
     ok_high = value < high if open_high else value <= high
     if not (ok_low and ok_high):
-        left = "(" if open_low else "["
-        right = ")" if open_high else "]"
-        raise ValueError(f"{name} must lie in {left}{low}, {high}{right}, got {value!r}")
+        raise ValueError(f"{name} must lie in {allowed}, got {value!r}")

@@ -82,7 +82,20 @@ def _problem(args):
     return morph, cond
 
 
+def _check_solve_arguments(args) -> None:
+    """Reject bad counts and thresholds before anything is imported or solved."""
+    from quadgym.checks import check_range
+
+    for flag, value, low in (("--guesses", args.guesses, 1), ("--jobs", args.jobs, 1),
+                             ("--seed", args.seed, 0)):
+        if value < low:
+            raise ValueError(f"{flag} must be an integer >= {low}, got {value}")
+    check_range("--threshold (contact force, m g)", args.threshold, 0.0, 10.0)
+    check_range("--mesh-tolerance", args.mesh_tolerance, 0.0, 1.0)
+
+
 def _solve(args) -> int:
+    _check_solve_arguments(args)
     from optim.job import Job
     from optim.multistart import multistart
     from optim.solution_file import load_trajectory

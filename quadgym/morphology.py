@@ -135,7 +135,7 @@ class Condition:
         """c'_1 [l_B T / (m g)] used in Eq 18, scaled as c'_1D T_hat_D / T_hat (Methods)."""
         if self.force_rate_coefficient_override is not None:
             return self.force_rate_coefficient_override
-        return self.force_rate_coefficient_dalmatian * DALMATIAN_T_HAT / self.t_hat(morphology)
+        return self.force_rate_coefficient_dalmatian * (DALMATIAN_T_HAT / self.t_hat(morphology))
 
     def period_seconds(self, morphology: Morphology, g: float = 9.81) -> float:
         """Stride period T [s] for the morphology's physical body length."""

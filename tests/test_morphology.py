@@ -119,8 +119,6 @@ def test_dalmatian_force_rate_coefficient_is_the_dalmatian_value():
     assert c1 == pytest.approx(3e-3, rel=1e-15)
 
 
-@pytest.mark.xfail(strict=True, reason="(c'_1D * T_hat_D) / T_hat rounds: the Dalmatian gets "
-                                       "0.0030000000000000005 (Condition.force_rate_coefficient)")
 def test_dalmatian_force_rate_coefficient_is_exactly_3e_3():
     p = preset("dalmatian")
     assert p.condition().force_rate_coefficient(p.morphology) == 3e-3
@@ -207,7 +205,7 @@ def test_condition_out_of_range(field, value, name, allowed):
 
 @pytest.mark.parametrize(("field", "value", "name"), not_finite_cases(MORPHOLOGY_RANGES))
 def test_morphology_not_a_finite_number(field, value, name):
-    with pytest.raises(ValueError, match=rf"{name} must be a finite number, got"):
+    with pytest.raises(ValueError, match=rf"{name} must be a finite number in .*, got"):
         Morphology(**{**VALID_MORPHOLOGY, field: value})
 
 
@@ -216,12 +214,10 @@ def test_morphology_not_a_finite_number(field, value, name):
                           if not (c.values[0] == "force_rate_coefficient_override"
                                   and c.values[1] is None)])
 def test_condition_not_a_finite_number(field, value, name):
-    with pytest.raises(ValueError, match=rf"{name} must be a finite number, got"):
+    with pytest.raises(ValueError, match=rf"{name} must be a finite number in .*, got"):
         Condition(**{**VALID_CONDITION, field: value})
 
 
-@pytest.mark.xfail(strict=True, reason="check_range's message for NaN/inf/bool names the "
-                                       "parameter but not its allowed range (checks.py)")
 def test_not_finite_message_states_the_range():
     with pytest.raises(ValueError, match=re.escape("(0.0, 1.0)")):
         Morphology(**{**VALID_MORPHOLOGY, "fore_mass": math.nan})
