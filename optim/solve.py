@@ -52,18 +52,20 @@ class Stage:
         return NLPStructure(self.intervals, degree, self.complementarity, self.relaxed)
 
 
-#: The paper's continuation (Methods): stage 1 without complementarity penalties
-#: (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then c_3 = [1000, 100, 100] on
-#: successively finer meshes, the last with mesh refinement. Two measured departures: stage 1
-#: imposes Eq 21 through the cost (minimising p + q with p - q fixed by Eq 20 puts one of them
-#: at zero) instead of as p q = 0, which is degenerate for an interior-point solver (NOTES 5;
-#: measured on Dalmatian guesses 0-7: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and
-#: often failed); and the paper's stages 3 and 4, which share c_3, are one stage here whose
-#: mesh is redistributed twice.
+#: The paper's continuation (Methods): a first stage without complementarity penalties
+#: (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then twice c_3 = [1000, 100, 100],
+#: on meshes that grow between stages, with mesh refinement in the later stages.
+#: Departures, measured (README, "How the optimiser works"): stage 1 imposes Eq 21 through the
+#: cost (minimising p + q with p - q fixed by Eq 20 puts one of them at zero) instead of as
+#: p q = 0, which is degenerate for an interior-point solver (NOTES 5; on Dalmatian guesses
+#: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and often failed); and the mesh schedule,
+#: 8, 8, 16 (redistributed once) and 24 intervals of 3 Radau points, is the fastest of those
+#: measured that keeps the final discretisation error below 1e-3.
 PAPER_STAGES = (
     Stage(8, complementarity="penalty", relaxed=False, max_iter=1500),
-    Stage(16, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
-    Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=2),
+    Stage(8, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
+    Stage(16, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=1),
+    Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
 )
 
 
@@ -259,3 +261,18 @@ def solve_stride(morphology: Morphology, condition: Condition, guess: Guess,
                 return StrideSolution(current.stride, current.structure, current.parameters,
                                       reports)
     return StrideSolution(current.stride, current.structure, current.parameters, reports)
+
+
+def refine(solution: StrideSolution, morphology: Morphology, condition: Condition,
+           intervals: int, settings: SolverSettings | None = None) -> StrideSolution:
+    """Solve the last stage again from ``solution`` on a uniform mesh of ``intervals``.
+
+    A mesh-convergence check: J_tot of a converged solution should barely move.
+    """
+    settings = settings or SolverSettings()
+    stage = replace(settings.stages[-1], intervals=intervals, redistributions=0)
+    stride = _resample(solution.stride, np.full(intervals, 1.0 / intervals))
+    current, report = _solve_on_mesh(len(settings.stages), stage, stride, morphology,
+                                     condition, settings)
+    return StrideSolution(current.stride, current.structure, current.parameters,
+                          [*solution.reports, report])

@@ -49,10 +49,10 @@ def _solve_parser(sub) -> None:
                                                        "seed + i")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="worker processes (each builds its own CasADi problem)")
-    p.add_argument("--mesh", default="8,16,24",
-                   help="mesh intervals of the continuation stages (stage 1 without "
-                        "complementarity penalties, c_3 = [100, 10, 10], c_3 = [1000, 100, 100] "
-                        "with mesh redistribution), each with 3 Radau points")
+    p.add_argument("--mesh", default="8,8,16,24",
+                   help="mesh intervals of the four continuation stages (no complementarity "
+                        "penalties; c_3 = [100, 10, 10]; c_3 = [1000, 100, 100] with one mesh "
+                        "redistribution; c_3 = [1000, 100, 100]), each with 3 Radau points")
     p.add_argument("--mesh-tolerance", type=float, default=1e-3,
                    help="largest relative discretisation error of a valid solution")
     p.add_argument("--threshold", type=float, default=0.01,

@@ -283,9 +283,10 @@ class GaitSummary:
 
     Attributes:
         threshold: contact threshold used [m g].
-        gait: Hildebrand class (:func:`classify_gait`), or ``"incomplete (N limbs)"`` when only
-            N < 4 limbs touch down (a limb never in contact, or never lifting off, has no
-            touchdown).
+        gait: Hildebrand class (:func:`classify_gait`), or ``"incomplete: ..."`` naming each
+            limb without a touchdown: one never in stance, or one that never lifts off (the
+            massless model lets a limb move its foot from trailing to leading contact with no
+            swing phase at all).
         hind_lag, pair_lag, fore_lag: HL, PL, FL (:class:`PhaseLags`), fractions of the stride.
         forelimbs_swapped: whether the transformation relabelled LF and RF.
         touchdown, liftoff: phase of each limb's longest stance, keyed by limb (NaN: none).
@@ -340,8 +341,10 @@ def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
     liftoff = [s[1] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
     lags = phase_lags(touchdown)
     n_down = sum(has_touchdown)
+    missing = [f"{name} {'never in stance' if stance is None else 'never lifts off'}"
+               for name, stance, ok in zip(LIMBS, longest, has_touchdown, strict=True) if not ok]
     gait = (classify_gait(lags, symmetry_tolerance) if n_down == len(LIMBS)
-            else f"incomplete ({n_down} limbs)")
+            else f"incomplete: {', '.join(missing)}")
     column = _SWAP_FORELIMBS if lags.forelimbs_swapped else range(len(LIMBS))
     duty = duty_factors(intervals)
     vertical = trajectory.grf[..., 1]

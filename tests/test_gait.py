@@ -182,9 +182,19 @@ def test_limb_never_in_contact_is_incomplete():
     force[:, 3] = 0.0
     summary = analyse_gait(Trajectory(stride.time, stride.trunk, force, stride.foot,
                                       stride.morphology, stride.condition))
-    assert summary.gait == "incomplete (3 limbs)"
+    assert summary.gait == "incomplete: RF never in stance"
     assert summary.duty_factor["RF"] == 0.0
     assert summary.as_dict()["touchdown"]["RF"] is None
+
+
+def test_limb_always_in_stance_is_incomplete():
+    stride = make_stride(SINGLEFOOT)
+    force = stride.force.copy()
+    force[:, 1] = 0.5
+    summary = analyse_gait(Trajectory(stride.time, stride.trunk, force, stride.foot,
+                                      stride.morphology, stride.condition))
+    assert summary.gait == "incomplete: RH never lifts off"
+    assert summary.duty_factor["RH"] == 1.0
 
 
 def test_grf_hump_count():

@@ -17,7 +17,7 @@ GUESSES = 3
 
 def command(out: Path) -> list[str]:
     return [sys.executable, "-m", "quadgym.cli", "solve", "--preset", "dalmatian",
-            "--guesses", str(GUESSES), "--jobs", "2", "--mesh", "6,8,10",
+            "--guesses", str(GUESSES), "--jobs", "2", "--mesh", "6,6,8,10",
             "--mesh-tolerance", "1e-2", "--no-progress", "--out", str(out)]
 
 

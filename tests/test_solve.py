@@ -16,7 +16,7 @@ from quadgym.gait import analyse_gait
 
 PRESET = preset("dalmatian")
 MORPH, COND = PRESET.morphology, PRESET.condition()
-SMALL = SolverSettings().with_mesh((6, 8, 10))
+SMALL = SolverSettings().with_mesh((6, 6, 8, 14))
 
 
 def guess(seed):
@@ -42,7 +42,7 @@ def test_random_guess_is_reproducible_and_within_bounds():
 def test_every_stage_converges(solved):
     solution, _ = solved
     assert [r.success for r in solution.reports] == [True] * len(solution.reports)
-    assert len(solution.reports) == 5  # three stages, the last redistributed twice
+    assert len(solution.reports) == 5  # four stages, the third redistributed once
 
 
 def test_trunk_matches_forward_integration_of_eq6(solved):
@@ -77,9 +77,9 @@ def test_legs_push_only_and_only_when_not_overextended(solved):
 
 def test_validation_reports_each_figure_and_rejects_a_coarse_mesh(solved):
     solution, _ = solved
-    strict = validate(solution, MORPH, COND)
-    assert strict.mesh_error > 1e-3 and not strict.valid
-    assert any(r.startswith("mesh_error") for r in strict.reasons)
+    strict = validate(solution, MORPH, COND, Tolerances(mesh_error=1e-4))
+    assert strict.mesh_error > 1e-4 and not strict.valid
+    assert [r.split(" ")[0] for r in strict.reasons] == ["mesh_error"]
     loose = validate(solution, MORPH, COND, Tolerances(mesh_error=1e-2))
     assert loose.valid, loose.reasons
     for figure in ("constraint", "reach", "order", "ventral", "pq"):

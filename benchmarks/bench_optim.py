@@ -1,0 +1,89 @@
+"""Benchmark of the optimiser: time per guess, iterations, validity, NLP size, multistart scaling.
+
+Run from the repository root:
+
+    python benchmarks/bench_optim.py                      # Dalmatian and Labrador, 8 guesses
+    python benchmarks/bench_optim.py --preset labrador --guesses 20
+
+For each preset it solves the same seeded guesses twice, measured in the same run: once in this
+process on one core, once as a multistart on all cores, and prints the median wall time per
+guess (all stages, validation included), IPOPT iterations, the fraction of valid solutions, the
+NLP size of each stage and the ratio of multistart throughput on all cores to one core. The
+one-core pass pays the NLP build once, as every multistart worker does.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from optim.job import Job, run_job
+from optim.multistart import multistart
+from optim.solve import SolverSettings
+from optim.transcription import build_nlp
+from quadgym.morphology import preset
+
+
+def nlp_sizes(settings: SolverSettings) -> list[str]:
+    sizes = []
+    for stage in settings.stages:
+        nlp = build_nlp(stage.structure(settings.degree)).nlp
+        sizes.append(f"N={stage.intervals}: {nlp['x'].numel()} vars, {nlp['g'].numel()} cons")
+    return sizes
+
+
+def bench(name: str, guesses: int, jobs: int) -> dict:
+    p = preset(name)
+    template = Job(p.morphology, p.condition(), seed=0, store="")
+    start = time.perf_counter()
+    for stage in template.settings.stages:  # build every structure once, as a worker does
+        build_nlp(stage.structure(template.settings.degree)).solver()
+    build = time.perf_counter() - start
+    with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
+        records = [run_job(replace(template, seed=s, store=one)) for s in range(guesses)]
+        one_core = sum(r["seconds"] for r in records)
+        start = time.perf_counter()
+        multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
+        all_cores = time.perf_counter() - start
+    return {
+        "preset": name,
+        "guesses": guesses,
+        "build_s": build,
+        "median_s": float(np.median([r["seconds"] for r in records])),
+        "max_s": float(np.max([r["seconds"] for r in records])),
+        "median_iterations": float(np.median([r["iterations"] for r in records])),
+        "valid": sum(r["valid"] for r in records) / guesses,
+        "best": min((r["cost_of_transport"] for r in records if r["valid"]), default=float("nan")),
+        "nlp": nlp_sizes(template.settings),
+        "throughput_ratio": (one_core / all_cores),
+        "jobs": jobs,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--preset", action="append", help="preset(s); default dalmatian, labrador")
+    parser.add_argument("--guesses", type=int, default=8)
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    rows = [bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian",
+                                                                             "labrador"]]
+    print(f"\nOptimiser benchmark ({args.guesses} seeded guesses per preset, "
+          f"{os.cpu_count()} cores, all stages, validation included)\n")
+    print("| preset | median s/guess | max s | median IPOPT iterations | valid | best J_tot | "
+          f"throughput {args.jobs} cores / 1 core | NLP build s |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in rows:
+        print(f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
+              f"{r['median_iterations']:.0f} | {100 * r['valid']:.0f} % | {r['best']:.4f} | "
+              f"{r['throughput_ratio']:.2f} | {r['build_s']:.1f} |")
+    print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
+
+
+if __name__ == "__main__":
+    main()
