@@ -43,6 +43,7 @@ __all__ = [
     "duty_factors",
     "grf_humps",
     "longest_stance",
+    "mechanics",
     "phase_lags",
     "stance_samples",
 ]
@@ -183,18 +184,19 @@ def _circular_distance(a: float, b: float) -> float:
     return min(d, 1.0 - d)
 
 
-def _prefer_swapped(labelled: float, swapped: float) -> bool:
+def _prefer_swapped(labelled: float, swapped: float, running: bool | None = None) -> bool:
     """Whether the transformation takes the Pair Lag with LF and RF swapped (ties: labelled)."""
     off_half = (abs(labelled - 0.5), abs(swapped - 0.5))
-    if min(off_half) <= TWO_BEAT_TOLERANCE:  # two-beat: make it a trot rather than a pace
-        return off_half[1] < off_half[0]
+    if running or (running is None and min(off_half) <= TWO_BEAT_TOLERANCE):
+        return off_half[1] < off_half[0]  # a run, or two-beat: nearer a trot than a pace
     lateral = (0.0 < labelled <= 0.5, 0.0 < swapped <= 0.5)
     if lateral[0] != lateral[1]:  # four-beat: make it lateral sequence
         return lateral[1]
     return _circular_distance(swapped, 0.25) < _circular_distance(labelled, 0.25)
 
 
-def phase_lags(touchdowns: Sequence[float], transform: bool = True) -> PhaseLags:
+def phase_lags(touchdowns: Sequence[float], transform: bool = True,
+               running: bool | None = None) -> PhaseLags:
     """Hind, Pair and Fore Lag from the touchdown phases of LH, RH, LF, RF.
 
     With ``transform`` the paper's left/right transformation is applied ("Gait terminology"),
@@ -204,11 +206,16 @@ def phase_lags(touchdowns: Sequence[float], transform: bool = True) -> PhaseLags
     within 1/16 of 0.5 the gait is two-beat and the candidate nearer 0.5 is taken (a trot, not a
     pace); otherwise the candidate in (0, 0.5] (lateral sequence), or, if both or neither are
     there, the one nearer 0.25. FL follows the chosen labelling. A NaN touchdown gives NaN lags.
+
+    ``running`` says which of the paper's two transformations applies ("for trotting and
+    galloping speeds, the opposite transformation is used"): True takes the candidate nearer
+    0.5 whatever its distance, False the lateral-sequence one; ``None`` decides by the 1/16 rule
+    above.
     """
     lh, rh, lf, rf = touchdowns
     labelled = ((lf - lh) % 1.0, (rf - lf) % 1.0)
     swapped = ((rf - lh) % 1.0, (lf - rf) % 1.0)
-    swap = transform and _prefer_swapped(labelled[0], swapped[0])
+    swap = transform and _prefer_swapped(labelled[0], swapped[0], running)
     pair, fore = swapped if swap else labelled
     return PhaseLags(float((rh - lh) % 1.0), float(pair), float(fore), bool(swap))
 
@@ -287,6 +294,8 @@ class GaitSummary:
             limb without a touchdown: one never in stance, or one that never lifts off (the
             massless model lets a limb move its foot from trailing to leading contact with no
             swing phase at all).
+        mechanics: "walk" or "run" by energy exchange (:func:`mechanics`); it picks the
+            paper's transformation (:func:`phase_lags`).
         hind_lag, pair_lag, fore_lag: HL, PL, FL (:class:`PhaseLags`), fractions of the stride.
         forelimbs_swapped: whether the transformation relabelled LF and RF.
         touchdown, liftoff: phase of each limb's longest stance, keyed by limb (NaN: none).
@@ -299,6 +308,7 @@ class GaitSummary:
 
     threshold: float
     gait: str
+    mechanics: str
     hind_lag: float
     pair_lag: float
     fore_lag: float
@@ -321,6 +331,22 @@ class GaitSummary:
         return clean(asdict(self))
 
 
+def mechanics(trajectory: Trajectory) -> str:
+    """"walk" or "run" by the COM's energy exchange over the stride (paper, Results).
+
+    Walking exchanges gravitational potential and kinetic energy (they fluctuate out of phase),
+    running, grounded or not, does not (in phase: the paper's "grounded run"). The verdict is
+    the sign of the correlation of PE' = y' and KE' = (x'dot^2 + y'dot^2) / (2 T_hat^2), both
+    per m g l_B; ``"steady"`` when either does not fluctuate.
+    """
+    potential = trajectory.trunk[:, 1]
+    t_hat = trajectory.condition.t_hat(trajectory.morphology)
+    kinetic = (trajectory.trunk[:, 3] ** 2 + trajectory.trunk[:, 4] ** 2) / (2 * t_hat**2)
+    if np.ptp(potential) < 1e-9 or np.ptp(kinetic) < 1e-9:
+        return "steady"
+    return "run" if np.corrcoef(potential, kinetic)[0, 1] > 0 else "walk"
+
+
 def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
                  symmetry_tolerance: float = 0.1) -> GaitSummary:
     """Read footfalls, phase lags, class, GRF humps and apparent stiffness off one stride.
@@ -339,7 +365,8 @@ def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
     has_touchdown = [s is not None and _stance_length(s) < 1.0 for s in longest]
     touchdown = [s[0] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
     liftoff = [s[1] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
-    lags = phase_lags(touchdown)
+    energetics = mechanics(trajectory)
+    lags = phase_lags(touchdown, running={"run": True, "walk": False}.get(energetics))
     n_down = sum(has_touchdown)
     missing = [f"{name} {'never in stance' if stance is None else 'never lifts off'}"
                for name, stance, ok in zip(LIMBS, longest, has_touchdown, strict=True) if not ok]
@@ -362,6 +389,7 @@ def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
     return GaitSummary(
         threshold=float(threshold),
         gait=gait,
+        mechanics=energetics,
         hind_lag=lags.hind,
         pair_lag=lags.pair,
         fore_lag=lags.fore,

@@ -15,6 +15,7 @@ from quadgym.gait import (
     duty_factors,
     grf_humps,
     longest_stance,
+    mechanics,
     phase_lags,
 )
 from quadgym.morphology import PRESETS
@@ -258,3 +259,32 @@ def test_bad_inputs():
         contact_intervals(np.ones(5), np.zeros((5, 4)))
     with pytest.raises(ValueError, match="symmetry_tolerance"):
         analyse_gait(make_stride(SINGLEFOOT), symmetry_tolerance=0.0)
+
+
+def with_energy_exchange(stride, in_phase):
+    """``stride`` with the COM bobbing twice a stride and speed varying with (run) or against
+    (walk) its height."""
+    trunk = stride.trunk.copy()
+    wave = np.cos(4 * np.pi * stride.time)
+    trunk[:, 1] += 0.02 * wave
+    trunk[:, 4] = -0.02 * 4 * np.pi * np.sin(4 * np.pi * stride.time)
+    trunk[:, 3] *= 1 + (0.05 if in_phase else -0.05) * wave
+    return Trajectory(stride.time, trunk, stride.force, stride.foot, stride.morphology,
+                      stride.condition)
+
+
+def test_mechanics_reads_energy_exchange():
+    stride = make_stride(SINGLEFOOT)
+    assert mechanics(stride) == "steady"
+    assert mechanics(with_energy_exchange(stride, in_phase=False)) == "walk"
+    assert mechanics(with_energy_exchange(stride, in_phase=True)) == "run"
+
+
+@pytest.mark.parametrize(("in_phase", "pair_lag"), [(True, 0.61), (False, 0.11)])
+def test_transformation_follows_walk_or_run(in_phase, pair_lag):
+    # A dissociated two-beat gait, 0.11 away from both pace and trot: a run reads as the
+    # trot-like labelling (PL 0.61), a walk as the lateral-sequence one (PL 0.11).
+    stride = with_energy_exchange(make_stride((0.0, 0.5, 0.11, 0.61), duty=0.45), in_phase)
+    summary = analyse_gait(stride)
+    assert summary.mechanics == ("run" if in_phase else "walk")
+    assert summary.pair_lag == pytest.approx(pair_lag, abs=2e-3)
