@@ -71,17 +71,24 @@ def main() -> None:
     parser.add_argument("--guesses", type=int, default=8)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
-    rows = [bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian",
-                                                                             "labrador"]]
-    print(f"\nOptimiser benchmark ({args.guesses} seeded guesses per preset, "
-          f"{os.cpu_count()} cores, all stages, validation included)\n")
-    print("| preset | median s/guess | max s | median IPOPT iterations | valid | best J_tot | "
-          f"throughput {args.jobs} cores / 1 core | NLP build s |")
+    rows = [
+        bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian", "labrador"]
+    ]
+    print(
+        f"\nOptimiser benchmark ({args.guesses} seeded guesses per preset, "
+        f"{os.cpu_count()} cores, all stages, validation included)\n"
+    )
+    print(
+        "| preset | median s/guess | max s | median IPOPT iterations | valid | best J_tot | "
+        f"throughput {args.jobs} cores / 1 core | NLP build s |"
+    )
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
-        print(f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
-              f"{r['median_iterations']:.0f} | {100 * r['valid']:.0f} % | {r['best']:.4f} | "
-              f"{r['throughput_ratio']:.2f} | {r['build_s']:.1f} |")
+        print(
+            f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
+            f"{r['median_iterations']:.0f} | {100 * r['valid']:.0f} % | {r['best']:.4f} | "
+            f"{r['throughput_ratio']:.2f} | {r['build_s']:.1f} |"
+        )
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
 
 

@@ -21,8 +21,12 @@ __all__ = ["discretisation_errors"]
 _QUADRATURE = np.polynomial.legendre.leggauss(12)
 
 
-def discretisation_errors(stride: CollocatedStride, structure: NLPStructure,
-                          parameters: np.ndarray, test_points: int | None = None) -> np.ndarray:
+def discretisation_errors(
+    stride: CollocatedStride,
+    structure: NLPStructure,
+    parameters: np.ndarray,
+    test_points: int | None = None,
+) -> np.ndarray:
     """(N,) relative discretisation error estimate of each mesh interval."""
     transcription = build_nlp(structure)
     d = stride.degree
@@ -39,8 +43,12 @@ def discretisation_errors(stride: CollocatedStride, structure: NLPStructure,
     u = stride.sample_controls(flat)
     point = transcription.functions["dynamics"].map(flat.size)
     scalars = parameters[:10]
-    out = point(x, u, np.repeat(stride.footfalls[:, None], flat.size, axis=1),
-                np.repeat(scalars[:, None], flat.size, axis=1))
+    out = point(
+        x,
+        u,
+        np.repeat(stride.footfalls[:, None], flat.size, axis=1),
+        np.repeat(scalars[:, None], flat.size, axis=1),
+    )
     rates = np.array(out[0]).reshape(-1, n, m_test, nodes.size)
     integral = np.einsum("snmq,q->snm", rates, weights) * (tau_test[None, None, :] / 2)
     integral *= stride.widths[None, :, None]

@@ -40,8 +40,13 @@ class Guess:
 
     def on_mesh(self, widths: np.ndarray, degree: int, relaxed: bool) -> CollocatedStride:
         """Linear interpolation of the guess onto a mesh (controls cut to the structure's)."""
-        empty = CollocatedStride(np.asarray(widths, float), degree, np.zeros((N_STATES, 0)),
-                                 np.zeros((0, 0)), self.footfalls)
+        empty = CollocatedStride(
+            np.asarray(widths, float),
+            degree,
+            np.zeros((N_STATES, 0)),
+            np.zeros((0, 0)),
+            self.footfalls,
+        )
         n_u = N_CONTROLS_FULL if relaxed else control_rows(False)["q"].stop
 
         def interp(values, t):
@@ -49,12 +54,18 @@ class Guess:
 
         states = interp(self.states, empty.state_times)
         controls = interp(self.controls[:n_u], empty.control_times)
-        return CollocatedStride(empty.widths, degree, states, controls,
-                                np.array(self.footfalls, dtype=float))
+        return CollocatedStride(
+            empty.widths, degree, states, controls, np.array(self.footfalls, dtype=float)
+        )
 
 
-def random_guess(rng: np.random.Generator, stride_length: float,
-                 leg_lengths: tuple[float, float], bounds: Bounds, points: int = 16) -> Guess:
+def random_guess(
+    rng: np.random.Generator,
+    stride_length: float,
+    leg_lengths: tuple[float, float],
+    bounds: Bounds,
+    points: int = 16,
+) -> Guess:
     """The paper's random guess: uniform within the bounds at ``points`` grid points.
 
     Bounds are those of :meth:`Transcription.variable_bounds` away from the stride ends; x'

@@ -46,9 +46,12 @@ def run_job(job: Job) -> dict:
     """Solve, validate and store one guess; returns the stored record."""
     start = time.perf_counter()
     m, c = job.morphology, job.condition
-    guess = job.guess or random_guess(np.random.default_rng(job.seed), c.stride_length,
-                                      (m.hind_leg_length, m.fore_leg_length),
-                                      job.settings.bounds)
+    guess = job.guess or random_guess(
+        np.random.default_rng(job.seed),
+        c.stride_length,
+        (m.hind_leg_length, m.fore_leg_length),
+        job.settings.bounds,
+    )
     solution = solve_stride(m, c, guess, job.settings)
     validity = validate(solution, m, c, job.tolerances)
     trajectory = to_trajectory(solution.stride, m, c)
@@ -68,8 +71,16 @@ def run_job(job: Job) -> dict:
         "nlp": {"intervals": nlp.intervals, "degree": nlp.degree},
     }
     store = ResultStore(job.store)
-    save_solution(store.solution_path(job.seed), solution.stride, trajectory,
-                  {"morphology": asdict(m), "condition": asdict(c),
-                   "force_rate_coefficient": c.force_rate_coefficient(m), **record})
+    save_solution(
+        store.solution_path(job.seed),
+        solution.stride,
+        trajectory,
+        {
+            "morphology": asdict(m),
+            "condition": asdict(c),
+            "force_rate_coefficient": c.force_rate_coefficient(m),
+            **record,
+        },
+    )
     store.write_json(store.record_path(job.seed), record)
     return record

@@ -87,8 +87,9 @@ class CollocatedStride:
         return np.append((starts[:, None] + self.widths[:, None] * tau).ravel(), 1.0)
 
 
-def equidistribute(widths: np.ndarray, errors: np.ndarray, order: int, n_new: int,
-                   floor: float = 0.2) -> np.ndarray:
+def equidistribute(
+    widths: np.ndarray, errors: np.ndarray, order: int, n_new: int, floor: float = 0.2
+) -> np.ndarray:
     """New mesh widths that spread the discretisation error evenly over ``n_new`` intervals.
 
     The error density of interval k is taken as (e_k)^(1/(order+1)) / h_k (the error of a

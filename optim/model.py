@@ -106,7 +106,7 @@ def dynamics(state, force_rate, footfalls, par: ModelParameters):
     x'dd = T_hat^2 (-y_hat + sum F'_k), theta dd = T_hat^2 sum (r'_i x F'_k) / I', the force
     rates, and the leading-contact forces (derivatives of their integrals).
     """
-    forces = state[N_TRUNK:N_TRUNK + N_FORCES]
+    forces = state[N_TRUNK : N_TRUNK + N_FORCES]
     legs, lengths, _, r_list = _legs(state, footfalls, par)
     total = ca.vertcat(0, -1)
     torque = 0
@@ -132,8 +132,8 @@ def path_terms(state, footfalls, par: ModelParameters) -> dict[str, ca.SX]:
         height: y' of the hip and shoulder >= 0 (2 values), Eq 9.
         grf: sum of left minus right force vectors (2 values), integrand of Eq 16.
     """
-    forces = state[N_TRUNK:N_TRUNK + N_FORCES]
-    integrals = state[N_TRUNK + N_FORCES:]
+    forces = state[N_TRUNK : N_TRUNK + N_FORCES]
+    integrals = state[N_TRUNK + N_FORCES :]
     legs, lengths, rates, r_list = _legs(state, footfalls, par)
     power, reach, ventral = [], [], []
     side = ca.vertcat(0, 0)

@@ -34,8 +34,9 @@ def _die_with_parent() -> None:
         libc.prctl(pr_set_pdeathsig, signal.SIGKILL)
 
 
-def multistart(template: Job, guesses: int, first_seed: int = 0, jobs: int = 1,
-               progress: bool = True) -> dict:
+def multistart(
+    template: Job, guesses: int, first_seed: int = 0, jobs: int = 1, progress: bool = True
+) -> dict:
     """Solve seeds ``first_seed .. first_seed + guesses - 1`` not yet in the store.
 
     Args:
@@ -53,13 +54,23 @@ def multistart(template: Job, guesses: int, first_seed: int = 0, jobs: int = 1,
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
     store = ResultStore(template.store)
-    store.check_run({"morphology": asdict(template.morphology),
-                     "condition": asdict(template.condition),
-                     "settings": repr(template.settings), "tolerances": asdict(template.tolerances),
-                     "contact_threshold": template.contact_threshold})
+    store.check_run(
+        {
+            "morphology": asdict(template.morphology),
+            "condition": asdict(template.condition),
+            "settings": repr(template.settings),
+            "tolerances": asdict(template.tolerances),
+            "contact_threshold": template.contact_threshold,
+        }
+    )
     seeds = [s for s in range(first_seed, first_seed + guesses) if s not in store.completed()]
-    bar = tqdm(total=guesses, initial=guesses - len(seeds), desc="guesses", unit="solve",
-               disable=not progress)
+    bar = tqdm(
+        total=guesses,
+        initial=guesses - len(seeds),
+        desc="guesses",
+        unit="solve",
+        disable=not progress,
+    )
 
     def finish(record: dict) -> None:
         bar.update()

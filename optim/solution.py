@@ -19,8 +19,9 @@ from quadgym.trajectory import Trajectory
 __all__ = ["limb_forces", "to_trajectory"]
 
 
-def limb_forces(contact_forces: np.ndarray, footfalls: np.ndarray,
-                stride_length: float) -> tuple[np.ndarray, np.ndarray]:
+def limb_forces(
+    contact_forces: np.ndarray, footfalls: np.ndarray, stride_length: float
+) -> tuple[np.ndarray, np.ndarray]:
     """(n, 4) limb forces and foot positions from (7, n) contact forces."""
     n = contact_forces.shape[1]
     force = np.zeros((n, 4))
@@ -35,15 +36,23 @@ def limb_forces(contact_forces: np.ndarray, footfalls: np.ndarray,
     return force, foot
 
 
-def to_trajectory(stride: CollocatedStride, morphology: Morphology, condition: Condition,
-                  per_interval: int = 16) -> Trajectory:
+def to_trajectory(
+    stride: CollocatedStride, morphology: Morphology, condition: Condition, per_interval: int = 16
+) -> Trajectory:
     """Sample ``stride`` densely (``per_interval`` points per mesh interval) as a Trajectory."""
     t = stride.dense_times(per_interval)
     states = stride.sample_states(t)
     rates = stride.sample_controls(t)[control_rows(False)["force_rate"]]
-    contact = np.clip(states[N_TRUNK:N_TRUNK + N_FORCES], 0.0, None)
+    contact = np.clip(states[N_TRUNK : N_TRUNK + N_FORCES], 0.0, None)
     force, foot = limb_forces(contact, stride.footfalls, condition.stride_length)
     limb_rate = np.zeros_like(force)
     np.add.at(limb_rate.T, FORCE_LIMB, rates)
-    return Trajectory(time=t, trunk=states[:N_TRUNK].T, force=force, foot=foot,
-                      morphology=morphology, condition=condition, force_rate=limb_rate)
+    return Trajectory(
+        time=t,
+        trunk=states[:N_TRUNK].T,
+        force=force,
+        foot=foot,
+        morphology=morphology,
+        condition=condition,
+        force_rate=limb_rate,
+    )

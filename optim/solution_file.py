@@ -45,19 +45,30 @@ from quadgym.trajectory import LIMBS, Trajectory
 __all__ = ["load_trajectory", "read_metadata", "save_solution"]
 
 
-def save_solution(path: Path, stride: CollocatedStride, trajectory: Trajectory,
-                  metadata: dict) -> None:
+def save_solution(
+    path: Path, stride: CollocatedStride, trajectory: Trajectory, metadata: dict
+) -> None:
     """Write ``stride`` and its dense ``trajectory`` with ``metadata`` to ``path`` atomically."""
-    meta = {"limbs": list(LIMBS), "forces": list(FORCES),
-            "units": {"length": "l_B", "time": "T", "force": "m g"}, **metadata}
+    meta = {
+        "limbs": list(LIMBS),
+        "forces": list(FORCES),
+        "units": {"length": "l_B", "time": "T", "force": "m g"},
+        **metadata,
+    }
     arrays = {
         "metadata": np.array(json.dumps(meta, allow_nan=False)),
-        "mesh_widths": stride.widths, "degree": np.array(stride.degree),
-        "state_times": stride.state_times, "states": stride.states,
-        "control_times": stride.control_times, "controls": stride.controls,
+        "mesh_widths": stride.widths,
+        "degree": np.array(stride.degree),
+        "state_times": stride.state_times,
+        "states": stride.states,
+        "control_times": stride.control_times,
+        "controls": stride.controls,
         "footfalls": stride.footfalls,
-        "time": trajectory.time, "trunk": trajectory.trunk, "force": trajectory.force,
-        "force_rate": trajectory.force_rate_or_gradient(), "foot": trajectory.foot,
+        "time": trajectory.time,
+        "trunk": trajectory.trunk,
+        "force": trajectory.force,
+        "force_rate": trajectory.force_rate_or_gradient(),
+        "foot": trajectory.foot,
     }
 
     def write(tmp: Path):
@@ -77,7 +88,12 @@ def load_trajectory(path: Path) -> Trajectory:
     """The dense trajectory stored in a solution file."""
     meta = read_metadata(path)
     with np.load(path) as data:
-        return Trajectory(time=data["time"], trunk=data["trunk"], force=data["force"],
-                          foot=data["foot"], force_rate=data["force_rate"],
-                          morphology=Morphology(**meta["morphology"]),
-                          condition=Condition(**meta["condition"]))
+        return Trajectory(
+            time=data["time"],
+            trunk=data["trunk"],
+            force=data["force"],
+            foot=data["foot"],
+            force_rate=data["force_rate"],
+            morphology=Morphology(**meta["morphology"]),
+            condition=Condition(**meta["condition"]),
+        )

@@ -89,23 +89,30 @@ class SolverSettings:
     degree: int = 3
     bounds: Bounds = field(default_factory=Bounds)
     tol: float = 1e-6
-    ipopt: tuple[tuple[str, object], ...] = (("mu_strategy", "adaptive"),
-                                              ("mumps_pivot_order", 0))
+    ipopt: tuple[tuple[str, object], ...] = (("mu_strategy", "adaptive"), ("mumps_pivot_order", 0))
     warm_start: tuple[tuple[str, object], ...] = (
-        ("warm_start_init_point", "yes"), ("mu_init", 1e-5),
-        ("warm_start_bound_push", 1e-6), ("warm_start_mult_bound_push", 1e-6))
-
+        ("warm_start_init_point", "yes"),
+        ("mu_init", 1e-5),
+        ("warm_start_bound_push", 1e-6),
+        ("warm_start_mult_bound_push", 1e-6),
+    )
 
     def with_mesh(self, intervals: tuple[int, ...]) -> SolverSettings:
         """These settings with the stages' mesh intervals replaced by ``intervals``."""
         if len(intervals) != len(self.stages):
-            raise ValueError(f"mesh must give {len(self.stages)} interval counts, one per "
-                             f"stage, got {len(intervals)}")
+            raise ValueError(
+                f"mesh must give {len(self.stages)} interval counts, one per "
+                f"stage, got {len(intervals)}"
+            )
         for n in intervals:
             if not (isinstance(n, int) and 2 <= n <= 1000):
                 raise ValueError(f"mesh intervals must be integers in [2, 1000], got {n!r}")
-        return replace(self, stages=tuple(replace(st, intervals=n)
-                                          for st, n in zip(self.stages, intervals, strict=True)))
+        return replace(
+            self,
+            stages=tuple(
+                replace(st, intervals=n) for st, n in zip(self.stages, intervals, strict=True)
+            ),
+        )
 
 
 @dataclass
@@ -143,35 +150,47 @@ class StrideSolution:
         return sum(r.seconds for r in self.reports)
 
 
-def parameter_vector(morphology: Morphology, condition: Condition, stage: Stage,
-                     widths: np.ndarray) -> np.ndarray:
+def parameter_vector(
+    morphology: Morphology, condition: Condition, stage: Stage, widths: np.ndarray
+) -> np.ndarray:
     """NLP parameters: the model inputs, the cost weights of ``stage`` and the mesh widths."""
-    return np.concatenate([
-        [morphology.fore_mass, morphology.hind_leg_length, morphology.fore_leg_length,
-         condition.t_hat(morphology), condition.stride_length,
-         condition.force_rate_coefficient(morphology), stage.c2, *stage.c3],
-        widths,
-    ])
+    return np.concatenate(
+        [
+            [
+                morphology.fore_mass,
+                morphology.hind_leg_length,
+                morphology.fore_leg_length,
+                condition.t_hat(morphology),
+                condition.stride_length,
+                condition.force_rate_coefficient(morphology),
+                stage.c2,
+                *stage.c3,
+            ],
+            widths,
+        ]
+    )
 
 
 def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> CollocatedStride:
     """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 (>= 0)."""
     relaxed_rows = control_rows(True)
-    w = np.concatenate([stride.states.ravel(order="F"), stride.controls.ravel(order="F"),
-                        stride.footfalls])
+    w = np.concatenate(
+        [stride.states.ravel(order="F"), stride.controls.ravel(order="F"), stride.footfalls]
+    )
     raw = transcription.functions["complementarity"](w, parameters)
     reach, order, ventral = (np.array(v) for v in raw[:3])
     slack = np.vstack([np.maximum(-reach, 0), np.maximum(order, 0), np.maximum(-ventral, 0)])
     controls = np.zeros((relaxed_rows["s_c"].stop, stride.controls.shape[1]))
     controls[: stride.controls.shape[0]] = stride.controls
-    controls[relaxed_rows["s_a"].start:] = slack
+    controls[relaxed_rows["s_a"].start :] = slack
     return replace(stride, controls=controls)
 
 
 def _resample(stride: CollocatedStride, widths: np.ndarray) -> CollocatedStride:
     """Sample ``stride``'s polynomials on a new mesh of the same degree."""
-    target = CollocatedStride(widths, stride.degree, np.zeros((N_STATES, 0)),
-                              np.zeros((0, 0)), stride.footfalls)
+    target = CollocatedStride(
+        widths, stride.degree, np.zeros((N_STATES, 0)), np.zeros((0, 0)), stride.footfalls
+    )
     states = stride.sample_states(target.state_times)
     controls = stride.sample_controls(target.control_times)
     return replace(target, states=states, controls=controls)
@@ -188,9 +207,15 @@ class _Iterate:
     lam_g: np.ndarray | None = None
 
 
-def _solve_on_mesh(stage_index: int, stage: Stage, stride: CollocatedStride,
-                   morphology: Morphology, condition: Condition, settings: SolverSettings,
-                   warm: _Iterate | None = None) -> tuple[_Iterate, StageReport]:
+def _solve_on_mesh(
+    stage_index: int,
+    stage: Stage,
+    stride: CollocatedStride,
+    morphology: Morphology,
+    condition: Condition,
+    settings: SolverSettings,
+    warm: _Iterate | None = None,
+) -> tuple[_Iterate, StageReport]:
     """One IPOPT solve of ``stage`` from ``stride``.
 
     With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
@@ -204,11 +229,12 @@ def _solve_on_mesh(stage_index: int, stage: Stage, stride: CollocatedStride,
         unrelaxed = build_nlp(replace(structure, relaxed=False, complementarity="penalty"))
         stride = _with_relaxation(stride, unrelaxed, parameters)
     lbw, ubw = transcription.variable_bounds(
-        condition.stride_length, (morphology.hind_leg_length, morphology.fore_leg_length),
-        settings.bounds)
+        condition.stride_length,
+        (morphology.hind_leg_length, morphology.fore_leg_length),
+        settings.bounds,
+    )
     lbg, ubg = transcription.constraint_bounds()
-    options = {"max_iter": stage.max_iter, "tol": stage.tol or settings.tol,
-               **dict(settings.ipopt)}
+    options = {"max_iter": stage.max_iter, "tol": stage.tol or settings.tol, **dict(settings.ipopt)}
     kwargs = {}
     if warm is not None and warm.structure == structure and warm.lam_x is not None:
         options |= dict(settings.warm_start)
@@ -221,15 +247,30 @@ def _solve_on_mesh(stage_index: int, stage: Stage, stride: CollocatedStride,
     stats = solver.stats()
     states, controls, footfalls = transcription.unpack(np.array(result["x"]))
     solved = replace(stride, states=states, controls=controls, footfalls=footfalls)
-    report = StageReport(stage_index, stage.intervals, stats["return_status"],
-                         bool(stats["success"]), int(stats["iter_count"]), seconds,
-                         float(result["f"]))
-    return _Iterate(solved, structure, parameters, np.array(result["lam_x"]).ravel(),
-                    np.array(result["lam_g"]).ravel()), report
+    report = StageReport(
+        stage_index,
+        stage.intervals,
+        stats["return_status"],
+        bool(stats["success"]),
+        int(stats["iter_count"]),
+        seconds,
+        float(result["f"]),
+    )
+    return _Iterate(
+        solved,
+        structure,
+        parameters,
+        np.array(result["lam_x"]).ravel(),
+        np.array(result["lam_g"]).ravel(),
+    ), report
 
 
-def solve_stride(morphology: Morphology, condition: Condition, guess: Guess,
-                 settings: SolverSettings | None = None) -> StrideSolution:
+def solve_stride(
+    morphology: Morphology,
+    condition: Condition,
+    guess: Guess,
+    settings: SolverSettings | None = None,
+) -> StrideSolution:
     """Run the continuation stages from ``guess``; stops early if a stage fails to converge.
 
     Between stages the stride is resampled onto the next stage's uniform mesh; a stage with
@@ -249,22 +290,31 @@ def solve_stride(morphology: Morphology, condition: Condition, guess: Guess,
             stride = _resample(current.stride, np.full(stage.intervals, 1.0 / stage.intervals))
         for redistribution in range(stage.redistributions + 1):
             if redistribution:
-                errors = discretisation_errors(current.stride, current.structure,
-                                               current.parameters)
-                widths = equidistribute(current.stride.widths, errors, settings.degree,
-                                        stage.intervals)
+                errors = discretisation_errors(
+                    current.stride, current.structure, current.parameters
+                )
+                widths = equidistribute(
+                    current.stride.widths, errors, settings.degree, stage.intervals
+                )
                 stride = _resample(current.stride, widths)
-            current, report = _solve_on_mesh(index, stage, stride, morphology, condition,
-                                             settings, warm=current)
+            current, report = _solve_on_mesh(
+                index, stage, stride, morphology, condition, settings, warm=current
+            )
             reports.append(report)
             if not report.success:
-                return StrideSolution(current.stride, current.structure, current.parameters,
-                                      reports)
+                return StrideSolution(
+                    current.stride, current.structure, current.parameters, reports
+                )
     return StrideSolution(current.stride, current.structure, current.parameters, reports)
 
 
-def refine(solution: StrideSolution, morphology: Morphology, condition: Condition,
-           intervals: int, settings: SolverSettings | None = None) -> StrideSolution:
+def refine(
+    solution: StrideSolution,
+    morphology: Morphology,
+    condition: Condition,
+    intervals: int,
+    settings: SolverSettings | None = None,
+) -> StrideSolution:
     """Solve the last stage again from ``solution`` on a uniform mesh of ``intervals``.
 
     A mesh-convergence check: J_tot of a converged solution should barely move.
@@ -272,7 +322,9 @@ def refine(solution: StrideSolution, morphology: Morphology, condition: Conditio
     settings = settings or SolverSettings()
     stage = replace(settings.stages[-1], intervals=intervals, redistributions=0)
     stride = _resample(solution.stride, np.full(intervals, 1.0 / intervals))
-    current, report = _solve_on_mesh(len(settings.stages), stage, stride, morphology,
-                                     condition, settings)
-    return StrideSolution(current.stride, current.structure, current.parameters,
-                          [*solution.reports, report])
+    current, report = _solve_on_mesh(
+        len(settings.stages), stage, stride, morphology, condition, settings
+    )
+    return StrideSolution(
+        current.stride, current.structure, current.parameters, [*solution.reports, report]
+    )

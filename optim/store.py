@@ -87,7 +87,9 @@ class ResultStore:
         if path.exists():
             stored = json.loads(path.read_text())
             if stored != run:
-                raise ValueError(f"out folder {self.root} holds a different run (see "
-                                 f"{path}); choose another --out or delete it")
+                raise ValueError(
+                    f"out folder {self.root} holds a different run (see "
+                    f"{path}); choose another --out or delete it"
+                )
         else:
             self.write_json(path, run)

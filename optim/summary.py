@@ -23,14 +23,27 @@ def summarise(records: list[dict]) -> dict:
         "guesses": len(records),
         "valid": len(valid),
         "best": None,
-        "valid_cost_of_transport": ({"min": float(costs.min()), "median": float(np.median(costs)),
-                                     "max": float(costs.max())} if valid else None),
+        "valid_cost_of_transport": (
+            {
+                "min": float(costs.min()),
+                "median": float(np.median(costs)),
+                "max": float(costs.max()),
+            }
+            if valid
+            else None
+        ),
         "valid_gaits": dict(Counter(r["gait"]["gait"] for r in valid).most_common()),
-        "invalid_reasons": dict(Counter(reason.split(" ")[0].rstrip(":") for r in records
-                                        for reason in r["validity"]["reasons"]).most_common()),
+        "invalid_reasons": dict(
+            Counter(
+                reason.split(" ")[0].rstrip(":")
+                for r in records
+                for reason in r["validity"]["reasons"]
+            ).most_common()
+        ),
         "median_seconds_per_guess": float(np.median(seconds)) if records else None,
         "median_iterations": float(np.median([r["iterations"] for r in records]))
-        if records else None,
+        if records
+        else None,
     }
     if best:
         gait = best["gait"]
@@ -66,13 +79,19 @@ def gait_table(summary: dict) -> str:
         ("cost of transport J_tot", f"{best['cost_of_transport']:.4f}"),
         ("force-rate share", f"{100 * best['force_rate_share']:.1f} %"),
         ("gait", best["gait"]),
-        ("Hind Lag / Pair Lag / Fore Lag",
-         " / ".join(fmt(best[k]) for k in ("hind_lag", "pair_lag", "fore_lag"))),
-        ("duty factor LH / RH / LF / RF",
-         " / ".join(fmt(best["duty_factor"][k]) for k in ("LH", "RH", "LF", "RF"))),
+        (
+            "Hind Lag / Pair Lag / Fore Lag",
+            " / ".join(fmt(best[k]) for k in ("hind_lag", "pair_lag", "fore_lag")),
+        ),
+        (
+            "duty factor LH / RH / LF / RF",
+            " / ".join(fmt(best["duty_factor"][k]) for k in ("LH", "RH", "LF", "RF")),
+        ),
         ("GRF humps fore / hind", f"{best['grf_humps']['fore']} / {best['grf_humps']['hind']}"),
-        ("apparent stiffness k' fore / hind",
-         f"{fmt(best['stiffness']['fore'])} / {fmt(best['stiffness']['hind'])}"),
+        (
+            "apparent stiffness k' fore / hind",
+            f"{fmt(best['stiffness']['fore'])} / {fmt(best['stiffness']['hind'])}",
+        ),
         ("contact threshold", f"{best['contact_threshold']} m g"),
         ("seed of best", str(best["seed"])),
     ]

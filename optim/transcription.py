@@ -36,8 +36,18 @@ from optim.model import (
 __all__ = ["Bounds", "NLPStructure", "Transcription", "build_nlp", "PARAMETER_NAMES"]
 
 #: Scalar NLP parameters, in order; the N mesh interval widths (fractions of T) follow.
-PARAMETER_NAMES = ("fore_mass", "hind_leg_length", "fore_leg_length", "t_hat", "stride_length",
-                   "c1", "c2", "c3a", "c3b", "c3c")
+PARAMETER_NAMES = (
+    "fore_mass",
+    "hind_leg_length",
+    "fore_leg_length",
+    "t_hat",
+    "stride_length",
+    "c1",
+    "c2",
+    "c3a",
+    "c3b",
+    "c3c",
+)
 
 
 @dataclass(frozen=True)
@@ -85,8 +95,10 @@ class NLPStructure:
         if not (isinstance(self.degree, int) and 1 <= self.degree <= 9):
             raise ValueError(f"degree must be an integer in [1, 9], got {self.degree!r}")
         if self.complementarity not in ("equality", "inequality", "penalty"):
-            raise ValueError("complementarity must be 'equality', 'inequality' or 'penalty', "
-                             f"got {self.complementarity!r}")
+            raise ValueError(
+                "complementarity must be 'equality', 'inequality' or 'penalty', "
+                f"got {self.complementarity!r}"
+            )
 
     @property
     def n_controls(self) -> int:
@@ -127,8 +139,9 @@ class Transcription:
         key = tuple(sorted(ipopt_options.items()))
         if key not in self._solvers:
             options = {"print_level": 0, "sb": "yes", **ipopt_options}
-            self._solvers[key] = ca.nlpsol("stride", "ipopt", self.nlp,
-                                           {"print_time": False, "ipopt": options})
+            self._solvers[key] = ca.nlpsol(
+                "stride", "ipopt", self.nlp, {"print_time": False, "ipopt": options}
+            )
         return self._solvers[key]
 
     # -- layout ------------------------------------------------------------------------------
@@ -138,8 +151,13 @@ class Transcription:
 
     def pack(self, states: np.ndarray, controls: np.ndarray, footfalls: np.ndarray) -> np.ndarray:
         """Flatten (X, U, f) into the NLP vector w (column-major, as ``ca.vec``)."""
-        return np.concatenate([np.asarray(states).ravel(order="F"),
-                               np.asarray(controls).ravel(order="F"), np.asarray(footfalls)])
+        return np.concatenate(
+            [
+                np.asarray(states).ravel(order="F"),
+                np.asarray(controls).ravel(order="F"),
+                np.asarray(footfalls),
+            ]
+        )
 
     def unpack(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Split the NLP vector w into X (16, Nd+1), U (n_u, Nd), f (4,)."""
@@ -147,20 +165,27 @@ class Transcription:
         nx = N_STATES * self.n_state_columns
         nu = self.structure.n_controls * self.structure.n_points
         states = w[:nx].reshape((N_STATES, self.n_state_columns), order="F")
-        controls = w[nx:nx + nu].reshape((self.structure.n_controls, self.structure.n_points),
-                                         order="F")
-        return states, controls, w[nx + nu:]
+        controls = w[nx : nx + nu].reshape(
+            (self.structure.n_controls, self.structure.n_points), order="F"
+        )
+        return states, controls, w[nx + nu :]
 
-    def variable_bounds(self, stride_length: float, leg_lengths: tuple[float, float],
-                        bounds: Bounds) -> tuple[np.ndarray, np.ndarray]:
+    def variable_bounds(
+        self, stride_length: float, leg_lengths: tuple[float, float], bounds: Bounds
+    ) -> tuple[np.ndarray, np.ndarray]:
         """lbx, ubx for one condition (S1 Table in spirit; endpoint bounds Eq 13-15)."""
         d_ = stride_length
         reach = 1.0 + sum(leg_lengths)
-        lo_x = np.array([0, 0, -bounds.max_pitch, -4 * d_, -4 * d_, -bounds.max_pitch_rate]
-                        + [0] * (N_FORCES + len(PAIRS)), dtype=float)
-        hi_x = np.array([d_, 4 * max(leg_lengths), bounds.max_pitch, 4 * d_, 4 * d_,
-                         bounds.max_pitch_rate] + [bounds.max_force] * (N_FORCES + len(PAIRS)),
-                        dtype=float)
+        lo_x = np.array(
+            [0, 0, -bounds.max_pitch, -4 * d_, -4 * d_, -bounds.max_pitch_rate]
+            + [0] * (N_FORCES + len(PAIRS)),
+            dtype=float,
+        )
+        hi_x = np.array(
+            [d_, 4 * max(leg_lengths), bounds.max_pitch, 4 * d_, 4 * d_, bounds.max_pitch_rate]
+            + [bounds.max_force] * (N_FORCES + len(PAIRS)),
+            dtype=float,
+        )
         lbx = np.tile(lo_x[:, None], (1, self.n_state_columns))
         ubx = np.tile(hi_x[:, None], (1, self.n_state_columns))
         ubx[0, 0] = 0.0  # Eq 13: x'(0) = 0
@@ -172,7 +197,7 @@ class Transcription:
         ubx[N_TRUNK + leading, 0] = 0.0
         ubx[N_TRUNK + trailing, -1] = 0.0
         ubx[N_TRUNK, 0] = 0.0
-        ubx[N_TRUNK + N_FORCES:, 0] = 0.0
+        ubx[N_TRUNK + N_FORCES :, 0] = 0.0
         rows = control_rows(self.structure.relaxed)
         lo_u = np.zeros(self.structure.n_controls)
         hi_u = np.full(self.structure.n_controls, bounds.max_slack)
@@ -233,8 +258,9 @@ def _point_function(relaxed: bool) -> ca.Function:
         "raw_order": terms["order"],
         "raw_ventral": terms["ventral"],
     }
-    return ca.Function("point", [x, u, f, p], list(outputs.values()),
-                       ["x", "u", "f", "p"], list(outputs.keys()))
+    return ca.Function(
+        "point", [x, u, f, p], list(outputs.values()), ["x", "u", "f", "p"], list(outputs.keys())
+    )
 
 
 @cache
@@ -247,7 +273,7 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     U = ca.SX.sym("U", structure.n_controls, m)
     f = ca.SX.sym("f", 4)
     P = ca.SX.sym("P", len(PARAMETER_NAMES) + n)
-    scalars, widths = P[: len(PARAMETER_NAMES)], P[len(PARAMETER_NAMES):]
+    scalars, widths = P[: len(PARAMETER_NAMES)], P[len(PARAMETER_NAMES) :]
     point = _point_function(structure.relaxed).map(m)
     out = point(x=X[:, 1:], u=U, f=ca.repmat(f, 1, m), p=ca.repmat(scalars, 1, m))
 
@@ -257,7 +283,7 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     quad_weights = []
     for k in range(n):
         cols = slice(k * d, k * d + d + 1)
-        defects.append(X[:, cols] @ C - widths[k] * out["dynamics"][:, k * d:(k + 1) * d])
+        defects.append(X[:, cols] @ C - widths[k] * out["dynamics"][:, k * d : (k + 1) * d])
         quad_weights.append(widths[k] * ca.DM(scheme.weights).T)
     weights = ca.horzcat(*quad_weights)  # (1, m): integral_0^1 g dt' ~ weights @ g
 
@@ -270,8 +296,9 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     penalty = integral(out["penalty"]) / stride  # Eq 27 (every term divided by m g D)
     # Endpoint constraints.
     periodic = X[1:N_TRUNK, -1] - X[1:N_TRUNK, 0]  # Eq 11
-    continuity = ca.vertcat(*[X[N_TRUNK + lead, -1] - X[N_TRUNK + trail, 0]
-                              for trail, lead in PAIRS])  # Eq 12
+    continuity = ca.vertcat(
+        *[X[N_TRUNK + lead, -1] - X[N_TRUNK + trail, 0] for trail, lead in PAIRS]
+    )  # Eq 12
     symmetry = integral(out["grf"])  # Eq 16
 
     inf = math.inf
@@ -303,12 +330,20 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     objective = work + force_rate + penalty
     functions = {
         "g": ca.Function("g", [w, P], [g]),
-        "cost": ca.Function("cost", [w, P], [work, force_rate, penalty],
-                            ["w", "p"], ["work", "force_rate", "penalty"]),
+        "cost": ca.Function(
+            "cost",
+            [w, P],
+            [work, force_rate, penalty],
+            ["w", "p"],
+            ["work", "force_rate", "penalty"],
+        ),
         "complementarity": ca.Function(
-            "complementarity", [w, P],
+            "complementarity",
+            [w, P],
             [out["raw_reach"], out["raw_order"], out["raw_ventral"], out["pq"]],
-            ["w", "p"], ["reach", "order", "ventral", "pq"]),
+            ["w", "p"],
+            ["reach", "order", "ventral", "pq"],
+        ),
         "dynamics": _point_function(structure.relaxed),
     }
     nlp = {"x": w, "p": P, "f": objective, "g": g}

@@ -80,8 +80,12 @@ class Validity:
         return out
 
 
-def validate(solution: StrideSolution, morphology: Morphology, condition: Condition,
-             tolerances: Tolerances | None = None) -> Validity:
+def validate(
+    solution: StrideSolution,
+    morphology: Morphology,
+    condition: Condition,
+    tolerances: Tolerances | None = None,
+) -> Validity:
     """Check ``solution`` against ``tolerances`` and recompute its J_tot."""
     tol = tolerances or Tolerances()
     transcription = build_nlp(solution.structure)
@@ -91,8 +95,9 @@ def validate(solution: StrideSolution, morphology: Morphology, condition: Condit
     violation = 0.0
     for name in _MODEL_BLOCKS:
         rows, lo, hi = transcription.constraint_blocks[name]
-        violation = max(violation, float(np.max(np.maximum(lo - g[rows], g[rows] - hi),
-                                                initial=0.0)))
+        violation = max(
+            violation, float(np.max(np.maximum(lo - g[rows], g[rows] - hi), initial=0.0))
+        )
     raw = transcription.functions["complementarity"](w, p)
     reach, order, ventral, pq = (np.array(v) for v in raw)
     figures = {
@@ -104,12 +109,22 @@ def validate(solution: StrideSolution, morphology: Morphology, condition: Condit
         "pq": float(np.max(pq, initial=0.0)),
     }
     reasons = [] if solution.success else [f"solver: {solution.reports[-1].status}"]
-    reasons += [f"{name} {value:.2e} > {getattr(tol, name):.0e}"
-                for name, value in figures.items() if not value <= getattr(tol, name)]
+    reasons += [
+        f"{name} {value:.2e} > {getattr(tol, name):.0e}"
+        for name, value in figures.items()
+        if not value <= getattr(tol, name)
+    ]
     nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
-    cost = cost_of_transport(to_trajectory(stride, morphology, condition),
-                             distance=condition.stride_length)
+    cost = cost_of_transport(
+        to_trajectory(stride, morphology, condition), distance=condition.stride_length
+    )
     if not np.isfinite(cost.total):
         reasons.append("cost: J_tot is not finite")
-    return Validity(solver_success=solution.success, **figures, cost=cost,
-                    nlp_cost=nlp_work + nlp_rate, valid=not reasons, reasons=tuple(reasons))
+    return Validity(
+        solver_success=solution.success,
+        **figures,
+        cost=cost,
+        nlp_cost=nlp_work + nlp_rate,
+        valid=not reasons,
+        reasons=tuple(reasons),
+    )

@@ -8,8 +8,15 @@ import numbers
 __all__ = ["check_range"]
 
 
-def check_range(name: str, value: float, low: float, high: float, *, open_low: bool = True,
-                open_high: bool = True) -> None:
+def check_range(
+    name: str,
+    value: float,
+    low: float,
+    high: float,
+    *,
+    open_low: bool = True,
+    open_high: bool = True,
+) -> None:
     """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite number in the range.
 
     The range is (low, high) by default; ``open_low=False`` / ``open_high=False`` close an end.

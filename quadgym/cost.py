@@ -51,8 +51,11 @@ class CostOfTransport:
         return {**asdict(self), "total": self.total, "force_rate_share": self.force_rate_share}
 
 
-def cost_of_transport(trajectory: Trajectory, force_rate_coefficient: float | None = None,
-                      distance: float | None = None) -> CostOfTransport:
+def cost_of_transport(
+    trajectory: Trajectory,
+    force_rate_coefficient: float | None = None,
+    distance: float | None = None,
+) -> CostOfTransport:
     """Cost of transport of ``trajectory`` by trapezoidal quadrature of Eq 17-18 over its samples.
 
     Args:
@@ -60,8 +63,11 @@ def cost_of_transport(trajectory: Trajectory, force_rate_coefficient: float | No
         force_rate_coefficient: c'_1 [l_B T / (m g)]; default: the trajectory's condition.
         distance: D' to divide by [l_B]; default: the distance the COM travelled.
     """
-    c1 = (trajectory.condition.force_rate_coefficient(trajectory.morphology)
-          if force_rate_coefficient is None else force_rate_coefficient)
+    c1 = (
+        trajectory.condition.force_rate_coefficient(trajectory.morphology)
+        if force_rate_coefficient is None
+        else force_rate_coefficient
+    )
     d = trajectory.distance if distance is None else distance
     if not d > 0:
         raise ValueError(f"distance must be positive to define a cost of transport, got {d}")

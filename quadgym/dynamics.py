@@ -16,8 +16,9 @@ from quadgym.trajectory import HIND, Trajectory
 __all__ = ["integrate_trunk", "trunk_derivative"]
 
 
-def trunk_derivative(trunk: np.ndarray, force: np.ndarray, foot: np.ndarray,
-                     fore_mass: float, t_hat: float) -> np.ndarray:
+def trunk_derivative(
+    trunk: np.ndarray, force: np.ndarray, foot: np.ndarray, fore_mass: float, t_hat: float
+) -> np.ndarray:
     """d/dt' of the trunk state (x', y', theta, x'dot, y'dot, theta dot) by Eq 6.
 
     Args:
@@ -53,8 +54,16 @@ def integrate_trunk(trajectory: Trajectory, rtol: float = 1e-9, atol: float = 1e
     def rhs(time, state):
         return trunk_derivative(state, force(time), foot(time), m.fore_mass, t_hat)
 
-    sol = solve_ivp(rhs, (t[0], t[-1]), trajectory.trunk[0], method="DOP853", t_eval=t,
-                    rtol=rtol, atol=atol, max_step=float(np.min(np.diff(t))) * 4)
+    sol = solve_ivp(
+        rhs,
+        (t[0], t[-1]),
+        trajectory.trunk[0],
+        method="DOP853",
+        t_eval=t,
+        rtol=rtol,
+        atol=atol,
+        max_step=float(np.min(np.diff(t))) * 4,
+    )
     if not sol.success:
         raise RuntimeError(f"forward integration failed: {sol.message}")
     return sol.y.T

@@ -76,11 +76,15 @@ def _check_samples(time, force) -> tuple[np.ndarray, np.ndarray]:
     time = np.asarray(time, dtype=float)
     force = np.asarray(force, dtype=float)
     if time.ndim != 1 or time.size < 2 or np.any(np.diff(time) <= 0):
-        raise ValueError(f"time must be a 1-D array of at least two strictly increasing samples "
-                         f"[T], got shape {time.shape}")
+        raise ValueError(
+            f"time must be a 1-D array of at least two strictly increasing samples "
+            f"[T], got shape {time.shape}"
+        )
     if force.shape != (time.size, len(LIMBS)):
-        raise ValueError(f"force must have shape ({time.size}, {len(LIMBS)}) (samples, limbs "
-                         f"{LIMBS}) [m g], got {force.shape}")
+        raise ValueError(
+            f"force must have shape ({time.size}, {len(LIMBS)}) (samples, limbs "
+            f"{LIMBS}) [m g], got {force.shape}"
+        )
     return time, force
 
 
@@ -195,8 +199,9 @@ def _prefer_swapped(labelled: float, swapped: float, running: bool | None = None
     return _circular_distance(swapped, 0.25) < _circular_distance(labelled, 0.25)
 
 
-def phase_lags(touchdowns: Sequence[float], transform: bool = True,
-               running: bool | None = None) -> PhaseLags:
+def phase_lags(
+    touchdowns: Sequence[float], transform: bool = True, running: bool | None = None
+) -> PhaseLags:
     """Hind, Pair and Fore Lag from the touchdown phases of LH, RH, LF, RF.
 
     With ``transform`` the paper's left/right transformation is applied ("Gait terminology"),
@@ -274,8 +279,9 @@ def apparent_stiffness(force, leg_length, max_length: float) -> float:
     force = np.asarray(force, dtype=float)
     x = (np.asarray(leg_length, dtype=float) - max_length) / max_length
     if force.shape != x.shape or force.ndim != 1:
-        raise ValueError(f"force and leg_length must be 1-D arrays of one shape, got "
-                         f"{force.shape} and {x.shape}")
+        raise ValueError(
+            f"force and leg_length must be 1-D arrays of one shape, got {force.shape} and {x.shape}"
+        )
     if x.size == 0:
         return math.nan
     near = np.abs(x) <= np.median(np.abs(x))
@@ -321,6 +327,7 @@ class GaitSummary:
 
     def as_dict(self) -> dict:
         """JSON-ready values: plain floats, ints, bools and strings, NaN as ``None``."""
+
         def clean(value):
             if isinstance(value, dict):
                 return {key: clean(v) for key, v in value.items()}
@@ -332,7 +339,7 @@ class GaitSummary:
 
 
 def mechanics(trajectory: Trajectory) -> str:
-    """"walk" or "run" by the COM's energy exchange over the stride (paper, Results).
+    """ "walk" or "run" by the COM's energy exchange over the stride (paper, Results).
 
     Walking exchanges gravitational potential and kinetic energy (they fluctuate out of phase),
     running, grounded or not, does not (in phase: the paper's "grounded run"). The verdict is
@@ -347,8 +354,9 @@ def mechanics(trajectory: Trajectory) -> str:
     return "run" if np.corrcoef(potential, kinetic)[0, 1] > 0 else "walk"
 
 
-def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
-                 symmetry_tolerance: float = 0.1) -> GaitSummary:
+def analyse_gait(
+    trajectory: Trajectory, threshold: float = 0.01, symmetry_tolerance: float = 0.1
+) -> GaitSummary:
     """Read footfalls, phase lags, class, GRF humps and apparent stiffness off one stride.
 
     Pass a densely sampled stride (see the module docstring): duty factors move by about 0.03
@@ -368,24 +376,33 @@ def analyse_gait(trajectory: Trajectory, threshold: float = 0.01,
     energetics = mechanics(trajectory)
     lags = phase_lags(touchdown, running={"run": True, "walk": False}.get(energetics))
     n_down = sum(has_touchdown)
-    missing = [f"{name} {'never in stance' if stance is None else 'never lifts off'}"
-               for name, stance, ok in zip(LIMBS, longest, has_touchdown, strict=True) if not ok]
-    gait = (classify_gait(lags, symmetry_tolerance) if n_down == len(LIMBS)
-            else f"incomplete: {', '.join(missing)}")
+    missing = [
+        f"{name} {'never in stance' if stance is None else 'never lifts off'}"
+        for name, stance, ok in zip(LIMBS, longest, has_touchdown, strict=True)
+        if not ok
+    ]
+    gait = (
+        classify_gait(lags, symmetry_tolerance)
+        if n_down == len(LIMBS)
+        else f"incomplete: {', '.join(missing)}"
+    )
     column = _SWAP_FORELIMBS if lags.forelimbs_swapped else range(len(LIMBS))
     duty = duty_factors(intervals)
     vertical = trajectory.grf[..., 1]
     length = trajectory.leg_length
     morphology = trajectory.morphology
     humps, stiffness = {}, {}
-    for pair, limb, max_length in (("fore", 2, morphology.fore_leg_length),
-                                   ("hind", 0, morphology.hind_leg_length)):
+    for pair, limb, max_length in (
+        ("fore", 2, morphology.fore_leg_length),
+        ("hind", 0, morphology.hind_leg_length),
+    ):
         j = column[limb]
         stance = longest[j]
         samples = stance_samples(trajectory.time, stance) if stance else np.array([], dtype=int)
         humps[pair] = grf_humps(vertical[samples, j])
-        stiffness[pair] = apparent_stiffness(trajectory.force[samples, j], length[samples, j],
-                                             max_length)
+        stiffness[pair] = apparent_stiffness(
+            trajectory.force[samples, j], length[samples, j], max_length
+        )
     return GaitSummary(
         threshold=float(threshold),
         gait=gait,

@@ -174,14 +174,34 @@ class Preset:
 PRESETS: dict[str, Preset] = {
     p.name: p
     for p in (
-        Preset("ridgeback_mix", Morphology(0.63, 0.91, 0.75, 0.63), 0.34, StrideRelation(1.3),
-               "Table 2, [41]: 50% Rhodesian Ridgeback mix, slow walk"),
-        Preset("dalmatian", Morphology(0.61, 0.89, 0.79, 0.61), 0.39, StrideRelation(1.21),
-               "Table 2, [37]: Dalmatian, singlefoot walk"),
-        Preset("labrador", Morphology(0.66, 0.86, 0.72, 0.52), 1.15, StrideRelation(2.0),
-               "Table 2, [42]: Labrador Retriever, running trot"),
-        Preset("malinois", Morphology(0.63, 1.01, 0.92, 0.48), 1.0, StrideRelation(1.04, 1.36),
-               "Table 2, [40]: Belgian Malinois, D' = 1.04 + 1.36 U'_H"),
+        Preset(
+            "ridgeback_mix",
+            Morphology(0.63, 0.91, 0.75, 0.63),
+            0.34,
+            StrideRelation(1.3),
+            "Table 2, [41]: 50% Rhodesian Ridgeback mix, slow walk",
+        ),
+        Preset(
+            "dalmatian",
+            Morphology(0.61, 0.89, 0.79, 0.61),
+            0.39,
+            StrideRelation(1.21),
+            "Table 2, [37]: Dalmatian, singlefoot walk",
+        ),
+        Preset(
+            "labrador",
+            Morphology(0.66, 0.86, 0.72, 0.52),
+            1.15,
+            StrideRelation(2.0),
+            "Table 2, [42]: Labrador Retriever, running trot",
+        ),
+        Preset(
+            "malinois",
+            Morphology(0.63, 1.01, 0.92, 0.48),
+            1.0,
+            StrideRelation(1.04, 1.36),
+            "Table 2, [40]: Belgian Malinois, D' = 1.04 + 1.36 U'_H",
+        ),
     )
 }
 

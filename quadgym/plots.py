@@ -28,8 +28,12 @@ __all__ = [
 ]
 
 #: Line style of each limb: left solid blue, right dashed red (as in Fig 5).
-_STYLE = {"LH": ("tab:blue", "-"), "RH": ("tab:red", "--"),
-          "LF": ("tab:blue", "-"), "RF": ("tab:red", "--")}
+_STYLE = {
+    "LH": ("tab:blue", "-"),
+    "RH": ("tab:red", "--"),
+    "LF": ("tab:blue", "-"),
+    "RF": ("tab:red", "--"),
+}
 
 
 def _stride_fraction(trajectory: Trajectory) -> np.ndarray:
@@ -53,8 +57,14 @@ def gait_diagram(trajectory: Trajectory, threshold: float = 0.01) -> Figure:
         for on, off in limb:
             bars += [(on, off - on)] if off > on else [(on, 1.0 - on), (0.0, off)]
         ax.broken_barh(bars, (row - 0.35, 0.7), color="tab:blue", alpha=0.7)
-    ax.set(xlim=(0, 1), ylim=(-0.6, len(LIMBS) - 0.4), yticks=list(rows), yticklabels=LIMBS,
-           xlabel="fraction of stride", title=f"contact: F' > {threshold:g} m g")
+    ax.set(
+        xlim=(0, 1),
+        ylim=(-0.6, len(LIMBS) - 0.4),
+        yticks=list(rows),
+        yticklabels=LIMBS,
+        xlabel="fraction of stride",
+        title=f"contact: F' > {threshold:g} m g",
+    )
     ax.grid(axis="x", alpha=0.3)
     return fig
 
@@ -69,8 +79,7 @@ def grf_figure(trajectory: Trajectory) -> Figure:
         for j in np.flatnonzero(members):
             color, style = _STYLE[LIMBS[j]]
             for row in range(2):
-                axes[row, col].plot(phase, grf[:, j, 1 - row], style, color=color,
-                                    label=LIMBS[j])
+                axes[row, col].plot(phase, grf[:, j, 1 - row], style, color=color, label=LIMBS[j])
         axes[0, col].set_title(f"{pair} limbs")
         axes[0, col].legend()
         axes[1, col].set_xlabel("fraction of stride")
@@ -84,15 +93,23 @@ def grf_figure(trajectory: Trajectory) -> Figure:
 
 def _resample(trajectory: Trajectory, time: np.ndarray) -> Trajectory:
     """The trajectory linearly interpolated at ``time`` (inside its span)."""
+
     def at(values):
         return np.stack([np.interp(time, trajectory.time, v) for v in values.T], axis=1)
 
-    return Trajectory(time, at(trajectory.trunk), at(trajectory.force), at(trajectory.foot),
-                      trajectory.morphology, trajectory.condition)
+    return Trajectory(
+        time,
+        at(trajectory.trunk),
+        at(trajectory.force),
+        at(trajectory.foot),
+        trajectory.morphology,
+        trajectory.condition,
+    )
 
 
-def stick_figures(trajectory: Trajectory, threshold: float = 0.01, snapshots: int = 11,
-                  spacing: float = 1.6) -> Figure:
+def stick_figures(
+    trajectory: Trajectory, threshold: float = 0.01, snapshots: int = 11, spacing: float = 1.6
+) -> Figure:
     """Stick-figure stills at equal steps through the stride, first (purple) at the left (Fig 6).
 
     Stills are at t = t0 + k T / (snapshots - 1), k = 0, ..., snapshots - 1 (tenths of the
@@ -112,19 +129,27 @@ def stick_figures(trajectory: Trajectory, threshold: float = 0.01, snapshots: in
     right = max(attachment[..., 0].max(), foot.max()) + 0.1
     top = attachment[..., 1].max() + 0.15
     width = 12.0
-    fig = Figure(figsize=(width, 1.0 + width * (top + 0.05) / (right - left)),
-                 layout="constrained")
+    fig = Figure(figsize=(width, 1.0 + width * (top + 0.05) / (right - left)), layout="constrained")
     ax = fig.add_subplot()
     for k, color in enumerate(colormaps["viridis"](np.linspace(0.0, 1.0, snapshots))):
         ax.plot(*attachment[k, [hip, shoulder]].T, color=color, lw=2.5)
         ax.plot(spacing * k, stills.trunk[k, 1], "x", color=color, ms=7)
         for j in np.flatnonzero(stills.force[k] > threshold):
-            ax.plot([attachment[k, j, 0], foot[k, j]], [attachment[k, j, 1], 0.0], "-",
-                    color=color, lw=1.2)
+            ax.plot(
+                [attachment[k, j, 0], foot[k, j]],
+                [attachment[k, j, 1], 0.0],
+                "-",
+                color=color,
+                lw=1.2,
+            )
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.set_aspect("equal")
-    ax.set(xlabel="x' (shifted per still) [l_B]", ylabel="y' [l_B]", xlim=(left, right),
-           ylim=(-0.05, top))
+    ax.set(
+        xlabel="x' (shifted per still) [l_B]",
+        ylabel="y' [l_B]",
+        xlim=(left, right),
+        ylim=(-0.05, top),
+    )
     return fig
 
 
@@ -140,16 +165,21 @@ def force_length_figure(trajectory: Trajectory, threshold: float = 0.01) -> Figu
     m = trajectory.morphology
     length = trajectory.leg_length
     for ax, (pair, members, max_length) in zip(
-            axes, (("fore", FORE, m.fore_leg_length), ("hind", HIND, m.hind_leg_length)),
-            strict=True):
+        axes, (("fore", FORE, m.fore_leg_length), ("hind", HIND, m.hind_leg_length)), strict=True
+    ):
         for j in np.flatnonzero(members):
             stance = longest_stance(intervals[j])
             if stance is None:
                 continue
             samples = stance_samples(trajectory.time, stance)
             color, style = _STYLE[LIMBS[j]]
-            ax.plot((length[samples, j] - max_length) / max_length, trajectory.force[samples, j],
-                    style, color=color, label=LIMBS[j])
+            ax.plot(
+                (length[samples, j] - max_length) / max_length,
+                trajectory.force[samples, j],
+                style,
+                color=color,
+                label=LIMBS[j],
+            )
         ax.axvline(0.0, color="0.6", lw=0.6)
         ax.set(title=f"{pair} limbs", xlabel="(l' - l'_max) / l'_max")
         ax.legend()
@@ -157,8 +187,9 @@ def force_length_figure(trajectory: Trajectory, threshold: float = 0.01) -> Figu
     return fig
 
 
-def save_gait_figures(trajectory: Trajectory, out_dir, threshold: float = 0.01,
-                      title: str = "") -> list[Path]:
+def save_gait_figures(
+    trajectory: Trajectory, out_dir, threshold: float = 0.01, title: str = ""
+) -> list[Path]:
     """Write the four figures of a stride as PNGs in ``out_dir`` (created); return their paths.
 
     Files: ``gait_diagram.png``, ``grf.png``, ``stick_figures.png``, ``force_length.png``;

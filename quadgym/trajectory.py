@@ -55,15 +55,19 @@ class Trajectory:
         self.force = np.asarray(self.force, dtype=float)
         self.foot = np.asarray(self.foot, dtype=float)
         n = self.time.shape[0]
-        for name, arr, cols in (("trunk", self.trunk, 6), ("force", self.force, 4),
-                                ("foot", self.foot, 4)):
+        for name, arr, cols in (
+            ("trunk", self.trunk, 6),
+            ("force", self.force, 4),
+            ("foot", self.foot, 4),
+        ):
             if arr.shape != (n, cols):
                 raise ValueError(f"{name} must have shape ({n}, {cols}), got {arr.shape}")
         if self.force_rate is not None:
             self.force_rate = np.asarray(self.force_rate, dtype=float)
             if self.force_rate.shape != (n, 4):
                 raise ValueError(
-                    f"force_rate must have shape ({n}, 4), got {self.force_rate.shape}")
+                    f"force_rate must have shape ({n}, 4), got {self.force_rate.shape}"
+                )
         if n < 2 or np.any(np.diff(self.time) <= 0):
             raise ValueError("time must hold at least two strictly increasing samples")
 

@@ -54,8 +54,9 @@ def test_bad_input_exits_2_naming_the_parameter(args, message, tmp_path, capsys)
     assert not out.exists()  # nothing stored: the run never started
 
 
-@pytest.mark.parametrize("args", [["--speed", "fast"], ["--guesses", "1.5"], ["--jobs", "x"],
-                                  ["--no-such-option"], []])
+@pytest.mark.parametrize(
+    "args", [["--speed", "fast"], ["--guesses", "1.5"], ["--jobs", "x"], ["--no-such-option"], []]
+)
 def test_malformed_arguments_exit_2(args, capsys):
     argv = ["solve", *args] if args else []
     with pytest.raises(SystemExit) as exc:
@@ -69,8 +70,22 @@ def test_solve_help(capsys):
         main(["solve", "--help"])
     assert exc.value.code == 0
     text = capsys.readouterr().out
-    for term in ("U'_H", "D'", "c'_1D", "c'_1", "m'_F", "l'_Hmax", "l'_Fmax", "J_tot",
-                 "--preset", "--speed", "--stride", "--guesses", "--jobs", "--out"):
+    for term in (
+        "U'_H",
+        "D'",
+        "c'_1D",
+        "c'_1",
+        "m'_F",
+        "l'_Hmax",
+        "l'_Fmax",
+        "J_tot",
+        "--preset",
+        "--speed",
+        "--stride",
+        "--guesses",
+        "--jobs",
+        "--out",
+    ):
         assert term in text, term
     for name in ("ridgeback_mix", "dalmatian", "labrador", "malinois"):
         assert name in text

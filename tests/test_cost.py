@@ -119,8 +119,9 @@ def test_stored_force_rate_is_used_when_given():
     cot = cost_of_transport(stored, force_rate_coefficient=0.01, distance=D)
     assert cot.force_rate == pytest.approx(0.01 * 9 * 0.5 / 1.21, rel=1e-12)
     np.testing.assert_array_equal(stored.force_rate_or_gradient(), one_limb(3.0, 21, limb=2))
-    np.testing.assert_allclose(ramp().force_rate_or_gradient(), one_limb(2.0, 21, limb=2),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        ramp().force_rate_or_gradient(), one_limb(2.0, 21, limb=2), rtol=1e-12
+    )
 
 
 def test_default_force_rate_coefficient_is_the_conditions():
@@ -140,8 +141,9 @@ def test_default_distance_is_com_travel():
     trunk[:, 0] = D * t
     trunk[:, 1] = 0.8
     trunk[:, 3] = D
-    traj = Trajectory(t, trunk, one_limb(2.0 * t, t.size), np.broadcast_to(OFFSET, (21, 4)),
-                      MORPH, COND)
+    traj = Trajectory(
+        t, trunk, one_limb(2.0 * t, t.size), np.broadcast_to(OFFSET, (21, 4)), MORPH, COND
+    )
     assert traj.distance == pytest.approx(D)
     cot = cost_of_transport(traj, force_rate_coefficient=0.01)
     assert cot.force_rate == pytest.approx(0.01 * 4 / D, rel=1e-12)
@@ -172,8 +174,14 @@ def test_cost_record():
     cot = CostOfTransport(work=0.3, force_rate=0.1, positive_work=0.2, negative_work=0.1)
     assert cot.total == pytest.approx(0.4)
     assert cot.force_rate_share == pytest.approx(0.25)
-    assert cot.as_dict() == {"work": 0.3, "force_rate": 0.1, "positive_work": 0.2,
-                             "negative_work": 0.1, "total": cot.total, "force_rate_share": 0.25}
+    assert cot.as_dict() == {
+        "work": 0.3,
+        "force_rate": 0.1,
+        "positive_work": 0.2,
+        "negative_work": 0.1,
+        "total": cot.total,
+        "force_rate_share": 0.25,
+    }
     assert CostOfTransport(0.0, 0.0, 0.0, 0.0).force_rate_share == 0.0
 
 
@@ -187,11 +195,21 @@ FORCES = np.array([0.3, 0.0, 0.6, 0.2])
 def pitched(t):
     """Trunk moving at constant (U, V, W) through the pose at t' = 0; feet fixed."""
     t = np.asarray(t, dtype=float)
-    trunk = np.stack([X + U * t, Y + V * t, TH + W * t, np.full_like(t, U), np.full_like(t, V),
-                      np.full_like(t, W)], axis=-1)
+    trunk = np.stack(
+        [
+            X + U * t,
+            Y + V * t,
+            TH + W * t,
+            np.full_like(t, U),
+            np.full_like(t, V),
+            np.full_like(t, W),
+        ],
+        axis=-1,
+    )
     n = t.size
-    return Trajectory(t, trunk, np.broadcast_to(FORCES, (n, 4)), np.broadcast_to(FEET, (n, 4)),
-                      MORPH, COND)
+    return Trajectory(
+        t, trunk, np.broadcast_to(FORCES, (n, 4)), np.broadcast_to(FEET, (n, 4)), MORPH, COND
+    )
 
 
 def test_attachments_on_the_trunk_axis():
@@ -221,13 +239,14 @@ def test_leg_vector_length_and_rate_by_hand():
         vx, vy = U - offset * W * s, V + offset * W * c
         np.testing.assert_allclose(traj.leg_vector[0, k], (lx, ly), rtol=1e-12)
         assert traj.leg_length[0, k] == pytest.approx(length, rel=1e-12)
-        assert traj.leg_length_rate[0, k] == pytest.approx((lx * vx + ly * vy) / length,
-                                                           rel=1e-12)
+        assert traj.leg_length_rate[0, k] == pytest.approx((lx * vx + ly * vy) / length, rel=1e-12)
         # Eq 5: GRF = F' l' / |l'|, along the leg, pushing the body up.
-        np.testing.assert_allclose(traj.grf[0, k], FORCES[k] * np.array([lx, ly]) / length,
-                                   rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(
+            traj.grf[0, k], FORCES[k] * np.array([lx, ly]) / length, rtol=1e-12, atol=1e-15
+        )
     assert traj.leg_length[0, 0] == pytest.approx(
-        math.hypot(X - 0.61 * c + 0.5, Y - 0.61 * s), rel=1e-12)  # LH, written out
+        math.hypot(X - 0.61 * c + 0.5, Y - 0.61 * s), rel=1e-12
+    )  # LH, written out
     np.testing.assert_allclose(np.linalg.norm(traj.grf[0], axis=-1), FORCES, rtol=1e-12)
     assert np.all(traj.grf[0, :, 1] >= 0)
     np.testing.assert_allclose(traj.limb_power, FORCES * traj.leg_length_rate, rtol=1e-12)
@@ -243,14 +262,28 @@ def test_leg_length_rate_matches_finite_differences():
 
 # -- shape errors ------------------------------------------------------------------------------
 def good_arrays(n=5):
-    return {"time": np.linspace(0.0, 1.0, n), "trunk": np.ones((n, 6)),
-            "force": np.zeros((n, 4)), "foot": np.zeros((n, 4))}
+    return {
+        "time": np.linspace(0.0, 1.0, n),
+        "trunk": np.ones((n, 6)),
+        "force": np.zeros((n, 4)),
+        "foot": np.zeros((n, 4)),
+    }
 
 
-@pytest.mark.parametrize(("field", "shape"), [
-    ("trunk", (5, 5)), ("trunk", (4, 6)), ("trunk", (6,)), ("force", (5, 3)), ("force", (6, 4)),
-    ("foot", (5, 5)), ("foot", (4,)), ("force_rate", (5, 3)), ("force_rate", (4, 4)),
-])
+@pytest.mark.parametrize(
+    ("field", "shape"),
+    [
+        ("trunk", (5, 5)),
+        ("trunk", (4, 6)),
+        ("trunk", (6,)),
+        ("force", (5, 3)),
+        ("force", (6, 4)),
+        ("foot", (5, 5)),
+        ("foot", (4,)),
+        ("force_rate", (5, 3)),
+        ("force_rate", (4, 4)),
+    ],
+)
 def test_shape_errors(field, shape):
     arrays = {**good_arrays(), field: np.zeros(shape)}
     with pytest.raises(ValueError, match=rf"{field} must have shape \(5, \d\), got"):

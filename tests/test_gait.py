@@ -121,16 +121,24 @@ def test_asymmetric_gait():
     assert summary.hind_lag == pytest.approx(0.2, abs=1e-3)
     assert summary.gait == "asymmetric"
     assert analyse_gait(make_stride((0.0, 0.2, 0.25, 0.75)), symmetry_tolerance=0.35).gait == (
-        "singlefoot")
+        "singlefoot"
+    )
 
 
 @pytest.mark.parametrize(
     ("pair_lag", "gait"),
     [
-        (0.0, "pace"), (1 / 16, "pace"), (0.1, "lateral couplets"), (0.25, "singlefoot"),
-        (5 / 16, "singlefoot"), (0.4, "diagonal couplets"), (0.5, "trot"),
-        (0.6, "diagonal-sequence diagonal couplets"), (0.75, "diagonal-sequence singlefoot"),
-        (0.85, "diagonal-sequence lateral couplets"), (0.95, "pace"),
+        (0.0, "pace"),
+        (1 / 16, "pace"),
+        (0.1, "lateral couplets"),
+        (0.25, "singlefoot"),
+        (5 / 16, "singlefoot"),
+        (0.4, "diagonal couplets"),
+        (0.5, "trot"),
+        (0.6, "diagonal-sequence diagonal couplets"),
+        (0.75, "diagonal-sequence singlefoot"),
+        (0.85, "diagonal-sequence lateral couplets"),
+        (0.95, "pace"),
     ],
 )
 def test_hildebrand_classes(pair_lag, gait):
@@ -160,7 +168,7 @@ def test_interpolated_crossings_and_wrapping_by_hand():
 def test_stance_wrapping_across_stride_end():
     stride = make_stride((0.7, 0.2, 0.95, 0.45))
     intervals = contact_intervals(stride.time, stride.force)
-    (on, off), = intervals[0]
+    ((on, off),) = intervals[0]
     touchdown, duty = half_sine_stance(0.7, 0.6, 0.01)
     assert on == pytest.approx(touchdown, abs=1e-3)
     assert off == pytest.approx((touchdown + duty) % 1.0, abs=1e-3)
@@ -181,8 +189,11 @@ def test_limb_never_in_contact_is_incomplete():
     stride = make_stride(SINGLEFOOT)
     force = stride.force.copy()
     force[:, 3] = 0.0
-    summary = analyse_gait(Trajectory(stride.time, stride.trunk, force, stride.foot,
-                                      stride.morphology, stride.condition))
+    summary = analyse_gait(
+        Trajectory(
+            stride.time, stride.trunk, force, stride.foot, stride.morphology, stride.condition
+        )
+    )
     assert summary.gait == "incomplete: RF never in stance"
     assert summary.duty_factor["RF"] == 0.0
     assert summary.as_dict()["touchdown"]["RF"] is None
@@ -192,15 +203,20 @@ def test_limb_always_in_stance_is_incomplete():
     stride = make_stride(SINGLEFOOT)
     force = stride.force.copy()
     force[:, 1] = 0.5
-    summary = analyse_gait(Trajectory(stride.time, stride.trunk, force, stride.foot,
-                                      stride.morphology, stride.condition))
+    summary = analyse_gait(
+        Trajectory(
+            stride.time, stride.trunk, force, stride.foot, stride.morphology, stride.condition
+        )
+    )
     assert summary.gait == "incomplete: RH never lifts off"
     assert summary.duty_factor["RH"] == 1.0
 
 
 def test_grf_hump_count():
     assert analyse_gait(make_stride(SINGLEFOOT, profile=double_hump)).grf_humps == {
-        "fore": 2, "hind": 2}
+        "fore": 2,
+        "hind": 2,
+    }
     assert analyse_gait(make_stride(SINGLEFOOT)).grf_humps == {"fore": 1, "hind": 1}
     assert grf_humps(np.zeros(5)) == 0
 
@@ -269,8 +285,9 @@ def with_energy_exchange(stride, in_phase):
     trunk[:, 1] += 0.02 * wave
     trunk[:, 4] = -0.02 * 4 * np.pi * np.sin(4 * np.pi * stride.time)
     trunk[:, 3] *= 1 + (0.05 if in_phase else -0.05) * wave
-    return Trajectory(stride.time, trunk, stride.force, stride.foot, stride.morphology,
-                      stride.condition)
+    return Trajectory(
+        stride.time, trunk, stride.force, stride.foot, stride.morphology, stride.condition
+    )
 
 
 def test_mechanics_reads_energy_exchange():

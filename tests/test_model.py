@@ -91,8 +91,9 @@ def test_torso_height_and_leading_force_integrals():
     state[13:] = [0.1, 0.2, 0.3]
     state[FORCES.index("LFT") + 6] = 0.4
     out = evaluate(state, np.zeros(4))
-    np.testing.assert_allclose(out["height"], [0.5 - M_F * math.sin(0.2),
-                                               0.5 + (1 - M_F) * math.sin(0.2)])
+    np.testing.assert_allclose(
+        out["height"], [0.5 - M_F * math.sin(0.2), 0.5 + (1 - M_F) * math.sin(0.2)]
+    )
     assert out["order"][1] == pytest.approx(0.4 * 0.2)  # Eq 8: F_LFT * integral F_LFL
     assert out["dynamics"][13 + 1] == pytest.approx(0.5)  # d/dt' integral F_LFL = F_LFL
 
@@ -100,8 +101,12 @@ def test_torso_height_and_leading_force_integrals():
 @pytest.mark.parametrize("seed", range(5))
 def test_casadi_dynamics_agree_with_independent_numpy_eq6(seed):
     rng = np.random.default_rng(seed)
-    state = standing_state(rng.uniform(0.5, 0.9), rng.uniform(0, 2, 7),
-                           pitch=rng.uniform(-0.3, 0.3), velocity=rng.uniform(-1, 1, 3))
+    state = standing_state(
+        rng.uniform(0.5, 0.9),
+        rng.uniform(0, 2, 7),
+        pitch=rng.uniform(-0.3, 0.3),
+        velocity=rng.uniform(-1, 1, 3),
+    )
     feet = rng.uniform(-1, 1, 4)
     out = evaluate(state, feet)
     # Per-limb view: limb force = trailing + leading with their own feet -> evaluate as 7 legs.
@@ -116,5 +121,6 @@ def test_casadi_dynamics_agree_with_independent_numpy_eq6(seed):
         total += trunk_derivative(state[:6], f4, foot, M_F, T_HAT)
     gravity_counted = 6  # each call adds -1 g; keep one
     total[4] += (gravity_counted) * T_HAT**2
-    np.testing.assert_allclose(out["dynamics"][:6], np.r_[state[3:6], total[3:]], rtol=1e-10,
-                               atol=1e-10)
+    np.testing.assert_allclose(
+        out["dynamics"][:6], np.r_[state[3:6], total[3:]], rtol=1e-10, atol=1e-10
+    )

@@ -24,8 +24,12 @@ TABLE_2 = {
 }
 MALINOIS = (0.63, 1.01, 0.92, 0.48)  # D' = 1.04 + 1.36 U'_H, speed "variable"
 
-VALID_MORPHOLOGY = {"fore_mass": 0.6, "hind_leg_length": 0.9, "fore_leg_length": 0.8,
-                    "body_length": 0.6}
+VALID_MORPHOLOGY = {
+    "fore_mass": 0.6,
+    "hind_leg_length": 0.9,
+    "fore_leg_length": 0.8,
+    "body_length": 0.6,
+}
 VALID_CONDITION = {"speed": 0.5, "stride_length": 1.2}
 
 
@@ -45,7 +49,11 @@ def test_single_speed_presets_match_table_2(name):
     p = preset(name)
     m = p.morphology
     assert (m.fore_mass, m.hind_leg_length, m.fore_leg_length, m.body_length) == (
-        fore_mass, hind_leg, fore_leg, body)
+        fore_mass,
+        hind_leg,
+        fore_leg,
+        body,
+    )
     assert p.speed == speed
     cond = p.condition()
     assert (cond.speed, cond.stride_length) == (speed, stride)
@@ -109,7 +117,8 @@ def test_t_hat_does_not_depend_on_body_length_but_period_does():
     # T = T_hat sqrt(l_B / g): 4x the body length, twice the period.
     assert cond.period_seconds(m2) == pytest.approx(2 * cond.period_seconds(m1))
     assert cond.period_seconds(m1, g=9.81) == pytest.approx(
-        t_hat_by_hand(0.5, 1.2, 0.9) * math.sqrt(0.5 / 9.81))
+        t_hat_by_hand(0.5, 1.2, 0.9) * math.sqrt(0.5 / 9.81)
+    )
 
 
 def test_dalmatian_force_rate_coefficient_is_the_dalmatian_value():
@@ -130,7 +139,8 @@ def test_labrador_force_rate_coefficient_is_scaled_by_t_hat():
     # 3e-3 * 3.2887 / 1.8754 = 5.261e-3
     assert c1 == pytest.approx(5.26e-3, abs=5e-6)
     assert c1 == pytest.approx(
-        3e-3 * t_hat_by_hand(0.39, 1.21, 0.89) / t_hat_by_hand(1.15, 2.0, 0.86), rel=1e-12)
+        3e-3 * t_hat_by_hand(0.39, 1.21, 0.89) / t_hat_by_hand(1.15, 2.0, 0.86), rel=1e-12
+    )
 
 
 @pytest.mark.parametrize("c1d", [0.0, 3e-5, 3e-3, 1e-2])
@@ -153,8 +163,9 @@ def test_force_rate_coefficient_halves_when_t_hat_doubles():
 @pytest.mark.parametrize("name", ["dalmatian", "labrador"])
 def test_override_is_used_as_is(name, override):
     p = preset(name)
-    cond = p.condition(force_rate_coefficient_dalmatian=1e-2,
-                       force_rate_coefficient_override=override)
+    cond = p.condition(
+        force_rate_coefficient_dalmatian=1e-2, force_rate_coefficient_override=override
+    )
     assert cond.force_rate_coefficient(p.morphology) == override
 
 
@@ -163,41 +174,61 @@ NOT_FINITE = [math.nan, math.inf, -math.inf, True, False, "0.5", None]
 
 MORPHOLOGY_RANGES = {
     "fore_mass": (r"fore_mass \(m'_F\)", r"(0.0, 1.0)", [0.0, 1.0, -0.1, 1.5, 1.0000001]),
-    "hind_leg_length": (r"hind_leg_length \(l'_Hmax\)", r"(0.05, 5.0]",
-                        [0.0, -0.9, 0.05, 0.01, 5.01]),
-    "fore_leg_length": (r"fore_leg_length \(l'_Fmax\)", r"(0.05, 5.0]",
-                        [0.0, -0.8, 0.05, 0.049, 6.0]),
+    "hind_leg_length": (
+        r"hind_leg_length \(l'_Hmax\)",
+        r"(0.05, 5.0]",
+        [0.0, -0.9, 0.05, 0.01, 5.01],
+    ),
+    "fore_leg_length": (
+        r"fore_leg_length \(l'_Fmax\)",
+        r"(0.05, 5.0]",
+        [0.0, -0.8, 0.05, 0.049, 6.0],
+    ),
     "body_length": (r"body_length \(l_B, m\)", r"(0.0, 10.0]", [0.0, -0.6, 10.5]),
 }
 CONDITION_RANGES = {
     "speed": (r"speed \(U'_H\)", r"(0.0, 10.0]", [0.0, -1.0, -1e-9, 10.01]),
     "stride_length": (r"stride_length \(D'\)", r"(0.0, 20.0]", [0.0, -1.21, 25.0]),
-    "force_rate_coefficient_dalmatian": (r"force_rate_coefficient_dalmatian \(c'_1D\)",
-                                         r"[0.0, 10.0]", [-1e-3, -1e-12, 11.0]),
-    "force_rate_coefficient_override": (r"force_rate_coefficient_override \(c'_1\)",
-                                        r"[0.0, 10.0]", [-1e-3, 10.5]),
+    "force_rate_coefficient_dalmatian": (
+        r"force_rate_coefficient_dalmatian \(c'_1D\)",
+        r"[0.0, 10.0]",
+        [-1e-3, -1e-12, 11.0],
+    ),
+    "force_rate_coefficient_override": (
+        r"force_rate_coefficient_override \(c'_1\)",
+        r"[0.0, 10.0]",
+        [-1e-3, 10.5],
+    ),
 }
 
 
 def out_of_range_cases(ranges):
-    return [pytest.param(field, value, name, allowed, id=f"{field}={value}")
-            for field, (name, allowed, values) in ranges.items() for value in values]
+    return [
+        pytest.param(field, value, name, allowed, id=f"{field}={value}")
+        for field, (name, allowed, values) in ranges.items()
+        for value in values
+    ]
 
 
 def not_finite_cases(ranges):
-    return [pytest.param(field, value, name, id=f"{field}={value!r}")
-            for field, (name, _, _) in ranges.items() for value in NOT_FINITE]
+    return [
+        pytest.param(field, value, name, id=f"{field}={value!r}")
+        for field, (name, _, _) in ranges.items()
+        for value in NOT_FINITE
+    ]
 
 
-@pytest.mark.parametrize(("field", "value", "name", "allowed"),
-                         out_of_range_cases(MORPHOLOGY_RANGES))
+@pytest.mark.parametrize(
+    ("field", "value", "name", "allowed"), out_of_range_cases(MORPHOLOGY_RANGES)
+)
 def test_morphology_out_of_range(field, value, name, allowed):
     with pytest.raises(ValueError, match=rf"{name} must lie in {re.escape(allowed)}, got"):
         Morphology(**{**VALID_MORPHOLOGY, field: value})
 
 
-@pytest.mark.parametrize(("field", "value", "name", "allowed"),
-                         out_of_range_cases(CONDITION_RANGES))
+@pytest.mark.parametrize(
+    ("field", "value", "name", "allowed"), out_of_range_cases(CONDITION_RANGES)
+)
 def test_condition_out_of_range(field, value, name, allowed):
     with pytest.raises(ValueError, match=rf"{name} must lie in {re.escape(allowed)}, got"):
         Condition(**{**VALID_CONDITION, field: value})
@@ -209,10 +240,14 @@ def test_morphology_not_a_finite_number(field, value, name):
         Morphology(**{**VALID_MORPHOLOGY, field: value})
 
 
-@pytest.mark.parametrize(("field", "value", "name"),
-                         [c for c in not_finite_cases(CONDITION_RANGES)
-                          if not (c.values[0] == "force_rate_coefficient_override"
-                                  and c.values[1] is None)])
+@pytest.mark.parametrize(
+    ("field", "value", "name"),
+    [
+        c
+        for c in not_finite_cases(CONDITION_RANGES)
+        if not (c.values[0] == "force_rate_coefficient_override" and c.values[1] is None)
+    ],
+)
 def test_condition_not_a_finite_number(field, value, name):
     with pytest.raises(ValueError, match=rf"{name} must be a finite number in .*, got"):
         Condition(**{**VALID_CONDITION, field: value})
@@ -223,18 +258,32 @@ def test_not_finite_message_states_the_range():
         Morphology(**{**VALID_MORPHOLOGY, "fore_mass": math.nan})
 
 
-@pytest.mark.parametrize(("field", "value"), [("fore_mass", 0.5), ("hind_leg_length", 5.0),
-                                              ("fore_leg_length", 5.0), ("body_length", 10.0),
-                                              ("fore_mass", 1e-9), ("hind_leg_length", 0.0501)])
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("fore_mass", 0.5),
+        ("hind_leg_length", 5.0),
+        ("fore_leg_length", 5.0),
+        ("body_length", 10.0),
+        ("fore_mass", 1e-9),
+        ("hind_leg_length", 0.0501),
+    ],
+)
 def test_morphology_boundary_values_accepted(field, value):
     assert getattr(Morphology(**{**VALID_MORPHOLOGY, field: value}), field) == value
 
 
-@pytest.mark.parametrize(("field", "value"),
-                         [("speed", 10.0), ("stride_length", 20.0), ("speed", 1),
-                          ("force_rate_coefficient_dalmatian", 0.0),
-                          ("force_rate_coefficient_dalmatian", 10.0),
-                          ("force_rate_coefficient_override", 0.0)])
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("speed", 10.0),
+        ("stride_length", 20.0),
+        ("speed", 1),
+        ("force_rate_coefficient_dalmatian", 0.0),
+        ("force_rate_coefficient_dalmatian", 10.0),
+        ("force_rate_coefficient_override", 0.0),
+    ],
+)
 def test_condition_boundary_values_accepted(field, value):
     assert getattr(Condition(**{**VALID_CONDITION, field: value}), field) == value
 
@@ -248,6 +297,9 @@ def test_preset_condition_rejects_bad_speed(name, speed):
 
 @pytest.mark.parametrize("name", ["", "Dalmatian", "beagle", "labrador "])
 def test_unknown_preset_names_the_valid_ones(name):
-    with pytest.raises(ValueError, match=r"preset must be one of \[.*'dalmatian'.*'labrador'"
-                                         r".*'malinois'.*'ridgeback_mix'\], got"):
+    with pytest.raises(
+        ValueError,
+        match=r"preset must be one of \[.*'dalmatian'.*'labrador'"
+        r".*'malinois'.*'ridgeback_mix'\], got",
+    ):
         preset(name)

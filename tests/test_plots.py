@@ -6,8 +6,9 @@ from quadgym.plots import save_gait_figures
 
 
 def test_save_gait_figures_writes_four_pngs(tmp_path):
-    paths = save_gait_figures(make_stride(SINGLEFOOT, profile=double_hump), tmp_path / "figs",
-                              title="singlefoot walk")
+    paths = save_gait_figures(
+        make_stride(SINGLEFOOT, profile=double_hump), tmp_path / "figs", title="singlefoot walk"
+    )
     assert len(paths) == 4
     assert len(set(paths)) == 4
     for path in paths:

@@ -16,9 +16,25 @@ GUESSES = 3
 
 
 def command(out: Path) -> list[str]:
-    return [sys.executable, "-m", "quadgym.cli", "solve", "--preset", "dalmatian",
-            "--guesses", str(GUESSES), "--jobs", "2", "--mesh", "6,6,8,10",
-            "--mesh-tolerance", "1e-2", "--no-progress", "--out", str(out)]
+    return [
+        sys.executable,
+        "-m",
+        "quadgym.cli",
+        "solve",
+        "--preset",
+        "dalmatian",
+        "--guesses",
+        str(GUESSES),
+        "--jobs",
+        "2",
+        "--mesh",
+        "6,6,8,10",
+        "--mesh-tolerance",
+        "1e-2",
+        "--no-progress",
+        "--out",
+        str(out),
+    ]
 
 
 def children(pid: int) -> list[int]:
@@ -38,8 +54,9 @@ def alive(pid: int) -> bool:
 def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     out = tmp_path / "run"
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    proc = subprocess.Popen(command(out), env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        command(out), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     deadline = time.time() + 300
     while not list(out.glob("solves/guess_*.json")):
         assert proc.poll() is None, "the run ended before it could be killed"
@@ -53,8 +70,14 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     before = {p.name: p.read_bytes() for p in out.glob("solves/guess_*.json")}
     assert 1 <= len(before) < GUESSES
 
-    subprocess.run(command(out), env=env, check=True, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL, timeout=600)
+    subprocess.run(
+        command(out),
+        env=env,
+        check=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        timeout=600,
+    )
     records = sorted(out.glob("solves/guess_*.json"))
     assert [p.name for p in records] == [f"guess_{s:06d}.json" for s in range(GUESSES)]
     for name, content in before.items():  # solved before the kill: not solved again

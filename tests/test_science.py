@@ -26,8 +26,12 @@ JOBS = os.cpu_count() or 1
 def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
     p = preset(name)
     m, c = p.morphology, p.condition()
-    guess = random_guess(np.random.default_rng(seed), c.stride_length,
-                         (m.hind_leg_length, m.fore_leg_length), Bounds())
+    guess = random_guess(
+        np.random.default_rng(seed),
+        c.stride_length,
+        (m.hind_leg_length, m.fore_leg_length),
+        Bounds(),
+    )
     solution = solve_stride(m, c, guess)
     coarse = validate(solution, m, c)
     assert coarse.valid, coarse.reasons
@@ -39,8 +43,12 @@ def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
 
 def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
     p = preset("dalmatian")
-    summary = multistart(Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
-                         guesses=50, jobs=JOBS, progress=False)
+    summary = multistart(
+        Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
+        guesses=50,
+        jobs=JOBS,
+        progress=False,
+    )
     best = summary["best"]
     assert summary["valid"] >= 35
     assert best["gait"] == "singlefoot"
@@ -51,8 +59,12 @@ def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
 
 def test_labrador_optimum_is_a_single_hump_run(tmp_path):
     p = preset("labrador")
-    summary = multistart(Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
-                         guesses=50, jobs=JOBS, progress=False)
+    summary = multistart(
+        Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
+        guesses=50,
+        jobs=JOBS,
+        progress=False,
+    )
     best = summary["best"]
     assert summary["valid"] >= 35
     assert best["grf_humps"] == {"fore": 1, "hind": 1}

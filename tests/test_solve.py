@@ -20,8 +20,12 @@ SMALL = SolverSettings().with_mesh((6, 6, 8, 14))
 
 
 def guess(seed):
-    return random_guess(np.random.default_rng(seed), COND.stride_length,
-                        (MORPH.hind_leg_length, MORPH.fore_leg_length), Bounds())
+    return random_guess(
+        np.random.default_rng(seed),
+        COND.stride_length,
+        (MORPH.hind_leg_length, MORPH.fore_leg_length),
+        Bounds(),
+    )
 
 
 @pytest.fixture(scope="module")
@@ -93,6 +97,7 @@ def test_validation_catches_a_force_on_an_overextended_leg(solved):
     broken = solution.stride.states.copy()
     broken[6, :] += 0.5  # reference limb pushes all stride long, also while overextended
     from dataclasses import replace
+
     bad = replace(solution, stride=replace(solution.stride, states=broken))
     figures = validate(bad, MORPH, COND, Tolerances(mesh_error=1.0))
     assert not figures.valid
@@ -110,8 +115,12 @@ def test_gait_of_the_solution_is_read(solved):
 def test_solution_file_round_trip(solved, tmp_path):
     solution, tr = solved
     path = tmp_path / "s.npz"
-    save_solution(path, solution.stride, tr, {"morphology": MORPH.__dict__,
-                                               "condition": COND.__dict__, "seed": 2})
+    save_solution(
+        path,
+        solution.stride,
+        tr,
+        {"morphology": MORPH.__dict__, "condition": COND.__dict__, "seed": 2},
+    )
     back = load_trajectory(path)
     np.testing.assert_array_equal(back.trunk, tr.trunk)
     np.testing.assert_array_equal(back.force, tr.force)

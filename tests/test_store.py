@@ -73,12 +73,14 @@ def test_write_and_read_records(tmp_path):
     for seed in (7, 0, 42):
         store.write_json(store.record_path(seed), {"seed": seed, "valid": seed % 2 == 0})
     assert store.completed() == {0, 7, 42}
-    assert store.records() == [{"seed": 0, "valid": True}, {"seed": 7, "valid": False},
-                               {"seed": 42, "valid": True}]  # by seed
+    assert store.records() == [
+        {"seed": 0, "valid": True},
+        {"seed": 7, "valid": False},
+        {"seed": 42, "valid": True},
+    ]  # by seed
     assert store.record_path(42) == tmp_path / "run" / "solves" / "guess_000042.json"
     assert store.solution_path(42) == tmp_path / "run" / "solves" / "guess_000042.npz"
-    assert files_in(store.solves) == ["guess_000000.json", "guess_000007.json",
-                                      "guess_000042.json"]
+    assert files_in(store.solves) == ["guess_000000.json", "guess_000007.json", "guess_000042.json"]
 
 
 def test_completed_ignores_solutions_and_temp_files(tmp_path):
@@ -93,14 +95,27 @@ def test_completed_ignores_solutions_and_temp_files(tmp_path):
 
 def test_non_finite_numbers_are_stored_as_null(tmp_path):
     store = ResultStore(tmp_path)
-    data = {"cost": math.nan, "parts": [1.5, math.inf, (-math.inf, 2)], "nested": {"x": math.nan},
-            "ok": 0.25, "n": 3, "flag": True, "none": None}
+    data = {
+        "cost": math.nan,
+        "parts": [1.5, math.inf, (-math.inf, 2)],
+        "nested": {"x": math.nan},
+        "ok": 0.25,
+        "n": 3,
+        "flag": True,
+        "none": None,
+    }
     store.write_json(store.record_path(1), data)
     text = store.record_path(1).read_text()
     assert "NaN" not in text and "Infinity" not in text
-    assert json.loads(text) == {"cost": None, "parts": [1.5, None, [None, 2]],
-                                "nested": {"x": None}, "ok": 0.25, "n": 3, "flag": True,
-                                "none": None}
+    assert json.loads(text) == {
+        "cost": None,
+        "parts": [1.5, None, [None, 2]],
+        "nested": {"x": None},
+        "ok": 0.25,
+        "n": 3,
+        "flag": True,
+        "none": None,
+    }
     assert data["cost"] != data["cost"]  # the caller's dict is not modified
 
 
@@ -132,20 +147,33 @@ def record(seed, cost, valid=True, gait="walk", reasons=(), seconds=10.0, iterat
         "cost_of_transport": cost,
         "seconds": seconds,
         "iterations": iterations,
-        "validity": {"reasons": list(reasons),
-                     "cost": {"work": 0.8 * cost, "force_rate": 0.2 * cost,
-                              "force_rate_share": 0.2}},
-        "gait": {"gait": gait, "hind_lag": 0.5, "pair_lag": 0.25, "fore_lag": 0.5,
-                 "duty_factor": {"LH": 0.6, "RH": 0.61, "LF": 0.62, "RF": 0.63},
-                 "grf_humps": {"fore": 2, "hind": 2}, "stiffness": {"fore": 12.5, "hind": None},
-                 "threshold": 0.01},
+        "validity": {
+            "reasons": list(reasons),
+            "cost": {"work": 0.8 * cost, "force_rate": 0.2 * cost, "force_rate_share": 0.2},
+        },
+        "gait": {
+            "gait": gait,
+            "hind_lag": 0.5,
+            "pair_lag": 0.25,
+            "fore_lag": 0.5,
+            "duty_factor": {"LH": 0.6, "RH": 0.61, "LF": 0.62, "RF": 0.63},
+            "grf_humps": {"fore": 2, "hind": 2},
+            "stiffness": {"fore": 12.5, "hind": None},
+            "threshold": 0.01,
+        },
     }
 
 
 RECORDS = [
     record(0, 0.30, gait="walk", seconds=10.0, iterations=100),
-    record(1, 0.10, valid=False, gait="trot", reasons=["mesh_error 2e-3 > 1e-3",
-                                                       "reach 5e-3 > 1e-3"], seconds=50.0),
+    record(
+        1,
+        0.10,
+        valid=False,
+        gait="trot",
+        reasons=["mesh_error 2e-3 > 1e-3", "reach 5e-3 > 1e-3"],
+        seconds=50.0,
+    ),
     record(2, 0.25, gait="trot", seconds=20.0, iterations=300),
     record(3, 0.05, valid=False, reasons=["solver failed"], seconds=40.0, iterations=900),
     record(4, 0.28, gait="walk", seconds=30.0, iterations=200),
@@ -194,8 +222,13 @@ def test_summarise_no_records():
 def test_summary_of_stored_records_with_nan_cost(tmp_path):
     # An invalid solve whose J_tot is NaN is stored with null and does not break the summary.
     store = ResultStore(tmp_path)
-    for r in (record(0, 0.3), {**record(1, 0.2, valid=False, reasons=["constraint 1 > 0"]),
-                               "cost_of_transport": math.nan}):
+    for r in (
+        record(0, 0.3),
+        {
+            **record(1, 0.2, valid=False, reasons=["constraint 1 > 0"]),
+            "cost_of_transport": math.nan,
+        },
+    ):
         store.write_json(store.record_path(r["seed"]), r)
     s = summarise(store.records())
     assert s["best"]["seed"] == 0
