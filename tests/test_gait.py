@@ -185,31 +185,25 @@ def test_longest_stance_of_several():
     assert longest_stance([]) is None
 
 
-def test_limb_never_in_contact_is_incomplete():
+@pytest.mark.parametrize(
+    ("limb", "force", "gait", "duty"),
+    [
+        (3, 0.0, "incomplete: RF never in stance", 0.0),
+        (1, 0.5, "incomplete: RH never lifts off", 1.0),
+    ],
+)
+def test_limb_without_touchdown_is_incomplete(limb, force, gait, duty):
     stride = make_stride(SINGLEFOOT)
-    force = stride.force.copy()
-    force[:, 3] = 0.0
+    forces = stride.force.copy()
+    forces[:, limb] = force
     summary = analyse_gait(
         Trajectory(
-            stride.time, stride.trunk, force, stride.foot, stride.morphology, stride.condition
+            stride.time, stride.trunk, forces, stride.foot, stride.morphology, stride.condition
         )
     )
-    assert summary.gait == "incomplete: RF never in stance"
-    assert summary.duty_factor["RF"] == 0.0
-    assert summary.as_dict()["touchdown"]["RF"] is None
-
-
-def test_limb_always_in_stance_is_incomplete():
-    stride = make_stride(SINGLEFOOT)
-    force = stride.force.copy()
-    force[:, 1] = 0.5
-    summary = analyse_gait(
-        Trajectory(
-            stride.time, stride.trunk, force, stride.foot, stride.morphology, stride.condition
-        )
-    )
-    assert summary.gait == "incomplete: RH never lifts off"
-    assert summary.duty_factor["RH"] == 1.0
+    assert summary.gait == gait
+    assert summary.duty_factor[LIMBS[limb]] == duty
+    assert summary.as_dict()["touchdown"][LIMBS[limb]] is None
 
 
 def test_grf_hump_count():

@@ -41,14 +41,15 @@ def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
     assert to_trajectory(solution.stride, m, c).time.size > 100
 
 
+def fifty_guesses(name, store):
+    """Summary of a 50-guess multistart at the preset's own condition."""
+    p = preset(name)
+    job = Job(p.morphology, p.condition(), seed=0, store=str(store))
+    return multistart(job, guesses=50, jobs=JOBS, progress=False)
+
+
 def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
-    p = preset("dalmatian")
-    summary = multistart(
-        Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
-        guesses=50,
-        jobs=JOBS,
-        progress=False,
-    )
+    summary = fifty_guesses("dalmatian", tmp_path)
     best = summary["best"]
     assert summary["valid"] >= 35
     assert best["gait"] == "singlefoot"
@@ -58,13 +59,7 @@ def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
 
 
 def test_labrador_optimum_is_a_single_hump_run(tmp_path):
-    p = preset("labrador")
-    summary = multistart(
-        Job(p.morphology, p.condition(), seed=0, store=str(tmp_path)),
-        guesses=50,
-        jobs=JOBS,
-        progress=False,
-    )
+    summary = fifty_guesses("labrador", tmp_path)
     best = summary["best"]
     assert summary["valid"] >= 35
     assert best["grf_humps"] == {"fore": 1, "hind": 1}
