@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ctypes
 import multiprocessing as mp
+import os
 import signal
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -84,6 +85,10 @@ def multistart(
         for seed in seeds:
             finish(run_job(replace(template, seed=seed)))
     else:
+        # One BLAS thread per worker: the workers already fill the cores (MUMPS inside IPOPT
+        # otherwise starts a thread per core in every worker). Children inherit the setting.
+        for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+            os.environ.setdefault(variable, "1")
         context = mp.get_context("spawn")
         with ProcessPoolExecutor(jobs, mp_context=context, initializer=_die_with_parent) as pool:
             futures = [pool.submit(run_job, replace(template, seed=s)) for s in seeds]
