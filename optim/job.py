@@ -10,13 +10,13 @@ import numpy as np
 from optim.guess import Guess, random_guess
 from optim.solution import to_trajectory
 from optim.solution_file import save_solution
-from optim.solve import SolverSettings, solve_stride
+from optim.solve import SolverSettings, StrideSolution, solve_stride
 from optim.store import ResultStore
 from optim.validate import Tolerances, validate
 from quadgym.gait import analyse_gait
 from quadgym.morphology import Condition, Morphology
 
-__all__ = ["Job", "run_job"]
+__all__ = ["Job", "run_job", "store_solution"]
 
 
 @dataclass(frozen=True)
@@ -53,13 +53,22 @@ def run_job(job: Job) -> dict:
         job.settings.bounds,
     )
     solution = solve_stride(m, c, guess, job.settings)
+    extra = {"guess": "given" if job.guess is not None else "random"}
+    return store_solution(job, ResultStore(job.store), solution, start, extra)
+
+
+def store_solution(
+    job: Job, store: ResultStore, solution: StrideSolution, start: float, extra: dict
+) -> dict:
+    """Validate and analyse ``solution``, write its record and solution file to ``store``."""
+    m, c = job.morphology, job.condition
     validity = validate(solution, m, c, job.tolerances)
     trajectory = to_trajectory(solution.stride, m, c)
     gait = analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
     nlp = solution.structure
     record = {
         "seed": job.seed,
-        "guess": "given" if job.guess is not None else "random",
+        **extra,
         "valid": validity.valid,
         "cost_of_transport": validity.cost.total,
         "validity": validity.as_dict(),
@@ -70,17 +79,12 @@ def run_job(job: Job) -> dict:
         "seconds": time.perf_counter() - start,
         "nlp": {"intervals": nlp.intervals, "degree": nlp.degree},
     }
-    store = ResultStore(job.store)
-    save_solution(
-        store.solution_path(job.seed),
-        solution.stride,
-        trajectory,
-        {
-            "morphology": asdict(m),
-            "condition": asdict(c),
-            "force_rate_coefficient": c.force_rate_coefficient(m),
-            **record,
-        },
-    )
+    meta = {
+        "morphology": asdict(m),
+        "condition": asdict(c),
+        "force_rate_coefficient": c.force_rate_coefficient(m),
+        **record,
+    }
+    save_solution(store.solution_path(job.seed), solution.stride, trajectory, meta)
     store.write_json(store.record_path(job.seed), record)
     return record

@@ -15,8 +15,10 @@ import multiprocessing as mp
 import os
 import signal
 import sys
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, replace
+from typing import TypeVar
 
 from tqdm import tqdm
 
@@ -24,7 +26,9 @@ from optim.job import Job, run_job
 from optim.store import ResultStore
 from optim.summary import summarise
 
-__all__ = ["multistart"]
+__all__ = ["multistart", "pool_map", "write_summary"]
+
+T = TypeVar("T")
 
 
 def _die_with_parent() -> None:
@@ -33,6 +37,31 @@ def _die_with_parent() -> None:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
         pr_set_pdeathsig = 1
         libc.prctl(pr_set_pdeathsig, signal.SIGKILL)
+
+
+def pool_map(
+    function: Callable[[T], dict],
+    tasks: list[T],
+    jobs: int,
+    on_result: Callable[[dict], None] | None = None,
+) -> None:
+    """Run ``function`` on each task, in this process (``jobs`` = 1) or in ``jobs`` workers.
+
+    Workers are spawned fresh, die with their parent and use one BLAS thread each (they
+    already fill the cores; MUMPS inside IPOPT would otherwise start a thread per core in
+    every worker). ``on_result`` sees each result as it completes.
+    """
+    handle = on_result or (lambda result: None)
+    if jobs == 1 or len(tasks) <= 1:
+        for task in tasks:
+            handle(function(task))
+        return
+    for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ.setdefault(variable, "1")  # inherited by the workers
+    context = mp.get_context("spawn")
+    with ProcessPoolExecutor(jobs, mp_context=context, initializer=_die_with_parent) as pool:
+        for future in as_completed([pool.submit(function, task) for task in tasks]):
+            handle(future.result())
 
 
 def multistart(
@@ -64,7 +93,8 @@ def multistart(
             "contact_threshold": template.contact_threshold,
         }
     )
-    seeds = [s for s in range(first_seed, first_seed + guesses) if s not in store.completed()]
+    done = store.completed()
+    seeds = [s for s in range(first_seed, first_seed + guesses) if s not in done]
     bar = tqdm(
         total=guesses,
         initial=guesses - len(seeds),
@@ -75,26 +105,19 @@ def multistart(
 
     def finish(record: dict) -> None:
         bar.update()
-        summary = summarise(store.records())
-        store.write_json(store.root / "summary.json", summary)
-        best = summary["best"]
-        if best:
-            bar.set_postfix(valid=summary["valid"], best=f"{best['cost_of_transport']:.4f}")
+        summary = write_summary(store)
+        if summary["best"]:
+            bar.set_postfix(
+                valid=summary["valid"], best=f"{summary['best']['cost_of_transport']:.4f}"
+            )
 
-    if jobs == 1:
-        for seed in seeds:
-            finish(run_job(replace(template, seed=seed)))
-    else:
-        # One BLAS thread per worker: the workers already fill the cores (MUMPS inside IPOPT
-        # otherwise starts a thread per core in every worker). Children inherit the setting.
-        for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-            os.environ.setdefault(variable, "1")
-        context = mp.get_context("spawn")
-        with ProcessPoolExecutor(jobs, mp_context=context, initializer=_die_with_parent) as pool:
-            futures = [pool.submit(run_job, replace(template, seed=s)) for s in seeds]
-            for future in as_completed(futures):
-                finish(future.result())
+    pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
     bar.close()
-    summary = summarise(store.records())
+    return write_summary(store)
+
+
+def write_summary(store: ResultStore) -> dict:
+    """Summarise the store's solves (and refined solves) into summary.json."""
+    summary = summarise(store.records(), ResultStore(store.root, "refined").records())
     store.write_json(store.root / "summary.json", summary)
     return summary

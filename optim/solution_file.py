@@ -42,7 +42,7 @@ from optim.store import atomic_write
 from quadgym.morphology import Condition, Morphology
 from quadgym.trajectory import LIMBS, Trajectory
 
-__all__ = ["load_trajectory", "read_metadata", "save_solution"]
+__all__ = ["load_stride", "load_trajectory", "read_metadata", "save_solution"]
 
 
 def save_solution(
@@ -96,4 +96,16 @@ def load_trajectory(path: Path) -> Trajectory:
             force_rate=data["force_rate"],
             morphology=Morphology(**meta["morphology"]),
             condition=Condition(**meta["condition"]),
+        )
+
+
+def load_stride(path: Path) -> CollocatedStride:
+    """The collocated stride stored in a solution file (to re-solve or refine it)."""
+    with np.load(path) as data:
+        return CollocatedStride(
+            widths=data["mesh_widths"],
+            degree=int(data["degree"]),
+            states=data["states"],
+            controls=data["controls"],
+            footfalls=data["footfalls"],
         )

@@ -215,12 +215,14 @@ def _solve_on_mesh(
     condition: Condition,
     settings: SolverSettings,
     warm: _Iterate | None = None,
+    fix_footfalls: bool = False,
 ) -> tuple[_Iterate, StageReport]:
     """One IPOPT solve of ``stage`` from ``stride``.
 
     With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
     previous optimum (warm_start_init_point), which saves most iterations after a small mesh
-    change or a change of penalty weights.
+    change or a change of penalty weights. ``fix_footfalls`` holds the footfall positions at
+    the starting stride's.
     """
     structure = stage.structure(settings.degree)
     transcription = build_nlp(structure)
@@ -233,6 +235,9 @@ def _solve_on_mesh(
         (morphology.hind_leg_length, morphology.fore_leg_length),
         settings.bounds,
     )
+    if fix_footfalls:
+        feet = slice(lbw.size - 4, lbw.size)
+        lbw[feet] = ubw[feet] = np.clip(stride.footfalls, lbw[feet], ubw[feet])
     lbg, ubg = transcription.constraint_bounds()
     options = {"max_iter": stage.max_iter, "tol": stage.tol or settings.tol, **dict(settings.ipopt)}
     kwargs = {}
@@ -309,22 +314,27 @@ def solve_stride(
 
 
 def refine(
-    solution: StrideSolution,
+    stride: CollocatedStride,
     morphology: Morphology,
     condition: Condition,
     intervals: int,
     settings: SolverSettings | None = None,
 ) -> StrideSolution:
-    """Solve the last stage again from ``solution`` on a uniform mesh of ``intervals``.
+    """Solve the last stage again from a solved ``stride`` on a uniform mesh of ``intervals``.
 
-    A mesh-convergence check: J_tot of a converged solution should barely move.
+    A mesh-convergence check of the same local optimum: an interior-point solve from a
+    resampled optimum first pushes every variable off its bounds and can wander to another
+    optimum, so the first solve holds the footfall positions (the gait's geometry) fixed, and
+    the second frees them, warm-started from the first's multipliers.
     """
     settings = settings or SolverSettings()
     stage = replace(settings.stages[-1], intervals=intervals, redistributions=0)
-    stride = _resample(solution.stride, np.full(intervals, 1.0 / intervals))
-    current, report = _solve_on_mesh(
-        len(settings.stages), stage, stride, morphology, condition, settings
+    stride = _resample(stride, np.full(intervals, 1.0 / intervals))
+    index = len(settings.stages) + 1
+    locked, first = _solve_on_mesh(
+        index, stage, stride, morphology, condition, settings, fix_footfalls=True
     )
-    return StrideSolution(
-        current.stride, current.structure, current.parameters, [*solution.reports, report]
+    current, second = _solve_on_mesh(
+        index, stage, locked.stride, morphology, condition, settings, warm=locked
     )
+    return StrideSolution(current.stride, current.structure, current.parameters, [first, second])

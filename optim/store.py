@@ -8,6 +8,7 @@ Layout of a store directory::
       solves/guess_000042.json    one record per solve: seed, solver status per stage,
                                   validity figures, J_tot and its parts, gait summary
       solves/guess_000042.npz     the full solution (format: :mod:`optim.solution_file`)
+      refined/guess_000042.*      the same solve re-solved on a finer mesh (``optim.polish``)
 
 Every file is written to a temporary name in the same folder and renamed into place
 (``os.replace`` is atomic on POSIX), the .npz before the .json: a record's .json exists only
@@ -54,11 +55,11 @@ def _finite(value):
 
 
 class ResultStore:
-    """A folder of solve records keyed by guess seed."""
+    """A folder of solve records keyed by guess seed (``folder``: solves/ or refined/)."""
 
-    def __init__(self, root: str | os.PathLike):
+    def __init__(self, root: str | os.PathLike, folder: str = "solves"):
         self.root = Path(root)
-        self.solves = self.root / "solves"
+        self.solves = self.root / folder
 
     def record_path(self, seed: int) -> Path:
         return self.solves / f"guess_{seed:06d}.json"
@@ -80,6 +81,10 @@ class ResultStore:
     def records(self) -> list[dict]:
         """All stored records, by seed."""
         return [json.loads(self.record_path(s).read_text()) for s in sorted(self.completed())]
+
+    def records_by_seed(self) -> dict[int, dict]:
+        """All stored records, keyed by seed."""
+        return {r["seed"]: r for r in self.records()}
 
     def check_run(self, run: dict) -> None:
         """Store ``run`` on first use; refuse to mix a different run into the same folder."""

@@ -9,20 +9,27 @@ import numpy as np
 __all__ = ["gait_table", "summarise"]
 
 
-def summarise(records: list[dict]) -> dict:
-    """Run summary from stored solve records.
+def summarise(records: list[dict], refined: list[dict] | None = None) -> dict:
+    """Run summary from stored solve records and, if any, their refined re-solves.
 
     The pseudo-global optimum ("best") is the valid solution of lowest J_tot (Eq 19, without
-    penalty terms), as in the paper (Methods).
+    penalty terms), as in the paper (Methods): among the valid refined solves when there are
+    any (``optim.polish``), otherwise among the multistart's own. ``best_multistart`` is the
+    latter in either case.
     """
     valid = [r for r in records if r["valid"]]
-    best = min(valid, key=lambda r: r["cost_of_transport"]) if valid else None
+    polished = [r for r in refined or [] if r["valid"]]
+    coarse = _lowest(valid)
+    best = _lowest(polished) or coarse
     costs = np.array([r["cost_of_transport"] for r in valid])
     seconds = np.array([r["seconds"] for r in records])
     out = {
         "guesses": len(records),
         "valid": len(valid),
-        "best": None,
+        "refined": len(refined or []),
+        "refined_valid": len(polished),
+        "best": _best_entry(best),
+        "best_multistart": _best_entry(coarse),
         "valid_cost_of_transport": (
             {
                 "min": float(costs.min()),
@@ -45,24 +52,36 @@ def summarise(records: list[dict]) -> dict:
         if records
         else None,
     }
-    if best:
-        gait = best["gait"]
-        out["best"] = {
-            "seed": best["seed"],
-            "cost_of_transport": best["cost_of_transport"],
-            "work": best["validity"]["cost"]["work"],
-            "force_rate": best["validity"]["cost"]["force_rate"],
-            "force_rate_share": best["validity"]["cost"]["force_rate_share"],
-            "gait": gait["gait"],
-            "hind_lag": gait["hind_lag"],
-            "pair_lag": gait["pair_lag"],
-            "fore_lag": gait["fore_lag"],
-            "duty_factor": gait["duty_factor"],
-            "grf_humps": gait["grf_humps"],
-            "stiffness": gait["stiffness"],
-            "contact_threshold": gait["threshold"],
-        }
     return out
+
+
+def _lowest(records: list[dict]) -> dict | None:
+    return min(records, key=lambda r: r["cost_of_transport"]) if records else None
+
+
+def _best_entry(record: dict | None) -> dict | None:
+    """The summary's view of one record: cost parts, gait, lags, duty factors, mesh."""
+    if record is None:
+        return None
+    gait, cost = record["gait"], record["validity"]["cost"]
+    return {
+        "seed": record["seed"],
+        "folder": "refined" if "refined_from" in record else "solves",
+        "mesh_intervals": record["nlp"]["intervals"],
+        "cost_of_transport": record["cost_of_transport"],
+        "work": cost["work"],
+        "force_rate": cost["force_rate"],
+        "force_rate_share": cost["force_rate_share"],
+        "gait": gait["gait"],
+        "mechanics": gait.get("mechanics"),
+        "hind_lag": gait["hind_lag"],
+        "pair_lag": gait["pair_lag"],
+        "fore_lag": gait["fore_lag"],
+        "duty_factor": gait["duty_factor"],
+        "grf_humps": gait["grf_humps"],
+        "stiffness": gait["stiffness"],
+        "contact_threshold": gait["threshold"],
+    }
 
 
 def gait_table(summary: dict) -> str:
@@ -76,7 +95,10 @@ def gait_table(summary: dict) -> str:
 
     rows = [
         ("guesses (valid)", f"{summary['guesses']} ({summary['valid']})"),
-        ("cost of transport J_tot", f"{best['cost_of_transport']:.4f}"),
+        (
+            "cost of transport J_tot",
+            f"{best['cost_of_transport']:.4f} (mesh of {best['mesh_intervals']} intervals)",
+        ),
         ("force-rate share", f"{100 * best['force_rate_share']:.1f} %"),
         ("gait", best["gait"]),
         (

@@ -141,6 +141,8 @@ def _check_solve_arguments(args) -> None:
     from quadgym.checks import check_range
 
     for flag, value, low in (
+        ("--polish", args.polish, 0),
+        ("--polish-mesh", args.polish_mesh, 2),
         ("--guesses", args.guesses, 1),
         ("--jobs", args.jobs, 1),
         ("--seed", args.seed, 0),
@@ -154,7 +156,8 @@ def _check_solve_arguments(args) -> None:
 def _solve(args) -> int:
     _check_solve_arguments(args)
     from optim.job import Job
-    from optim.multistart import multistart
+    from optim.multistart import multistart, write_summary
+    from optim.polish import polish
     from optim.solution_file import load_trajectory
     from optim.solve import SolverSettings
     from optim.store import ResultStore
@@ -181,13 +184,15 @@ def _solve(args) -> int:
         contact_threshold=args.threshold,
         tolerances=Tolerances(mesh_error=args.mesh_tolerance),
     )
-    summary = multistart(
+    multistart(
         job, args.guesses, first_seed=args.seed, jobs=args.jobs, progress=not args.no_progress
     )
+    polish(job, top=args.polish, intervals=args.polish_mesh, jobs=args.jobs)
+    summary = write_summary(ResultStore(args.out))
     print(gait_table(summary))
     best = summary["best"]
     if best is not None:
-        store = ResultStore(args.out)
+        store = ResultStore(args.out, best["folder"])
         trajectory = load_trajectory(store.solution_path(best["seed"]))
         title = (
             f"{args.preset}, U'_H = {cond.speed}: {best['gait']}, "

@@ -147,6 +147,7 @@ def record(seed, cost, valid=True, gait="walk", reasons=(), seconds=10.0, iterat
         "cost_of_transport": cost,
         "seconds": seconds,
         "iterations": iterations,
+        "nlp": {"intervals": 24, "degree": 3},
         "validity": {
             "reasons": list(reasons),
             "cost": {"work": 0.8 * cost, "force_rate": 0.2 * cost, "force_rate_share": 0.2},
@@ -243,7 +244,7 @@ def test_gait_table_with_a_best_gait():
     assert lines[:2] == ["| quantity | value |", "| --- | --- |"]
     assert all(line.startswith("| ") and line.endswith(" |") for line in lines)
     assert "| guesses (valid) | 5 (3) |" in lines
-    assert "| cost of transport J_tot | 0.2500 |" in lines
+    assert "| cost of transport J_tot | 0.2500 (mesh of 24 intervals) |" in lines
     assert "| force-rate share | 20.0 % |" in lines
     assert "| gait | trot |" in lines
     assert "| Hind Lag / Pair Lag / Fore Lag | 0.500 / 0.250 / 0.500 |" in lines
@@ -257,3 +258,12 @@ def test_gait_table_with_a_best_gait():
 def test_gait_table_without_a_valid_solution():
     table = gait_table(summarise([r for r in RECORDS if not r["valid"]]))
     assert table == "No valid solution among 2 guesses."
+
+
+def test_refined_solves_take_precedence_for_the_best():
+    refined = [record(3, 0.19, gait="singlefoot"), record(1, 0.18, valid=False)]
+    refined[0]["nlp"]["intervals"] = 48
+    summary = summarise(RECORDS, refined)
+    assert summary["best"]["seed"] == 3 and summary["best"]["mesh_intervals"] == 48
+    assert summary["best_multistart"]["seed"] == summarise(RECORDS)["best"]["seed"]
+    assert (summary["refined"], summary["refined_valid"]) == (2, 1)

@@ -1,0 +1,68 @@
+"""Polishing: re-solve the best local optima of a multistart on a finer mesh.
+
+The multistart explores on a mesh chosen for speed (24 intervals); there J_tot is converged to
+about 2 % (measured: a Dalmatian singlefoot walk gave 0.1961, 0.1948, 0.1925, 0.1922 at 24,
+32, 48, 64 intervals), comparable to the cost gaps between competing gaits. So the ``top``
+valid solutions are re-solved on ``intervals`` (default 48) with :func:`optim.solve.refine`
+and the pseudo-global optimum is chosen among those. Results go to ``refined/`` in the store,
+one record per seed, written as each completes, skipped when present (resumable).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+from optim.job import Job, store_solution
+from optim.multistart import pool_map
+from optim.solution_file import load_stride
+from optim.solve import refine
+from optim.store import ResultStore
+
+__all__ = ["PolishJob", "polish", "run_polish"]
+
+REFINED = "refined"
+
+
+@dataclass(frozen=True)
+class PolishJob:
+    """Refine the stored solve of ``job.seed`` on ``intervals`` mesh intervals."""
+
+    job: Job
+    intervals: int = 48
+
+
+def run_polish(task: PolishJob) -> dict:
+    """Refine one stored solution, validate, analyse and store it under refined/."""
+    start = time.perf_counter()
+    job = task.job
+    stride = load_stride(ResultStore(job.store).solution_path(job.seed))
+    coarse = ResultStore(job.store).records_by_seed()[job.seed]
+    solution = refine(stride, job.morphology, job.condition, task.intervals, job.settings)
+    extra = {
+        "refined_from": {
+            "intervals": coarse["nlp"]["intervals"],
+            "cost_of_transport": coarse["cost_of_transport"],
+        }
+    }
+    return store_solution(job, ResultStore(job.store, REFINED), solution, start, extra)
+
+
+def polish(template: Job, top: int = 5, intervals: int = 48, jobs: int = 1) -> list[dict]:
+    """Refine the ``top`` valid solves of lowest J_tot in ``template.store``.
+
+    Returns the refined records (stored in ``refined/``), lowest J_tot first.
+    """
+    if not (isinstance(top, int) and top >= 0):
+        raise ValueError(f"top must be an integer >= 0, got {top!r}")
+    store, refined = ResultStore(template.store), ResultStore(template.store, REFINED)
+    valid = sorted((r for r in store.records() if r["valid"]), key=lambda r: r["cost_of_transport"])
+    seeds = [r["seed"] for r in valid[:top]]
+    todo = [
+        PolishJob(replace(template, seed=s), intervals)
+        for s in seeds
+        if s not in refined.completed()
+    ]
+    pool_map(run_polish, todo, jobs)
+    done = refined.records_by_seed()
+    return sorted((done[s] for s in seeds), key=lambda r: r["cost_of_transport"])
