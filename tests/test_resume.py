@@ -85,6 +85,7 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     assert not list(out.glob("solves/.*.tmp")), "temporary files left behind"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["guesses"] == GUESSES
+    assert summary["refined"] == 1 and len(list(out.glob("refined/guess_*.npz"))) == 1
     for seed in range(GUESSES):
         record = json.loads((out / "solves" / f"guess_{seed:06d}.json").read_text())
         assert record["seed"] == seed
