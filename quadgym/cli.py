@@ -95,6 +95,16 @@ def _solve_parser(sub) -> None:
         "redistribution; c_3 = [1000, 100, 100]), each with 3 Radau points",
     )
     p.add_argument(
+        "--polish",
+        type=int,
+        default=5,
+        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
+        "the optimum among them (0: report the multistart's own)",
+    )
+    p.add_argument(
+        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+    )
+    p.add_argument(
         "--mesh-tolerance",
         type=float,
         default=1e-3,
