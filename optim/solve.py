@@ -1,7 +1,7 @@
 """Solve one stride from one initial guess by the paper's continuation (Methods, "Implementation").
 
-Stage 1 finds a feasible stride with Eq 21 imposed and no complementarity penalties
-(c_2 = c_3 = 0); later stages add the penalties of Eq 25-27 with growing c_3 on finer meshes.
+Stage 1 finds a stride without complementarity penalties (c_2 = c_3 = 0, Eq 21 through the
+cost); later stages add the penalties of Eq 25-27 with growing c_3 on finer meshes.
 Each stage starts from the previous one's polynomials sampled on its own mesh; within a stage
 the mesh may be redistributed to equalise the estimated discretisation error.
 """
@@ -20,7 +20,15 @@ from optim.model import N_STATES
 from optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.morphology import Condition, Morphology
 
-__all__ = ["Stage", "SolverSettings", "StageReport", "StrideSolution", "solve_stride"]
+__all__ = [
+    "PAPER_STAGES",
+    "Stage",
+    "SolverSettings",
+    "StageReport",
+    "StrideSolution",
+    "refine",
+    "solve_stride",
+]
 
 
 @dataclass(frozen=True)

@@ -119,8 +119,18 @@ def test_casadi_dynamics_agree_with_independent_numpy_eq6(seed):
         foot = feet.copy()
         foot[limb_of[k]] += D if lead[k] else 0.0
         total += trunk_derivative(state[:6], f4, foot, M_F, T_HAT)
-    gravity_counted = 6  # each call adds -1 g; keep one
-    total[4] += (gravity_counted) * T_HAT**2
+    total[4] += 6 * T_HAT**2  # each of the seven calls subtracted gravity: keep one
     np.testing.assert_allclose(
         out["dynamics"][:6], np.r_[state[3:6], total[3:]], rtol=1e-10, atol=1e-10
     )
+
+
+@pytest.mark.parametrize("mode", ["equality", "inequality", "penalty"])
+def test_eq21_modes_build_with_the_right_constraint_blocks(mode):
+    from optim.transcription import NLPStructure, build_nlp
+
+    blocks = build_nlp(NLPStructure(2, 2, mode, relaxed=True)).constraint_blocks
+    assert ("pq" in blocks) == (mode != "penalty")
+    if mode == "inequality":
+        assert blocks["pq"][1:] == (-math.inf, 0.0)
+    assert {"collocation", "power", "reach", "order", "ventral", "symmetry"} <= set(blocks)
