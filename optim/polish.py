@@ -13,6 +13,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
+from tqdm import tqdm
+
 from optim.job import Job, store_solution
 from optim.multistart import pool_map
 from optim.solution_file import load_stride
@@ -48,7 +50,9 @@ def run_polish(task: PolishJob) -> dict:
     return store_solution(job, ResultStore(job.store, REFINED), solution, start, extra)
 
 
-def polish(template: Job, top: int = 5, intervals: int = 48, jobs: int = 1) -> list[dict]:
+def polish(
+    template: Job, top: int = 5, intervals: int = 48, jobs: int = 1, progress: bool = False
+) -> list[dict]:
     """Refine the ``top`` valid solves of lowest J_tot in ``template.store``.
 
     Returns the refined records (stored in ``refined/``), lowest J_tot first.
@@ -63,6 +67,7 @@ def polish(template: Job, top: int = 5, intervals: int = 48, jobs: int = 1) -> l
         for s in seeds
         if s not in refined.completed()
     ]
-    pool_map(run_polish, todo, jobs)
+    with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
+        pool_map(run_polish, todo, jobs, lambda record: bar.update())
     done = refined.records_by_seed()
     return sorted((done[s] for s in seeds), key=lambda r: r["cost_of_transport"])

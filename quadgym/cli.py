@@ -197,7 +197,13 @@ def _solve(args) -> int:
     multistart(
         job, args.guesses, first_seed=args.seed, jobs=args.jobs, progress=not args.no_progress
     )
-    polish(job, top=args.polish, intervals=args.polish_mesh, jobs=args.jobs)
+    polish(
+        job,
+        top=args.polish,
+        intervals=args.polish_mesh,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+    )
     summary = write_summary(ResultStore(args.out))
     print(gait_table(summary))
     best = summary["best"]
