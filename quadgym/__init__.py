@@ -21,3 +21,8 @@ __all__ = [
     "cost_of_transport",
     "preset",
 ]
+
+try:  # register the Gymnasium envs when the `env` extra (gymnasium, mujoco) is installed
+    import quadgym.envs  # noqa: F401
+except ImportError:
+    pass

@@ -1,0 +1,146 @@
+"""Tests of the MuJoCo Gymnasium environment (quadgym.envs)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+pytest.importorskip("mujoco")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from quadgym import PRESETS, Trajectory, preset  # noqa: E402
+from quadgym.dynamics import integrate_trunk  # noqa: E402
+from quadgym.envs.quadruped_v0 import QuadrupedEnv, replay  # noqa: E402
+from quadgym.trajectory import HIND  # noqa: E402
+
+SOLUTION = Path("/tmp/dal50b/refined/guess_000038.npz")
+
+
+def _rollout(env, seed, n=30):
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    out = [obs]
+    for _ in range(n):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        out.append(np.append(obs, reward))
+        if terminated:
+            break
+    return out
+
+
+def test_check_env():
+    check_env(QuadrupedEnv(), skip_render_check=True)
+
+
+def test_deterministic_under_seed():
+    a = _rollout(QuadrupedEnv(), seed=3)
+    b = _rollout(QuadrupedEnv(), seed=3)
+    c = _rollout(QuadrupedEnv(), seed=4)
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(x, y)
+    assert not np.array_equal(a[0], c[0])
+
+
+def test_reward_is_sum_of_terms():
+    env = QuadrupedEnv()
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    for _ in range(20):
+        _, reward, terminated, _, info = env.step(env.action_space.sample())
+        terms = [v for k, v in info.items() if k.startswith("reward_")]
+        assert len(terms) == 3
+        assert reward == pytest.approx(sum(terms), abs=1e-12)
+        if terminated:
+            break
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e9, -1e9])
+def test_bad_actions_give_finite_state(value):
+    env = QuadrupedEnv()
+    env.reset(seed=1)
+    for _ in range(10):
+        obs, reward, *_ = env.step(np.full(8, value))
+        assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+    with pytest.raises(ValueError, match="8 entries"):
+        env.step(np.zeros(3))
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_constructs_and_steps(name):
+    env = QuadrupedEnv(preset=name)
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    obs, *_ = env.step(env.action_space.sample())
+    assert obs.shape == env.observation_space.shape
+
+
+def test_standing_feet_do_not_slip_and_rollout_is_a_trajectory():
+    env = QuadrupedEnv(reset_noise_scale=0.0)
+    env.reset(seed=0)
+    feet = env.data.site_xpos[-4:, 0].copy()
+    hold = np.concatenate([env._force / env.max_force * 2 - 1, np.zeros(4)])
+    for _ in range(5):
+        _, _, terminated, _, info = env.step(hold)
+        assert info["contact"].all() and not terminated
+    np.testing.assert_allclose(env.data.site_xpos[-4:, 0], feet, atol=1e-12)
+    traj = env.trajectory()
+    assert isinstance(traj, Trajectory) and traj.time.size == 6
+
+
+def _handmade_trot(name: str) -> Trajectory:
+    """A smooth trot force pattern (LH+RF, then RH+LF), its trunk from integrate_trunk (Eq 6)."""
+    p = preset(name)
+    m, c = p.morphology, p.condition()
+    t = np.linspace(0.0, 1.0, 401)
+    first = t < 0.5
+    on = np.stack([first, ~first, ~first, first], axis=1)
+    share = np.where(HIND, m.hind_mass, m.fore_mass) * 2.2
+    force = share * np.sin(2 * np.pi * t)[:, None] ** 2 * on
+    theta = np.arcsin(0.9 * (m.fore_leg_length - m.hind_leg_length))
+    height = 0.9 * (m.fore_mass * m.fore_leg_length + m.hind_mass * m.hind_leg_length)
+    offset = np.where(HIND, -m.hip_offset, m.shoulder_offset) * np.cos(theta)
+    mid_stance = np.array([0.25, 0.75, 0.75, 0.25])
+    foot = np.broadcast_to(offset + c.stride_length * mid_stance, (t.size, 4))
+    trunk = np.zeros((t.size, 6))
+    trunk[0] = [0.0, height, theta, c.stride_length, 0.0, 0.0]
+    traj = Trajectory(t, trunk, force, foot, m, c)
+    traj.trunk = integrate_trunk(traj)
+    return traj
+
+
+def _replay_errors(traj: Trajectory) -> tuple[float, float]:
+    sim = replay(traj)
+    err = np.abs(sim.trunk - traj.trunk)
+    return float(err[:, :2].max()), float(err[:, 2].max())
+
+
+@pytest.mark.parametrize("name", ["labrador", "dalmatian"])
+def test_replay_matches_eq6(name):
+    """MuJoCo, open loop and unstabilised, matches SciPy's Eq 6 over one stride."""
+    position, pitch = _replay_errors(_handmade_trot(name))
+    assert position < 0.02 and pitch < 0.05
+    assert position < 1e-4 and pitch < 1e-4  # measured ~1e-6: the models are the same
+
+
+@pytest.mark.skipif(not SOLUTION.exists(), reason="no stored optimiser solution")
+def test_replay_matches_optimiser_solution():
+    from optim.solution_file import load_trajectory
+
+    position, pitch = _replay_errors(load_trajectory(SOLUTION))
+    assert position < 0.02 and pitch < 0.05
+
+
+def test_registered_ids_make_and_step():
+    from quadgym.envs import ENV_IDS
+
+    for env_id in ENV_IDS:
+        env = gym.make(env_id)
+        env.reset(seed=0)
+        env.step(env.action_space.sample())
+        env.close()
+    env = gym.make("quadgym/Quadruped-v0", preset="dalmatian", speed=0.5)
+    assert env.unwrapped.condition.speed == 0.5
+    assert env.spec.max_episode_steps == 1000
