@@ -73,14 +73,6 @@ class RadauScheme:
         """(len(tau), d + 1) basis to evaluate the state polynomial at ``tau`` in [0, 1]."""
         return _lagrange_basis(self.points, tau)
 
-    def state_basis_derivative(self, tau) -> np.ndarray:
-        """(len(tau), d + 1) basis of the state polynomial's derivative d/dtau at ``tau``."""
-        tau = np.atleast_1d(np.asarray(tau, dtype=float))
-        out = np.zeros((tau.size, self.degree + 1))
-        for r in range(self.degree + 1):
-            out[:, r] = _basis_polynomial(self.points, r).deriv()(tau)
-        return out
-
     def control_basis(self, tau) -> np.ndarray:
         """(len(tau), d) basis of the control polynomial through tau_1..tau_d."""
         return _lagrange_basis(self.points[1:], tau)

@@ -64,14 +64,6 @@ class CollocatedStride:
         cols = k[:, None] * d + np.arange(d + 1)[None, :]
         return np.einsum("snj,nj->sn", self.states[:, cols], basis)
 
-    def sample_state_rates(self, t) -> np.ndarray:
-        """(16, len(t)) d/dt' of the state polynomials."""
-        k, tau = self._locate(t)
-        d = self.degree
-        basis = self.scheme.state_basis_derivative(tau)
-        cols = k[:, None] * d + np.arange(d + 1)[None, :]
-        return np.einsum("snj,nj->sn", self.states[:, cols], basis) / self.widths[k]
-
     def sample_controls(self, t) -> np.ndarray:
         """(n_u, len(t)) controls from each interval's polynomial through its Radau points."""
         k, tau = self._locate(t)

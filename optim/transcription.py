@@ -102,15 +102,15 @@ class NLPStructure:
 
     @property
     def n_controls(self) -> int:
-        return 3 * N_FORCES + (2 * N_FORCES + len(PAIRS) if self.relaxed else 0)
+        return max(rows.stop for rows in control_rows(self.relaxed).values())
 
     @property
     def n_points(self) -> int:
         return self.intervals * self.degree
 
 
-#: Control row blocks: name -> slice into U's rows.
 def control_rows(relaxed: bool) -> dict[str, slice]:
+    """Control row blocks, name -> slice into U's rows: F'dot, p, q (and s_a, s_b, s_c)."""
     rows = {"force_rate": slice(0, 7), "p": slice(7, 14), "q": slice(14, 21)}
     if relaxed:
         rows |= {"s_a": slice(21, 28), "s_b": slice(28, 31), "s_c": slice(31, 38)}
@@ -221,13 +221,12 @@ class Transcription:
 def _point_function(relaxed: bool) -> ca.Function:
     """Per-collocation-point model: state derivative, path terms, cost integrand parts."""
     x = ca.SX.sym("x", N_STATES)
-    n_u = 3 * N_FORCES + (2 * N_FORCES + len(PAIRS) if relaxed else 0)
-    u = ca.SX.sym("u", n_u)
+    rows = control_rows(relaxed)
+    u = ca.SX.sym("u", NLPStructure(2, relaxed=relaxed).n_controls)
     f = ca.SX.sym("f", 4)
     p = ca.SX.sym("p", len(PARAMETER_NAMES))
     par = ModelParameters(p[0], p[1], p[2], p[3], p[4])
     c1, c2, c3a, c3b, c3c = (p[i] for i in range(5, 10))
-    rows = control_rows(relaxed)
     rate, pos, neg = u[rows["force_rate"]], u[rows["p"]], u[rows["q"]]
     terms = path_terms(x, f, par)
     work = ca.sum1(pos + neg)
