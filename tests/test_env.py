@@ -144,3 +144,28 @@ def test_registered_ids_make_and_step():
     env = gym.make("quadgym/Quadruped-v0", preset="dalmatian", speed=0.5)
     assert env.unwrapped.condition.speed == 0.5
     assert env.spec.max_episode_steps == 1000
+
+
+def test_pickled_env_continues_identically():
+    import pickle
+
+    env = QuadrupedEnv(preset="labrador")
+    env.reset(seed=3)
+    action = np.full(env.action_space.shape, 0.2, dtype=np.float32)
+    env.step(action)
+    clone = pickle.loads(pickle.dumps(env))
+    clone.reset(seed=3)
+    env.reset(seed=3)
+    for _ in range(5):
+        a, b = env.step(action), clone.step(action)
+        np.testing.assert_array_equal(a[0], b[0])
+        assert a[1] == b[1]
+
+
+def test_make_vec_steps_every_copy():
+    envs = gym.make_vec("quadgym/Quadruped-Dalmatian-v0", num_envs=2, vectorization_mode="sync")
+    obs, _ = envs.reset(seed=0)
+    assert obs.shape == (2, *envs.single_observation_space.shape)
+    obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+    assert np.all(np.isfinite(obs)) and reward.shape == (2,)
+    envs.close()
