@@ -40,22 +40,13 @@ class Guess:
 
     def on_mesh(self, widths: np.ndarray, degree: int, relaxed: bool) -> CollocatedStride:
         """Linear interpolation of the guess onto a mesh (controls cut to the structure's)."""
-        empty = CollocatedStride(
-            np.asarray(widths, float),
-            degree,
-            np.zeros((N_STATES, 0)),
-            np.zeros((0, 0)),
-            self.footfalls,
-        )
         n_u = N_CONTROLS_FULL if relaxed else control_rows(False)["q"].stop
 
-        def interp(values, t):
-            return np.stack([np.interp(t, self.times, row) for row in values])
+        def interp(values):
+            return lambda t: np.stack([np.interp(t, self.times, row) for row in values])
 
-        states = interp(self.states, empty.state_times)
-        controls = interp(self.controls[:n_u], empty.control_times)
-        return CollocatedStride(
-            empty.widths, degree, states, controls, np.array(self.footfalls, dtype=float)
+        return CollocatedStride.from_samples(
+            widths, degree, self.footfalls, interp(self.states), interp(self.controls[:n_u])
         )
 
 

@@ -62,8 +62,8 @@ def store_solution(
 ) -> dict:
     """Validate and analyse ``solution``, write its record and solution file to ``store``."""
     m, c = job.morphology, job.condition
-    validity = validate(solution, m, c, job.tolerances)
     trajectory = to_trajectory(solution.stride, m, c)
+    validity = validate(solution, m, c, job.tolerances, trajectory)
     gait = analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
     nlp = solution.structure
     record = {

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,6 +29,28 @@ class CollocatedStride:
     states: np.ndarray
     controls: np.ndarray
     footfalls: np.ndarray
+
+    @classmethod
+    def from_samples(
+        cls,
+        widths: np.ndarray,
+        degree: int,
+        footfalls: np.ndarray,
+        states_at: Callable[[np.ndarray], np.ndarray],
+        controls_at: Callable[[np.ndarray], np.ndarray],
+    ) -> CollocatedStride:
+        """A stride on the mesh ``widths`` whose columns are ``states_at`` / ``controls_at``
+        evaluated at the mesh's state and control times."""
+        mesh = cls(
+            np.asarray(widths, dtype=float),
+            degree,
+            np.zeros((0, 0)),
+            np.zeros((0, 0)),
+            np.array(footfalls, dtype=float),
+        )
+        return replace(
+            mesh, states=states_at(mesh.state_times), controls=controls_at(mesh.control_times)
+        )
 
     @property
     def scheme(self) -> RadauScheme:

@@ -16,7 +16,6 @@ import numpy as np
 from optim.errors import discretisation_errors
 from optim.guess import Guess
 from optim.mesh import CollocatedStride, equidistribute
-from optim.model import N_STATES
 from optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.morphology import Condition, Morphology
 
@@ -182,9 +181,7 @@ def parameter_vector(
 def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> CollocatedStride:
     """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 (>= 0)."""
     relaxed_rows = control_rows(True)
-    w = np.concatenate(
-        [stride.states.ravel(order="F"), stride.controls.ravel(order="F"), stride.footfalls]
-    )
+    w = transcription.pack(stride.states, stride.controls, stride.footfalls)
     raw = transcription.functions["complementarity"](w, parameters)
     reach, order, ventral = (np.array(v) for v in raw[:3])
     slack = np.vstack([np.maximum(-reach, 0), np.maximum(order, 0), np.maximum(-ventral, 0)])
@@ -196,12 +193,9 @@ def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> Col
 
 def _resample(stride: CollocatedStride, widths: np.ndarray) -> CollocatedStride:
     """Sample ``stride``'s polynomials on a new mesh of the same degree."""
-    target = CollocatedStride(
-        widths, stride.degree, np.zeros((N_STATES, 0)), np.zeros((0, 0)), stride.footfalls
+    return CollocatedStride.from_samples(
+        widths, stride.degree, stride.footfalls, stride.sample_states, stride.sample_controls
     )
-    states = stride.sample_states(target.state_times)
-    controls = stride.sample_controls(target.control_times)
-    return replace(target, states=states, controls=controls)
 
 
 @dataclass

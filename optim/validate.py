@@ -23,6 +23,7 @@ from optim.transcription import build_nlp
 from quadgym.checks import check_range
 from quadgym.cost import CostOfTransport, cost_of_transport
 from quadgym.morphology import Condition, Morphology
+from quadgym.trajectory import Trajectory
 
 __all__ = ["Tolerances", "Validity", "validate"]
 
@@ -85,8 +86,13 @@ def validate(
     morphology: Morphology,
     condition: Condition,
     tolerances: Tolerances | None = None,
+    trajectory: Trajectory | None = None,
 ) -> Validity:
-    """Check ``solution`` against ``tolerances`` and recompute its J_tot."""
+    """Check ``solution`` against ``tolerances`` and recompute its J_tot.
+
+    ``trajectory``: the solution's dense sampling (:func:`optim.solution.to_trajectory`), if
+    the caller already has it.
+    """
     tol = tolerances or Tolerances()
     transcription = build_nlp(solution.structure)
     stride, p = solution.stride, solution.parameters
@@ -115,9 +121,9 @@ def validate(
         if not value <= getattr(tol, name)
     ]
     nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
-    cost = cost_of_transport(
-        to_trajectory(stride, morphology, condition), distance=condition.stride_length
-    )
+    if trajectory is None:
+        trajectory = to_trajectory(stride, morphology, condition)
+    cost = cost_of_transport(trajectory, distance=condition.stride_length)
     if not np.isfinite(cost.total):
         reasons.append("cost: J_tot is not finite")
     return Validity(
