@@ -14,11 +14,10 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.integrate import trapezoid
 
 from quadgym.trajectory import Trajectory
 
-__all__ = ["CostOfTransport", "cost_of_transport"]
+__all__ = ["CostOfTransport", "cost_of_transport", "linear_force_rate", "trapezoid_abs"]
 
 
 @dataclass(frozen=True)
@@ -51,12 +50,38 @@ class CostOfTransport:
         return {**asdict(self), "total": self.total, "force_rate_share": self.force_rate_share}
 
 
+def trapezoid_abs(dt, power_start, power_end) -> float:
+    """The trapezoid rule on sum_limbs |v| over intervals; with v = F' l'dot, the limb work.
+
+    Args:
+        dt: interval durations [T], shape (k,) or a scalar for one interval.
+        power_start, power_end: (k, 4) or (4,) values at each interval's start and end, e.g.
+            limb power F' l'dot [m g l_B / T], giving work [m g l_B] (Eq 17).
+    """
+    return float(np.sum(0.5 * (np.abs(power_start) + np.abs(power_end)).T * dt))
+
+
+def linear_force_rate(dt, force_start, force_end) -> float:
+    """Integral of sum_limbs (dF'/dt')^2 for forces linear on each interval (Eq 18 without c'_1).
+
+    Exact for the piecewise-linear interpolant of the samples: (F'_end - F'_start)^2 / dt per
+    interval and limb [(m g)^2 / T]. Arguments as :func:`trapezoid_abs`, with forces [m g].
+    """
+    return float(np.sum((np.subtract(force_end, force_start) ** 2).T / dt))
+
+
 def cost_of_transport(
     trajectory: Trajectory,
     force_rate_coefficient: float | None = None,
     distance: float | None = None,
 ) -> CostOfTransport:
-    """Cost of transport of ``trajectory`` by trapezoidal quadrature of Eq 17-18 over its samples.
+    """Cost of transport of ``trajectory`` by quadrature of Eq 17-18 over its samples.
+
+    Work is the trapezoid rule on |F' l'dot| (:func:`trapezoid_abs`). The force-rate integral
+    is the trapezoid rule on the stored rate squared when the trajectory has one (optimiser
+    solutions, whose rate is a control), else that of the piecewise-linear interpolant of the
+    sampled forces (:func:`linear_force_rate`; environment rollouts, whose forces are exactly
+    piecewise linear), so the environment's per-step reward and this function agree.
 
     Args:
         trajectory: the sampled motion; sample densely, since |F l'dot| has kinks.
@@ -71,11 +96,15 @@ def cost_of_transport(
     d = trajectory.distance if distance is None else distance
     if not d > 0:
         raise ValueError(f"distance must be positive to define a cost of transport, got {d}")
-    per_limb = trajectory.limb_power
-    t = trajectory.time
-    positive = trapezoid(np.clip(per_limb, 0.0, None).sum(axis=1), t)
-    negative = trapezoid(np.clip(-per_limb, 0.0, None).sum(axis=1), t)
-    rate = trapezoid((trajectory.force_rate_or_gradient() ** 2).sum(axis=1), t)
+    p = trajectory.limb_power
+    dt = np.diff(trajectory.time)
+    positive = trapezoid_abs(dt, np.clip(p[:-1], 0.0, None), np.clip(p[1:], 0.0, None))
+    negative = trapezoid_abs(dt, np.clip(p[:-1], None, 0.0), np.clip(p[1:], None, 0.0))
+    if trajectory.force_rate is None:
+        rate = linear_force_rate(dt, trajectory.force[:-1], trajectory.force[1:])
+    else:
+        r2 = trajectory.force_rate**2
+        rate = trapezoid_abs(dt, r2[:-1], r2[1:])
     return CostOfTransport(
         work=float((positive + negative) / d),
         force_rate=float(c1 * rate / d),

@@ -15,7 +15,9 @@ from quadgym.dynamics import integrate_trunk  # noqa: E402
 from quadgym.envs.quadruped_v0 import QuadrupedEnv, replay  # noqa: E402
 from quadgym.trajectory import HIND  # noqa: E402
 
-SOLUTION = Path("/tmp/dal50b/refined/guess_000038.npz")
+DATA = Path(__file__).parent / "data"
+#: Polished optimiser solutions (48 intervals): Dalmatian singlefoot, Labrador trot.
+SOLUTIONS = [DATA / "dalmatian_singlefoot.npz", DATA / "labrador_trot.npz"]
 
 
 def _rollout(env, seed, n=30):
@@ -125,12 +127,71 @@ def test_replay_matches_eq6(name):
     assert position < 1e-4 and pitch < 1e-4  # measured ~1e-6: the models are the same
 
 
-@pytest.mark.skipif(not SOLUTION.exists(), reason="no stored optimiser solution")
-def test_replay_matches_optimiser_solution():
+@pytest.mark.parametrize("path", SOLUTIONS, ids=lambda p: p.stem)
+def test_replay_matches_optimiser_solution(path):
     from optim.solution_file import load_trajectory
 
-    position, pitch = _replay_errors(load_trajectory(SOLUTION))
+    position, pitch = _replay_errors(load_trajectory(path))
     assert position < 0.02 and pitch < 0.05
+    assert position < 1e-3 and pitch < 1e-3  # measured ~2e-4: the solution's collocation error
+
+
+def test_optimum_through_the_env_rules_for_one_stride():
+    """The Labrador trot, driven open loop through the env's own leg rules, costs what it
+    cost in the optimiser (within the rules' step quantisation) and reads as a trot."""
+    from optim.solution_file import load_trajectory
+    from quadgym.cost import cost_of_transport
+    from quadgym.envs.open_loop import OpenLoop
+    from quadgym.gait import analyse_gait
+
+    optimum = load_trajectory(DATA / "labrador_trot.npz")
+    env = QuadrupedEnv(preset="labrador")
+    (stride,) = OpenLoop(env, optimum).run(strides=1)
+    j_opt = cost_of_transport(optimum).total
+    assert stride["stride_cost_of_transport"] == pytest.approx(j_opt, rel=0.02)  # 0.6 %
+    assert stride["stride_distance"] == pytest.approx(env.condition.stride_length, rel=0.05)
+    assert analyse_gait(env.trajectory()).gait == "trot"
+
+
+def test_stride_cost_is_the_shared_cost_function_of_the_rollout():
+    from optim.solution_file import load_trajectory
+    from quadgym.cost import cost_of_transport
+    from quadgym.envs.open_loop import OpenLoop
+
+    env = QuadrupedEnv(preset="labrador")
+    loop = OpenLoop(env, load_trajectory(DATA / "labrador_trot.npz"))
+    env.reset(options=loop.reset_options())
+    rewards = []
+    for k in range(50):
+        _, _, terminated, _, info = env.step(loop.action(k))
+        rewards.append(info["reward_cost"])
+        assert not terminated
+    rollout = env.trajectory()
+    shared = cost_of_transport(rollout)
+    assert info["stride_cost_of_transport"] == pytest.approx(shared.total, rel=1e-9)
+    assert info["stride_work"] == pytest.approx(shared.work, rel=1e-9)
+    assert info["stride_force_rate"] == pytest.approx(shared.force_rate, rel=1e-9)
+    stride_length = env.condition.stride_length
+    per_d = cost_of_transport(rollout, distance=stride_length).total
+    assert -sum(rewards) == pytest.approx(per_d, rel=1e-9)
+    assert 0.0 < shared.force_rate < shared.work
+
+
+def test_reset_options_start_from_a_given_state():
+    env = QuadrupedEnv()
+    state = {
+        "trunk": [0.0, 0.7, -0.1, 2.0, 0.0, 0.0],
+        "foot": [0.1, -0.5, 0.6, 0.4],
+        "force": [0.5, 0.0, 0.0, 0.5],
+    }
+    obs, _ = env.reset(seed=0, options=state)
+    np.testing.assert_allclose(env.trunk_state(), state["trunk"], atol=1e-12)
+    np.testing.assert_array_equal(obs[21:25], [1, 0, 0, 1])
+    np.testing.assert_allclose(obs[17:21], state["force"])
+    with pytest.raises(ValueError, match="'foot'"):
+        env.reset(options={"trunk": state["trunk"], "force": state["force"]})
+    with pytest.raises(ValueError, match="swing"):
+        env.reset(options={**state, "contact": [True, False, False, False]})
 
 
 def test_registered_ids_make_and_step():

@@ -12,13 +12,17 @@ default) and ``g = 9.81 m/s^2``.
   ``m'_F m`` and ``m'_H m`` at shoulder and hip (Table 1). The sphere geoms are visual only.
 - Legs: massless axial force elements. Each limb is a spatial tendon from its shoulder/hip site
   to a foot anchor site on a mocap body that the environment places on the ground at touchdown;
-  a ``motor`` actuator on the tendon applies the axial force. A positive control lengthens the
-  tendon, i.e. pushes the trunk away from the foot (Eq 5); no torque acts at shoulder or hip.
+  an actuator on the tendon applies the axial force. Its activation is the force F [N] and its
+  control the force RATE dF/dt [N/s] (``dyntype="integrator"``, activation limited to
+  [0, F_max]), so the force is continuous and piecewise linear when the control is held per
+  step, exactly integrated by RK4: the force rate is a control, as in the optimiser (Eq 20).
+  A positive force lengthens the tendon, i.e. pushes the trunk away from the foot (Eq 5); no
+  torque acts at shoulder or hip.
   Left and right limbs sit at y = +-``LATERAL_OFFSET`` l_B for rendering only: tendon and
   anchor share y, so the force stays in the sagittal plane.
 - Ground: a visual plane. All contacts are disabled (``<flag contact="disable"/>``); the
   environment checks "trunk above ground" (Eq 9) in Python.
-- Integrator RK4, timestep ``T / substeps_per_stride`` (default T/1000).
+- Integrator RK4, timestep ``T / substeps_per_stride``.
 """
 
 from __future__ import annotations
@@ -45,7 +49,7 @@ def make_xml(
     condition: Condition,
     mass: float = 1.0,
     max_force: float = 3.0,
-    substeps_per_stride: int = 1000,
+    substeps_per_stride: int = 50,
 ) -> str:
     """The MJCF text of the quadruped.
 
@@ -53,7 +57,7 @@ def make_xml(
         morphology: body proportions; ``body_length`` sets the metre scale.
         condition: the task; sets the stride period T and so the timestep.
         mass: body mass m [kg], > 0.
-        max_force: F'_max, largest axial leg force [m g], > 0 (the actuator's control range).
+        max_force: F'_max, largest axial leg force [m g], > 0 (the actuator's activation range).
         substeps_per_stride: MuJoCo steps per stride period T, >= 10.
     """
     if not mass > 0:
@@ -85,7 +89,8 @@ def make_xml(
             f'<site site="{_limb_site(limb)}"/><site site="foot_{limb}"/></spatial>'
         )
         motors.append(
-            f'<motor name="leg_{limb}" tendon="leg_{limb}" gear="1" ctrlrange="0 {f_max:.9g}"/>'
+            f'<general name="leg_{limb}" tendon="leg_{limb}" dyntype="integrator" '
+            f'gainprm="1" actlimited="true" actrange="0 {f_max:.9g}"/>'
         )
     nl = "\n      "
     return f"""<mujoco model="quadgym_quadruped">

@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 from scipy.interpolate import interp1d
 
+from quadgym.cost import linear_force_rate, trapezoid_abs
 from quadgym.envs.model import GRAVITY, make_xml
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
@@ -18,6 +19,8 @@ from quadgym.trajectory import HIND, Trajectory
 __all__ = ["QuadrupedEnv", "replay"]
 
 _OBS_SIZE = 28
+#: What NaN entries of an action are replaced by: no force, no touchdown offset.
+_NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
 
 
 class QuadrupedEnv(gym.Env):
@@ -46,67 +49,81 @@ class QuadrupedEnv(gym.Env):
     | 0-3 | axial force command of LH, RH, LF, RF               | F'_cmd = (a+1)/2 F'_max [m g]|
     | 4-7 | touchdown offset of LH, RH, LF, RF                  | a * max_touchdown_offset[l_B]|
 
-    Leg rules, evaluated per limb at the start of every env step, in this order:
+    Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride`` [T]):
 
-    1. Liftoff: a planted foot lifts off when its applied force F' and its new command are both
-       <= ``contact_threshold``, or when its leg is longer than its standing length l'_max.
-    2. Touchdown: a foot that was in swing at the start of the step touches down when its
-       command is > ``contact_threshold`` and the foot point (x'_attach + offset, 0) is within
-       l'_max of its shoulder/hip; the anchor is placed there and stays until liftoff. Otherwise
-       it stays in swing (a foot lifted in step k can touch down in step k+1 at the earliest).
-    3. Force: over the step the force ramps linearly from the applied force at the end of the
-       previous step to the command (so F'dot is finite and penalised), and is applied only
-       while the foot is planted and the leg is no longer than l'_max (Eq 7, checked at every
-       MuJoCo step); otherwise it is 0. A swing leg's force is 0.
+    1. Touchdown: a foot in swing touches down at the start of the step when its command is
+       > ``contact_threshold`` and its shoulder/hip is lower than l'_max; the anchor is placed
+       at (x'_attach + offset, 0), the offset clipped to the leg's reach
+       +-sqrt(l'_max^2 - y'_attach^2), and stays there until liftoff.
+    2. Force: the axial force F' is continuous and ramps linearly over the step from its value
+       at the step's start to its target: the command for a planted foot whose command is
+       > ``contact_threshold``, else 0 (a swing leg's force is 0). So F'dot is finite and
+       penalised. MuJoCo integrates this exactly (the actuator's control is the force rate).
+    3. Eq 7: if a loaded leg would end the step longer than its standing length l'_max, the
+       step is re-run with that leg's target 0; so F' = 0 wherever l' > l'_max at the step
+       boundaries (as the optimiser enforces Eq 7 at its collocation points). The force then
+       falls to 0 within one step, which the force-rate term charges as (dF')^2 / dt': a
+       penalty that grows as the step shrinks, so a policy learns to unload before full
+       extension.
+    4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
 
     Bad actions: NaN entries are replaced by the neutral value (-1 for a force, i.e. zero
     force; 0 for an offset), +-inf and out-of-range values are clipped to [-1, 1]. A wrong shape
     raises ``ValueError``.
 
     ## Observation space
-    ``Box(-inf, inf, (28,), float64)``, the x position is excluded.
+    ``Box(low, high, (28,), float64)``; the x position is excluded. Observations are clipped to
+    the bounds below (states that reach them are terminal or implausible).
 
-    | Num   | Observation                                              | Unit          |
-    |-------|----------------------------------------------------------|---------------|
-    | 0     | COM height y'                                            | l_B           |
-    | 1     | pitch theta (shoulder up > 0)                            | rad           |
-    | 2     | fore-aft velocity x'dot                                  | l_B / T       |
-    | 3     | vertical velocity y'dot                                  | l_B / T       |
-    | 4     | pitch rate theta dot                                     | rad / T       |
-    | 5-8   | leg length / l'_max of LH, RH, LF, RF (0 in swing)       | 1             |
-    | 9-12  | leg length rate l'dot (0 in swing)                       | l_B / T       |
-    | 13-16 | foot x' minus shoulder/hip x' (0 in swing)               | l_B           |
-    | 17-20 | applied axial force F'                                   | m g           |
-    | 21-24 | contact flags (1 planted, 0 swing)                       | 1             |
-    | 25-26 | phase clock sin(2 pi t'), cos(2 pi t')                   | 1             |
-    | 27    | target mean fore-aft speed D' (one stride per T)         | l_B / T       |
+    | Num   | Observation                                              | Unit     | Bound     |
+    |-------|----------------------------------------------------------|----------|-----------|
+    | 0     | COM height y'                                            | l_B      | [0, 3]    |
+    | 1     | pitch theta (shoulder up > 0)                            | rad      | +-pi      |
+    | 2     | fore-aft velocity x'dot                                  | l_B / T  | +-10 D'   |
+    | 3     | vertical velocity y'dot                                  | l_B / T  | +-10 D'   |
+    | 4     | pitch rate theta dot                                     | rad / T  | +-20 pi   |
+    | 5-8   | leg length / l'_max of LH, RH, LF, RF (0 in swing)       | 1        | [0, 2]    |
+    | 9-12  | leg length rate l'dot (0 in swing)                       | l_B / T  | +-10 D'   |
+    | 13-16 | foot x' minus shoulder/hip x' (0 in swing)               | l_B      | +-2       |
+    | 17-20 | axial force F'                                           | m g      | [0, F'max]|
+    | 21-24 | contact flags (1 planted, 0 swing)                       | 1        | [0, 1]    |
+    | 25-26 | phase clock sin(2 pi t'), cos(2 pi t')                   | 1        | +-1       |
+    | 27    | target mean fore-aft speed D' (one stride per T)         | l_B / T  | [0, 10]   |
 
     ## Rewards
-    Per env step of duration dt' = frame_skip / substeps_per_stride [T]:
+    Per env step k, from t'_k to t'_k+1 = t'_k + dt' [T], with F' and l'dot at both ends:
 
-    - ``reward_cost = -cost_weight * (sum_limbs sum_substeps (|F' l'dot| + c'_1 F'dot^2) dt')
-      / D'``: the step's increment of the cost of transport J_tot (Eq 19, the same integrand as
-      :func:`quadgym.cost.cost_of_transport`, divided by the stride length D'). Over one
-      stride its sum is -J_tot (with D' in place of the distance actually travelled).
+    - ``reward_cost = -cost_weight * (W_k + c'_1 R_k) / D'``, the step's increment of the cost
+      of transport J_tot (Eq 17-19), computed by the shared functions
+      :func:`quadgym.cost.trapezoid_abs` (W_k = dt'/2 sum_limbs |F' l'dot|_k + |F' l'dot|_k+1)
+      and :func:`quadgym.cost.linear_force_rate` (R_k = sum_limbs (F'_k+1 - F'_k)^2 / dt',
+      exact for the linear ramp). These are the quadratures that
+      :func:`quadgym.cost.cost_of_transport` applies to :meth:`trajectory`, so the env's
+      per-stride figures equal the shared cost function on the recorded rollout.
     - ``reward_speed = -speed_weight * ((x'dot_step - D') / D')^2 dt'``, with x'dot_step the
       step's mean fore-aft speed.
     - ``reward_alive = healthy_reward * dt'`` while not terminated, else 0.
 
     ``reward = reward_cost + reward_speed + reward_alive``. All terms scale with dt', so their
-    sums over a stride are per-stride figures independent of ``frame_skip``.
+    sums over a stride are per-stride figures independent of the step length.
 
     ``info`` holds each ``reward_<term>``, ``force`` (4, m g), ``contact`` (4, bool),
     ``x_position`` [l_B], ``x_velocity`` [l_B/T], ``time`` [T], ``work`` and ``force_rate``
-    (the step's cost parts, per D') and, on the step that completes a stride,
-    ``stride_cost_of_transport`` (J_tot of that stride divided by the distance actually
-    travelled, as :func:`quadgym.cost.cost_of_transport` does), ``stride_work``,
-    ``stride_force_rate`` and ``stride_distance``.
+    (the step's cost parts, per D') and, on the step that completes a stride (t' reaches an
+    integer), ``stride_cost_of_transport`` (that stride's work + force-rate cost divided by the
+    distance actually travelled, as :func:`quadgym.cost.cost_of_transport` does),
+    ``stride_work``, ``stride_force_rate`` and ``stride_distance``.
 
     ## Starting state
     All four feet planted below their shoulder/hip, hip at 0.95 l'_Hmax and shoulder at
     0.95 l'_Fmax above ground, fore-aft speed D' [l_B/T], each leg carrying half its pair's
     static share (m'_H / 2 hind, m'_F / 2 fore). Uniform noise of +-``reset_noise_scale`` is
     added to each of the six trunk states (normalised units).
+
+    ``reset(options=...)`` starts from a given state instead (no noise): ``"trunk"`` (6,) as
+    :meth:`trunk_state`, ``"foot"`` (4,) fore-aft foot positions [l_B], ``"force"`` (4,) axial
+    forces [m g] and optionally ``"contact"`` (4,) planted flags (default: force > 0); e.g. the
+    first sample of an optimiser solution. Forces of feet in swing must be 0.
 
     ## Episode end
     ``terminated`` when the shoulder or hip reaches the ground (Eq 9), |theta| exceeds
@@ -116,7 +133,8 @@ class QuadrupedEnv(gym.Env):
     ``preset`` (Table 2 name, supplies defaults), ``morphology``, ``speed`` (U'_H),
     ``stride_length`` (D'), ``force_rate_coefficient`` (c'_1; ``None``: the paper's scaling
     c'_1D T_hat_D / T_hat), ``cost_weight``, ``speed_weight``, ``healthy_reward``,
-    ``frame_skip``, ``substeps_per_stride`` (MuJoCo timestep = T / this), ``max_force``
+    ``frame_skip`` (MuJoCo steps per env step), ``substeps_per_stride`` (MuJoCo RK4 timestep =
+    T / this; default 50 with ``frame_skip`` 1, i.e. 50 env steps per stride), ``max_force``
     (F'_max, m g), ``max_touchdown_offset`` (l_B), ``max_pitch`` (rad), ``contact_threshold``
     (m g), ``reset_noise_scale``, ``mass`` (kg, physical scale only), ``render_mode``
     (``None`` or ``"rgb_array"``), ``width``, ``height``.
@@ -137,8 +155,8 @@ class QuadrupedEnv(gym.Env):
         cost_weight: float = 1.0,
         speed_weight: float = 1.0,
         healthy_reward: float = 1.0,
-        frame_skip: int = 20,
-        substeps_per_stride: int = 1000,
+        frame_skip: int = 1,
+        substeps_per_stride: int = 50,
         max_force: float = 3.0,
         max_touchdown_offset: float = 0.5,
         max_pitch: float = 0.8,
@@ -191,17 +209,33 @@ class QuadrupedEnv(gym.Env):
         self._lb = self.morphology.body_length
         self._weight = self.mass * GRAVITY
         self._c1 = self.condition.force_rate_coefficient(self.morphology)
-        self._sub_dt = 1.0 / self.substeps_per_stride  # [T]
-        self.dt_normalised = self.frame_skip * self._sub_dt  # [T]
+        self.dt_normalised = self.frame_skip / self.substeps_per_stride  # [T]
         self._max_length = np.where(
             HIND, self.morphology.hind_leg_length, self.morphology.fore_leg_length
         )
+        self._max_tendon = self._max_length * self._lb  # [m]
+        self._rate_scale = self._period / self._lb  # tendon velocity [m/s] -> l'dot [l_B/T]
+        self._inverse_dt = 1.0 / self.dt  # [1/s]
         self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (_OBS_SIZE,), np.float64)
+        self._obs_low, self._obs_high = self._observation_bounds()
+        self.observation_space = spaces.Box(self._obs_low, self._obs_high, dtype=np.float64)
         self._renderer = None
-        self._reset_state()
+        self._reset_state(self._standing())
+
+    def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the observation table in the class docstring."""
+        v, pi = 10.0 * self.condition.stride_length, math.pi
+        high = np.array(
+            [3.0, pi, v, v, 20 * pi, *[2.0] * 4, *[v] * 4, *[2.0] * 4]
+            + [self.max_force] * 4
+            + [1.0] * 6
+            + [10.0]
+        )
+        low = -high
+        low[[0, *range(5, 9), *range(17, 25), 27]] = 0.0
+        return low, high
 
     # -- units and kinematics ------------------------------------------------------------------
     @property
@@ -217,19 +251,19 @@ class QuadrupedEnv(gym.Env):
             [q[0] / self._lb, q[1] / self._lb, q[2], v[0] * s, v[1] * s, v[2] * self._period]
         )
 
-    def _attachment(self, trunk: np.ndarray) -> np.ndarray:
-        """(4, 2) shoulder/hip positions [l_B]."""
-        axis = np.array([math.cos(trunk[2]), math.sin(trunk[2])])
-        return trunk[None, :2] + self._offset[:, None] * axis[None, :]
+    def _attachment_x(self) -> np.ndarray:
+        """(4,) fore-aft shoulder/hip positions [l_B] (Eq 2-3)."""
+        q = self.data.qpos
+        return q[0] / self._lb + self._offset * math.cos(q[2])
 
-    def _leg_length(self) -> np.ndarray:
-        return self.data.ten_length / self._lb
-
-    def _leg_rate(self) -> np.ndarray:
-        return self.data.ten_velocity * self._period / self._lb
+    def _attachment_y(self) -> np.ndarray:
+        """(4,) shoulder/hip heights [l_B] (Eq 2-3)."""
+        q = self.data.qpos
+        return q[1] / self._lb + self._offset * math.sin(q[2])
 
     # -- episode -------------------------------------------------------------------------------
-    def _reset_state(self, noise: np.ndarray | None = None):
+    def _standing(self, noise: np.ndarray | None = None) -> dict:
+        """The default starting state (see the class docstring) as reset options."""
         m = self.morphology
         h = 0.95
         theta = math.asin(max(-1.0, min(1.0, h * (m.fore_leg_length - m.hind_leg_length))))
@@ -237,142 +271,162 @@ class QuadrupedEnv(gym.Env):
         trunk = np.array([0.0, y, theta, self.condition.stride_length, 0.0, 0.0])
         if noise is not None:
             trunk = trunk + noise
-        self._set_trunk(trunk)
-        self._contact = np.ones(4, dtype=bool)
-        self._foot = self._attachment(trunk)[:, 0].copy()
-        self._place_feet()
-        self._force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)
-        self.data.ctrl[:] = self._force * self._weight
-        mujoco.mj_forward(self.model, self.data)
-        self._time = 0.0
-        self._stride_index = 0
-        self._stride_work = self._stride_rate = 0.0
-        self._stride_start_x = trunk[0]
-        self._history = [self._sample()]
+        attach_x = trunk[0] + self._offset * math.cos(theta)
+        force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)
+        return {"trunk": trunk, "foot": attach_x, "force": force}
 
-    def _set_trunk(self, trunk: np.ndarray):
+    def _reset_state(self, options: dict):
+        trunk = _option(options, "trunk", 6)
+        force = _option(options, "force", 4)
+        self._foot = _option(options, "foot", 4).copy()
+        contact = options.get("contact")
+        self._contact = force > 0 if contact is None else np.array(contact, dtype=bool)
+        if np.any(force < 0) or np.any(force[~self._contact] != 0):
+            raise ValueError("options['force'] must be >= 0, and 0 for feet in swing")
         mujoco.mj_resetData(self.model, self.data)
         s = self._lb / self._period
         self.data.qpos[:] = [trunk[0] * self._lb, trunk[1] * self._lb, trunk[2]]
         self.data.qvel[:] = [trunk[3] * s, trunk[4] * s, trunk[5] / self._period]
-
-    def _place_feet(self):
         self.data.mocap_pos[:, 0] = self._foot * self._lb
-
-    def _sample(self):
-        return self._time, self.trunk_state(), self._force.copy(), self._foot.copy()
+        self._force = force.copy()
+        self.data.act[:] = self._force * self._weight
+        mujoco.mj_forward(self.model, self.data)
+        self._power = self._force * self.data.ten_velocity * self._rate_scale
+        self._time = 0.0
+        self._stride_index = 0
+        self._stride_work = self._stride_rate = 0.0
+        self._stride_start_x = trunk[0]
+        self._history = [(self._time, trunk, self._force, self._foot.copy())]
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        s = self.reset_noise_scale
-        self._reset_state(self.np_random.uniform(-s, s, size=6))
+        if options:
+            self._reset_state(options)
+        else:
+            s = self.reset_noise_scale
+            self._reset_state(self._standing(self.np_random.uniform(-s, s, size=6)))
         return self._get_obs(), self._get_info()
 
     def _sanitise(self, action) -> np.ndarray:
         a = np.array(action, dtype=np.float64).reshape(-1)
         if a.shape != (8,):
             raise ValueError(f"action must have 8 entries, got shape {np.shape(action)}")
-        neutral = np.array([-1.0] * 4 + [0.0] * 4)
-        a = np.where(np.isnan(a), neutral, a)
-        return np.clip(a, -1.0, 1.0)
+        if a.min() >= -1.0 and a.max() <= 1.0:  # False for NaN
+            return a
+        nan = np.isnan(a)
+        a[nan] = _NEUTRAL_ACTION[nan]
+        return np.clip(a, -1.0, 1.0, out=a)
+
+    def _touch_down(self, down: np.ndarray, offset: np.ndarray) -> None:
+        """Rule 1: plant each swing foot in ``down`` whose shoulder/hip is low enough."""
+        height = self._attachment_y()
+        down = down & (height < self._max_length)
+        reach = np.sqrt(np.clip(self._max_length**2 - height**2, 0.0, None))
+        offset = np.clip(offset, -reach, reach)
+        self._foot = np.where(down, self._attachment_x() + offset, self._foot)
+        self._contact = self._contact | down
+        self.data.mocap_pos[:, 0] = self._foot * self._lb
+        self._history[-1] = (*self._history[-1][:3], self._foot.copy())
+
+    def _advance(self, target: np.ndarray) -> np.ndarray:
+        """Rules 2-3: ramp each force to ``target`` over one env step; returns the end forces."""
+        data, weight = self.data, self._weight
+        saved = (data.qpos.copy(), data.qvel.copy(), data.time)
+        start = self._force * weight
+        while True:
+            data.act[:] = start
+            data.ctrl[:] = (target * weight - start) * self._inverse_dt
+            mujoco.mj_step(self.model, data, nstep=self.frame_skip)
+            mujoco.mj_forward(self.model, data)  # tendon lengths and rates at the new state
+            over = data.ten_length > self._max_tendon
+            if not over.any() or not (over & (target > 0.0)).any():
+                return target
+            target = np.where(over, 0.0, target)
+            data.qpos[:], data.qvel[:], data.time = saved
 
     def step(self, action):
         a = self._sanitise(action)
-        command = (a[:4] + 1.0) / 2.0 * self.max_force  # [m g]
-        offset = a[4:] * self.max_touchdown_offset  # [l_B]
-        x_before = self.data.qpos[0] / self._lb
-        self._update_contacts(command, offset)
+        command = (a[:4] + 1.0) * (0.5 * self.max_force)  # [m g]
+        x_before = self.data.qpos[0]
+        on = command > self.contact_threshold
+        down = on & ~self._contact
+        if down.any():
+            self._touch_down(down, a[4:] * self.max_touchdown_offset)
+        force = self._advance(np.where(on & self._contact, command, 0.0))
 
-        f_start = self._force.copy()
-        f_prev = f_start
-        work = rate = 0.0
-        dt = self._sub_dt
-        for k in range(1, self.frame_skip + 1):
-            ramp = f_start + (command - f_start) * (k / self.frame_skip)
-            gate = self._contact & (self._leg_length() <= self._max_length)
-            f = np.where(gate, ramp, 0.0)
-            rate_before = self._leg_rate()
-            self.data.ctrl[:] = f * self._weight
-            mujoco.mj_step(self.model, self.data)
-            l_dot = 0.5 * (rate_before + self._leg_rate())
-            work += float(np.sum(np.abs(f * l_dot))) * dt
-            rate += self._c1 * float(np.sum(((f - f_prev) / dt) ** 2)) * dt
-            f_prev = f
-        self._force = f_prev
-        self._time += self.dt_normalised
-        self._history.append(self._sample())
+        dt = self.dt_normalised
+        power = force * self.data.ten_velocity * self._rate_scale
+        work = trapezoid_abs(dt, self._power, power)
+        rate = self._c1 * linear_force_rate(dt, self._force, force)
+        self._force, self._power = force, power
+        self._contact = self._contact & (force > 0.0)
+        self._time += dt
+        trunk = self.trunk_state()
+        self._history.append((self._time, trunk, force, self._foot))
 
         d = self.condition.stride_length
-        trunk = self.trunk_state()
         terminated = self._terminated(trunk)
-        x_velocity = (trunk[0] - x_before) / self.dt_normalised
-        reward_info = {
-            "reward_cost": -self.cost_weight * (work + rate) / d,
-            "reward_speed": -self.speed_weight * ((x_velocity - d) / d) ** 2 * self.dt_normalised,
-            "reward_alive": 0.0 if terminated else self.healthy_reward * self.dt_normalised,
-        }
-        reward = sum(reward_info.values())
+        x_velocity = (trunk[0] - x_before / self._lb) / dt
+        reward_cost = -self.cost_weight * (work + rate) / d
+        reward_speed = -self.speed_weight * ((x_velocity - d) / d) ** 2 * dt
+        reward_alive = 0.0 if terminated else self.healthy_reward * dt
         info = {
-            **reward_info,
-            **self._get_info(),
+            "reward_cost": reward_cost,
+            "reward_speed": reward_speed,
+            "reward_alive": reward_alive,
+            "force": force.copy(),
+            "contact": self._contact.copy(),
+            "x_position": trunk[0],
+            "time": self._time,
             "x_velocity": x_velocity,
             "work": work / d,
             "force_rate": rate / d,
         }
         self._stride_work += work
         self._stride_rate += rate
-        if math.floor(self._time + 1e-9) > self._stride_index:
-            distance = trunk[0] - self._stride_start_x
-            info["stride_distance"] = distance
-            info["stride_work"] = self._stride_work / distance
-            info["stride_force_rate"] = self._stride_rate / distance
-            info["stride_cost_of_transport"] = (self._stride_work + self._stride_rate) / distance
-            self._stride_index += 1
-            self._stride_work = self._stride_rate = 0.0
-            self._stride_start_x = trunk[0]
-        return self._get_obs(), float(reward), terminated, False, info
+        if self._time + 1e-9 >= self._stride_index + 1:
+            info.update(self._close_stride(trunk[0]))
+        reward = reward_cost + reward_speed + reward_alive
+        return self._get_obs(trunk), reward, terminated, False, info
 
-    def _update_contacts(self, command: np.ndarray, offset: np.ndarray):
-        thr = self.contact_threshold
-        was_swing = ~self._contact
-        lift = self._contact & (
-            ((self._force <= thr) & (command <= thr)) | (self._leg_length() > self._max_length)
-        )
-        self._contact &= ~lift
-        self._force = np.where(lift, 0.0, self._force)
-        attach = self._attachment(self.trunk_state())
-        reach = np.hypot(offset, attach[:, 1]) <= self._max_length
-        down = was_swing & (command > thr) & reach
-        self._foot = np.where(down, attach[:, 0] + offset, self._foot)
-        self._contact |= down
-        self._force = np.where(self._contact, self._force, 0.0)
-        self._place_feet()
-        mujoco.mj_forward(self.model, self.data)
+    def _close_stride(self, x: float) -> dict:
+        """Per-stride figures at the step that completes a stride; starts the next stride."""
+        distance = x - self._stride_start_x
+        figures = {
+            "stride_distance": distance,
+            "stride_work": self._stride_work / distance,
+            "stride_force_rate": self._stride_rate / distance,
+            "stride_cost_of_transport": (self._stride_work + self._stride_rate) / distance,
+        }
+        self._stride_index += 1
+        self._stride_work = self._stride_rate = 0.0
+        self._stride_start_x = x
+        return figures
 
     def _terminated(self, trunk: np.ndarray) -> bool:
-        if not np.all(np.isfinite(trunk)):
+        y, theta = float(trunk[1]), float(trunk[2])
+        if not (math.isfinite(trunk.sum()) and abs(theta) <= self.max_pitch):
             return True
-        attach = self._attachment(trunk)
-        return bool(np.min(attach[:, 1]) <= 0.0 or abs(trunk[2]) > self.max_pitch)
+        m, sin = self.morphology, math.sin(theta)
+        return y + min(-m.hip_offset * sin, m.shoulder_offset * sin) <= 0.0  # Eq 9
 
-    def _get_obs(self) -> np.ndarray:
-        trunk = self.trunk_state()
+    def _get_obs(self, trunk: np.ndarray | None = None) -> np.ndarray:
+        trunk = self.trunk_state() if trunk is None else trunk
         c = self._contact
-        length = np.where(c, self._leg_length() / self._max_length, 0.0)
-        rate = np.where(c, self._leg_rate(), 0.0)
-        foot = np.where(c, self._foot - self._attachment(trunk)[:, 0], 0.0)
-        phase = 2 * math.pi * self._time
-        return np.concatenate(
+        obs = np.concatenate(
             [
                 trunk[1:],
-                length,
-                rate,
-                foot,
+                self.data.ten_length / self._max_tendon,
+                self.data.ten_velocity * self._rate_scale,
+                self._foot - self._attachment_x(),
                 self._force,
-                c.astype(float),
-                [math.sin(phase), math.cos(phase), self.condition.stride_length],
+                c,
+                [math.sin(2 * math.pi * self._time), math.cos(2 * math.pi * self._time)],
+                [self.condition.stride_length],
             ]
         )
+        obs[5:17].reshape(3, 4)[:, ~c] = 0.0  # leg length, rate and foot are 0 in swing
+        return np.clip(obs, self._obs_low, self._obs_high, out=obs)
 
     def _get_info(self) -> dict:
         return {
@@ -386,8 +440,9 @@ class QuadrupedEnv(gym.Env):
     def trajectory(self) -> Trajectory:
         """The episode so far as a :class:`~quadgym.trajectory.Trajectory`, one sample per step.
 
-        Forces are the values applied at the end of each step; sample coarsely spaced, so the
-        shared cost function on it approximates the env's per-MuJoCo-step accumulation.
+        Forces are exactly piecewise linear between the samples, and each sample's foot is the
+        one the limb acts through in the step that follows, so
+        :func:`quadgym.cost.cost_of_transport` of it reproduces the env's cost terms.
         """
         time, trunk, force, foot = (np.array(v) for v in zip(*self._history, strict=True))
         return Trajectory(time, trunk, force, foot, self.morphology, self.condition)
@@ -418,16 +473,26 @@ class QuadrupedEnv(gym.Env):
             self._renderer = None
 
 
+def _option(options: dict, key: str, size: int) -> np.ndarray:
+    """``options[key]`` as a finite float array of shape (size,), or a ValueError."""
+    if key not in options:
+        raise ValueError(f"reset options need {key!r} (shape ({size},)), got {sorted(options)}")
+    value = np.array(options[key], dtype=float).reshape(-1)
+    if value.shape != (size,) or not np.all(np.isfinite(value)):
+        raise ValueError(f"options[{key!r}] must be {size} finite numbers, got {options[key]!r}")
+    return value
+
+
 def replay(
     trajectory: Trajectory, substeps_per_stride: int = 1000, mass: float = 1.0
 ) -> Trajectory:
     """Simulate ``trajectory``'s forces and feet open loop in MuJoCo from its first trunk state.
 
-    Each MuJoCo step (RK4, dt' = 1 / ``substeps_per_stride``) holds the force interpolated
-    linearly at the step's midpoint and the foot of the previous sample (as
-    :func:`quadgym.dynamics.integrate_trunk`). No feedback or stabilisation is applied; Eq 7 is
-    not enforced (the forces are taken as given). The simulated states are interpolated
-    linearly from the MuJoCo grid onto ``trajectory.time``.
+    On each MuJoCo step (RK4, dt' = 1 / ``substeps_per_stride``) the force ramps linearly
+    between the trajectory's forces interpolated at the step's ends (the actuator's control is
+    the force rate), and each foot is that of the trajectory's sample at or before the step's
+    start. No feedback or stabilisation is applied; Eq 7 is not enforced (the forces are taken
+    as given). The simulated states are interpolated linearly onto ``trajectory.time``.
 
     Returns:
         A Trajectory with the simulated trunk and the input forces and feet.
@@ -438,21 +503,21 @@ def replay(
     data = mujoco.MjData(model)
     period, lb, weight = c.period_seconds(m, GRAVITY), m.body_length, mass * GRAVITY
     t = trajectory.time
-    force = interp1d(t, trajectory.force, axis=0, assume_sorted=True)
-    foot = interp1d(t, trajectory.foot, axis=0, kind="previous", assume_sorted=True)
     x0 = trajectory.trunk[0]
     s = lb / period
     data.qpos[:] = [x0[0] * lb, x0[1] * lb, x0[2]]
     data.qvel[:] = [x0[3] * s, x0[4] * s, x0[5] / period]
     dt = 1.0 / substeps_per_stride
     n = int(math.ceil((t[-1] - t[0]) / dt - 1e-9))
-    grid = t[0] + dt * np.arange(n + 1)
+    grid = np.minimum(t[0] + dt * np.arange(n + 1), t[-1])
+    force = np.clip(interp1d(t, trajectory.force, axis=0, assume_sorted=True)(grid), 0.0, None)
+    foot = interp1d(t, trajectory.foot, axis=0, kind="previous", assume_sorted=True)(grid)
     states = np.empty((n + 1, 6))
     states[0] = x0
     for k in range(n):
-        mid = min(grid[k] + dt / 2, t[-1])
-        data.mocap_pos[:, 0] = foot(min(grid[k], t[-1])) * lb
-        data.ctrl[:] = np.clip(force(mid), 0.0, None) * weight
+        data.mocap_pos[:, 0] = foot[k] * lb
+        data.act[:] = force[k] * weight
+        data.ctrl[:] = (force[k + 1] - force[k]) * weight / model.opt.timestep
         mujoco.mj_step(model, data)
         q, v = data.qpos, data.qvel
         states[k + 1] = [q[0] / lb, q[1] / lb, q[2], v[0] / s, v[1] / s, v[2] * period]

@@ -1,0 +1,77 @@
+"""Drive a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv` open loop from a trajectory.
+
+A trajectory (an optimiser solution, or any periodic stride) becomes a start state for
+``env.reset(options=...)`` and, per env step, the action that asks the env's leg rules for the
+same forces and footfalls: the force command is the trajectory's force at the step's end (a
+stride-periodic function of time), and the touchdown offset is the fore-aft distance from the
+trajectory's shoulder/hip at the step's start to the foot of the limb's next stance. Nothing
+is fed back from the simulated state, so this measures how well the env's rules (touchdown at a
+command > contact threshold, linear force ramps per step, Eq 7 enforced strictly at step ends)
+reproduce the trajectory, and how fast an open-loop gait drifts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import interp1d
+
+from quadgym.trajectory import Trajectory
+
+__all__ = ["OpenLoop"]
+
+
+class OpenLoop:
+    """The start state and per-step actions that replay ``trajectory`` (one stride) in ``env``.
+
+    Args:
+        env: the unwrapped env; its condition should be the trajectory's.
+        trajectory: one stride, time from 0 to 1 [T]; repeated periodically.
+    """
+
+    def __init__(self, env, trajectory: Trajectory):
+        t = trajectory.time
+        if not (abs(t[0]) < 1e-9 and abs(t[-1] - 1.0) < 1e-9):
+            raise ValueError(f"trajectory must span one stride, t' in [0, 1]; got {t[0], t[-1]}")
+        self.env, self.trajectory = env, trajectory
+        self._force = interp1d(t, trajectory.force, axis=0, assume_sorted=True)
+        self._attach = interp1d(t, trajectory.attachment[:, :, 0], axis=0, assume_sorted=True)
+        self._next_foot = interp1d(t, trajectory.foot, axis=0, kind="next", assume_sorted=True)
+
+    def reset_options(self) -> dict:
+        """Start state: the trajectory's first sample; limbs loaded above threshold planted."""
+        tr, threshold = self.trajectory, self.env.contact_threshold
+        contact = tr.force[0] > threshold
+        return {
+            "trunk": tr.trunk[0],
+            "foot": tr.foot[0],
+            "force": np.where(contact, tr.force[0], 0.0),
+            "contact": contact,
+        }
+
+    def action(self, step: int) -> np.ndarray:
+        """The action of env step ``step`` (0-based) in [-1, 1]^8."""
+        env = self.env
+        start = (step * env.dt_normalised) % 1.0
+        end = start + env.dt_normalised
+        force = self._force(end % 1.0 if end > 1.0 else end)
+        offset = self._next_foot(min(start + 1e-9, 1.0)) - self._attach(start)
+        return np.concatenate(
+            [force / env.max_force * 2.0 - 1.0, offset / env.max_touchdown_offset]
+        ).clip(-1.0, 1.0)
+
+    def run(self, strides: int) -> list[dict]:
+        """Reset and step up to ``strides`` strides; returns the info of each completed stride.
+
+        Stops early when the episode terminates (the list is then shorter than ``strides``).
+        """
+        env = self.env
+        env.reset(options=self.reset_options())
+        steps = round(strides / env.dt_normalised)
+        completed = []
+        for k in range(steps):
+            _, _, terminated, _, info = env.step(self.action(k))
+            if "stride_cost_of_transport" in info:
+                completed.append(info)
+            if terminated:
+                break
+        return completed
