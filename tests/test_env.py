@@ -230,3 +230,22 @@ def test_make_vec_steps_every_copy():
     obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
     assert np.all(np.isfinite(obs)) and reward.shape == (2,)
     envs.close()
+
+
+def test_stable_baselines3_vectorised_envs_and_env_checker():
+    sb3 = pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    sb3_check_env(QuadrupedEnv(), warn=True)
+    for cls in (None, SubprocVecEnv):
+        kwargs = {} if cls is None else {"vec_env_cls": cls}
+        # "module:id" makes fresh subprocesses import quadgym, which registers the ids
+        venv = make_vec_env("quadgym:quadgym/Quadruped-Labrador-v0", n_envs=2, seed=0, **kwargs)
+        obs = venv.reset()
+        assert obs.shape == (2, 28)
+        obs, reward, done, info = venv.step(np.zeros((2, 8), dtype=np.float32))
+        assert np.all(np.isfinite(obs)) and reward.shape == (2,) and "reward_cost" in info[0]
+        venv.close()
+    assert sb3.__version__

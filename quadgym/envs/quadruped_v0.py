@@ -326,6 +326,7 @@ class QuadrupedEnv(gym.Env):
         self._foot = np.where(down, self._attachment_x() + offset, self._foot)
         self._contact = self._contact | down
         self.data.mocap_pos[:, 0] = self._foot * self._lb
+        self.data.mocap_pos[down, 2] = 0.0  # on the ground (see _pose_swing_legs)
         self._history[-1] = (*self._history[-1][:3], self._foot.copy())
 
     def _advance(self, target: np.ndarray) -> np.ndarray:
@@ -465,7 +466,22 @@ class QuadrupedEnv(gym.Env):
             self._renderer = MujocoRenderer(
                 self.model, self.data, cam, width=self.width, height=self.height
             )
+        self._pose_swing_legs()
         return self._renderer.render(self.render_mode)
+
+    def _pose_swing_legs(self) -> None:
+        """Hang each swing leg's (force-free) anchor below its shoulder/hip, for drawing only.
+
+        A swing leg carries no force and its tendon is not observed, so moving its anchor does
+        not change the motion; planted anchors stay where they are.
+        """
+        swing = ~self._contact
+        if swing.any():
+            hang = np.maximum(self._attachment_y() - 0.8 * self._max_length, 0.0)
+            pos = self.data.mocap_pos
+            pos[swing, 0] = self._attachment_x()[swing] * self._lb
+            pos[swing, 2] = hang[swing] * self._lb
+            mujoco.mj_forward(self.model, self.data)
 
     def close(self):
         if self._renderer is not None:
