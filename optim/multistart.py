@@ -26,7 +26,7 @@ from optim.job import Job, run_job
 from optim.store import ResultStore
 from optim.summary import summarise
 
-__all__ = ["multistart", "pool_map", "write_summary"]
+__all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 
 T = TypeVar("T")
 
@@ -84,15 +84,7 @@ def multistart(
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
     store = ResultStore(template.store)
-    store.check_run(
-        {
-            "morphology": asdict(template.morphology),
-            "condition": asdict(template.condition),
-            "settings": repr(template.settings),
-            "tolerances": asdict(template.tolerances),
-            "contact_threshold": template.contact_threshold,
-        }
-    )
+    store.check_run(run_description(template))
     done = store.completed()
     seeds = [s for s in range(first_seed, first_seed + guesses) if s not in done]
     bar = tqdm(
@@ -114,6 +106,17 @@ def multistart(
     pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
     bar.close()
     return write_summary(store)
+
+
+def run_description(template: Job) -> dict:
+    """What run.json holds: the problem and settings that every solve of a store shares."""
+    return {
+        "morphology": asdict(template.morphology),
+        "condition": asdict(template.condition),
+        "settings": repr(template.settings),
+        "tolerances": asdict(template.tolerances),
+        "contact_threshold": template.contact_threshold,
+    }
 
 
 def write_summary(store: ResultStore) -> dict:

@@ -21,7 +21,7 @@ from optim.solution_file import load_stride
 from optim.solve import refine
 from optim.store import ResultStore
 
-__all__ = ["PolishJob", "polish", "run_polish"]
+__all__ = ["PolishJob", "polish", "polish_jobs", "run_polish"]
 
 REFINED = "refined"
 
@@ -57,17 +57,29 @@ def polish(
 
     Returns the refined records (stored in ``refined/``), lowest J_tot first.
     """
-    if not (isinstance(top, int) and top >= 0):
-        raise ValueError(f"top must be an integer >= 0, got {top!r}")
-    store, refined = ResultStore(template.store), ResultStore(template.store, REFINED)
-    valid = sorted((r for r in store.records() if r["valid"]), key=lambda r: r["cost_of_transport"])
-    seeds = [r["seed"] for r in valid[:top]]
-    todo = [
-        PolishJob(replace(template, seed=s), intervals)
-        for s in seeds
-        if s not in refined.completed()
-    ]
+    todo = polish_jobs(template, top, intervals)
     with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
         pool_map(run_polish, todo, jobs, lambda record: bar.update())
-    done = refined.records_by_seed()
-    return sorted((done[s] for s in seeds), key=lambda r: r["cost_of_transport"])
+    done = ResultStore(template.store, REFINED).records_by_seed()
+    return sorted(
+        (done[s] for s in _top_seeds(template, top)), key=lambda r: r["cost_of_transport"]
+    )
+
+
+def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[PolishJob]:
+    """The re-solves :func:`polish` runs: the ``top`` best valid seeds not yet refined."""
+    refined = ResultStore(template.store, REFINED).completed()
+    return [
+        PolishJob(replace(template, seed=s), intervals)
+        for s in _top_seeds(template, top)
+        if s not in refined
+    ]
+
+
+def _top_seeds(template: Job, top: int) -> list[int]:
+    """Seeds of the ``top`` valid solves of lowest J_tot in ``template.store``."""
+    if not (isinstance(top, int) and top >= 0):
+        raise ValueError(f"top must be an integer >= 0, got {top!r}")
+    records = ResultStore(template.store).records()
+    valid = sorted((r for r in records if r["valid"]), key=lambda r: r["cost_of_transport"])
+    return [r["seed"] for r in valid[:top]]

@@ -1,6 +1,8 @@
-"""The ``quadgym`` command line: ``quadgym solve`` finds the optimal gait of a quadruped.
+"""The ``quadgym`` command line: ``quadgym solve`` finds the optimal gait of a quadruped,
+``quadgym sweep`` the optimal gaits over a grid of conditions, ``quadgym report`` tabulates and
+plots a results store against the paper.
 
-Run ``quadgym solve --help`` for the options, stated in the paper's terms.
+Run ``quadgym solve --help`` (``sweep --help``) for the options, stated in the paper's terms.
 """
 
 from __future__ import annotations
@@ -46,6 +48,27 @@ def _solve_parser(sub) -> None:
         help="stride length D' = D / l_B; default: the preset's D'(U'_H) (fixed for "
         "the single-speed presets, 1.04 + 1.36 U'_H for malinois)",
     )
+    _morphology_arguments(p)
+    p.add_argument(
+        "--c1d",
+        type=float,
+        default=3e-3,
+        help="c'_1D, force-rate coefficient at the Dalmatian's time constant; the "
+        "coefficient used is c'_1 = c'_1D T_hat_D / T_hat (Methods)",
+    )
+    p.add_argument(
+        "--c1",
+        type=float,
+        default=None,
+        help="c'_1 used as is, without the T_hat scaling (overrides --c1d)",
+    )
+    _multistart_arguments(p)
+    _output_arguments(p, "runs/dalmatian", "results folder: summary.json, solves/, figures/")
+    p.set_defaults(func=_solve)
+
+
+def _morphology_arguments(p) -> None:
+    """The custom-morphology flags (solve, sweep)."""
     p.add_argument(
         "--fore-mass",
         type=float,
@@ -64,19 +87,10 @@ def _solve_parser(sub) -> None:
         default=None,
         help="l'_Fmax, standing shoulder-to-manus length per body length l_B",
     )
-    p.add_argument(
-        "--c1d",
-        type=float,
-        default=3e-3,
-        help="c'_1D, force-rate coefficient at the Dalmatian's time constant; the "
-        "coefficient used is c'_1 = c'_1D T_hat_D / T_hat (Methods)",
-    )
-    p.add_argument(
-        "--c1",
-        type=float,
-        default=None,
-        help="c'_1 used as is, without the T_hat scaling (overrides --c1d)",
-    )
+
+
+def _multistart_arguments(p) -> None:
+    """Guesses, workers, meshes, polishing and validity flags (solve, sweep)."""
     p.add_argument("--guesses", type=int, default=8, help="number of random initial guesses")
     p.add_argument(
         "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
@@ -113,28 +127,47 @@ def _solve_parser(sub) -> None:
     p.add_argument(
         "--threshold", type=float, default=0.01, help="contact threshold for gait analysis [m g]"
     )
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("runs/dalmatian"),
-        help="results folder: summary.json, solves/, figures/",
-    )
-    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    p.set_defaults(func=_solve)
+
+
+def _output_arguments(p, out: str, what: str) -> None:
+    """The results folder ``--out`` (default ``out``, holding ``what``) and ``--no-progress``."""
+    p.add_argument("--out", type=Path, default=Path(out), help=what)
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+
+
+def _morphology_overrides(args) -> dict[str, float]:
+    """The Morphology fields given by the custom-morphology flags."""
+    given = {
+        "fore_mass": args.fore_mass,
+        "hind_leg_length": args.hind_leg,
+        "fore_leg_length": args.fore_leg,
+    }
+    return {name: value for name, value in given.items() if value is not None}
+
+
+def _solver_options(args) -> dict:
+    """Solver settings, tolerances and contact threshold from the multistart flags."""
+    from optim.solve import SolverSettings
+    from optim.validate import Tolerances
+
+    try:
+        mesh = tuple(int(n) for n in args.mesh.split(","))
+    except ValueError:
+        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+    return {
+        "settings": SolverSettings().with_mesh(mesh),
+        "contact_threshold": args.threshold,
+        "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
+    }
 
 
 def _problem(args):
-    from quadgym.morphology import Condition, Morphology, preset
+    from dataclasses import replace
+
+    from quadgym.morphology import Condition, preset
 
     base = preset(args.preset)
-    morph = base.morphology
-    if any(v is not None for v in (args.fore_mass, args.hind_leg, args.fore_leg)):
-        morph = Morphology(
-            fore_mass=morph.fore_mass if args.fore_mass is None else args.fore_mass,
-            hind_leg_length=morph.hind_leg_length if args.hind_leg is None else args.hind_leg,
-            fore_leg_length=morph.fore_leg_length if args.fore_leg is None else args.fore_leg,
-            body_length=morph.body_length,
-        )
+    morph = replace(base.morphology, **_morphology_overrides(args))
     speed = base.speed if args.speed is None else args.speed
     stride = base.stride(speed) if args.stride is None else args.stride
     cond = Condition(
@@ -169,10 +202,8 @@ def _solve(args) -> int:
     from optim.multistart import multistart, write_summary
     from optim.polish import polish
     from optim.solution_file import load_trajectory
-    from optim.solve import SolverSettings
     from optim.store import ResultStore
     from optim.summary import gait_table
-    from optim.validate import Tolerances
     from quadgym.plots import save_gait_figures
 
     morph, cond = _problem(args)
@@ -181,19 +212,7 @@ def _solve(args) -> int:
         f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
         f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}"
     )
-    try:
-        mesh = tuple(int(n) for n in args.mesh.split(","))
-    except ValueError:
-        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
-    job = Job(
-        morph,
-        cond,
-        seed=args.seed,
-        store=str(args.out),
-        settings=SolverSettings().with_mesh(mesh),
-        contact_threshold=args.threshold,
-        tolerances=Tolerances(mesh_error=args.mesh_tolerance),
-    )
+    job = Job(morph, cond, seed=args.seed, store=str(args.out), **_solver_options(args))
     multistart(
         job, args.guesses, first_seed=args.seed, jobs=args.jobs, progress=not args.no_progress
     )
@@ -222,6 +241,217 @@ def _solve(args) -> int:
     return 0 if best is not None else 1
 
 
+def _sweep_parser(sub) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="optimal gaits over a grid of presets, speeds and force-rate coefficients",
+        description=(
+            "Solve every condition of presets x speeds x c'_1D values from the same N seeded "
+            "random guesses, polish each condition's best valid solves, and tabulate the "
+            "optimal gait per condition in OUT/sweep_summary.csv. All solves of the sweep share "
+            "one pool of workers, on this machine or on a Ray cluster. Each condition is stored "
+            "in OUT/conditions/<preset>/U<U'_H>_c1D<c'_1D>/ as `quadgym solve --out` would "
+            "store it; rerunning the same command resumes where it stopped."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument(
+        "--preset",
+        action="append",
+        help="Table 2 case(s) supplying the morphology and D'(U'_H), repeatable or a comma "
+        "list: ridgeback_mix, dalmatian, labrador, malinois; default: malinois",
+    )
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="U'_H values (Eq 28): a comma list, or start:stop:step with stop included "
+        "(0.3:2.8:0.125 gives 21 speeds); default: each preset's measured speed",
+    )
+    p.add_argument(
+        "--c1d",
+        default="3e-3",
+        help="c'_1D values, comma list; the coefficient used is c'_1 = c'_1D T_hat_D / T_hat",
+    )
+    _morphology_arguments(p)
+    _multistart_arguments(p)
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
+        "--address, else a local Ray instance with --jobs CPUs)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
+        "filesystem shared by every node",
+    )
+    _output_arguments(p, "runs/sweep", "sweep folder: sweep.json, sweep_summary.csv, conditions/")
+    p.set_defaults(func=_sweep)
+
+
+def _sweep(args) -> int:
+    _check_solve_arguments(args)
+    from optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+
+    if args.address is not None and args.backend != "ray":
+        raise ValueError("--address needs --backend ray")
+    names = parse_list("--preset", ",".join(args.preset or ["malinois"]), str)
+    speeds = None if args.speeds is None else parse_speeds(args.speeds, "--speeds")
+    c1d = parse_list("--c1d", args.c1d)
+    spec = SweepSpec(
+        grid(names, speeds, c1d, _morphology_overrides(args)),
+        guesses=args.guesses,
+        first_seed=args.seed,
+        polish=args.polish,
+        polish_intervals=args.polish_mesh,
+        **_solver_options(args),
+    )
+    print(
+        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses on the {args.backend} "
+        f"backend into {args.out}"
+    )
+    rows = run_sweep(
+        spec,
+        args.out,
+        backend=args.backend,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+        address=args.address,
+    )
+    for row in rows:
+        found = "no valid solution"
+        if row["J_tot"] is not None:
+            found = f"{row['gait']}, J_tot = {row['J_tot']:.4f}"
+        print(f"{row['key']}: {found} ({row['valid']} of {row['guesses']} valid)")
+    print(f"results: {args.out / 'sweep_summary.csv'}")
+    return 0 if all(row["J_tot"] is not None for row in rows) else 1
+
+
+def _report_parser(sub) -> None:
+    p = sub.add_parser(
+        "report",
+        help="tabulate and plot a results store against the paper's reported values",
+        description=(
+            "Read a results store (a quadgym sweep folder with sweep.json, or one quadgym solve "
+            "--out folder) and write OUT/report.md: every valid local optimum as a table "
+            "(optima.csv), the paper's Fig 3-5 and 8-10 where the store has the data for them "
+            "(PNG, each table also as CSV), each measured value beside the value Polet & "
+            "Bertram (2019) state, and why any figure was skipped."
+        ),
+    )
+    p.add_argument("store", type=Path, help="results store: a sweep or a solve folder")
+    p.add_argument("--out", type=Path, default=None, help="report folder; default: STORE/report")
+    p.set_defaults(func=_report)
+
+
+def _report(args) -> int:
+    from quadgym.report import load_store, write_report
+
+    table = load_store(args.store)
+    path = write_report(table, args.store / "report" if args.out is None else args.out)
+    print(f"{len(table.optima)} valid optima in {len(table.conditions)} condition(s)")
+    print(f"report: {path}")
+    return 0
+
+
+def _render_parser(sub) -> None:
+    p = sub.add_parser(
+        "render",
+        help="write a video of a stored stride driven open loop through the MuJoCo env",
+        description=(
+            "Start the MuJoCo env at a stored solution's first state and drive it open loop "
+            "with the solution's forces and footfalls (quadgym.envs.open_loop), rendering "
+            "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
+            "after a few strides: the video shows that too."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("solution", type=Path, help="a solution .npz from a results store")
+    p.add_argument("--strides", type=float, default=3.0, help="strides to simulate")
+    p.add_argument("--every", type=int, default=1, help="render every n-th env step")
+    p.add_argument("--width", type=int, default=640, help="frame width [pixels]")
+    p.add_argument("--height", type=int, default=400, help="frame height [pixels]")
+    p.add_argument(
+        "--out", type=Path, default=Path("runs/render/rollout.mp4"), help=".mp4 or .gif file"
+    )
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    p.set_defaults(func=_render)
+
+
+def _render(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--strides", args.strides, 0.02, 100.0)
+    check_range("--every", args.every, 1, 1000, open_low=False)
+    check_range("--width", args.width, 16, 4096, open_low=False)
+    check_range("--height", args.height, 16, 4096, open_low=False)
+    if not args.solution.is_file():
+        raise ValueError(f"solution file {args.solution} does not exist")
+    from optim.solution_file import load_trajectory
+    from quadgym.envs.open_loop import OpenLoop
+    from quadgym.envs.quadruped_v0 import QuadrupedEnv
+    from quadgym.envs.video import record_rollout
+
+    stride = load_trajectory(args.solution)
+    env = QuadrupedEnv(
+        morphology=stride.morphology,
+        speed=stride.condition.speed,
+        stride_length=stride.condition.stride_length,
+        render_mode="rgb_array",
+        width=args.width,
+        height=args.height,
+    )
+    loop = OpenLoop(env, stride)
+    steps = round(args.strides / env.dt_normalised)
+    frames = record_rollout(
+        env, loop.action, steps, args.out, args.every, loop.reset_options(), not args.no_progress
+    )
+    print(f"{args.out}: {frames} frames, {env.trajectory().time[-1]:.2f} strides simulated")
+    return 0
+
+
+def _train_parser(sub) -> None:
+    p = sub.add_parser(
+        "train",
+        help="train a PPO policy on a quadgym env (stable-baselines3)",
+        description=(
+            "PPO with VecNormalize on a registered quadgym env, hyperparameters from a YAML "
+            "file keyed by env id. Writes the resolved config with the git revision, "
+            "checkpoints, TensorBoard logs and evaluations.csv (cost of transport, speed, gait "
+            "class) to --out; --resume continues from the latest checkpoint."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--env", default="quadgym/Quadruped-Labrador-v0", help="env id")
+    p.add_argument("--timesteps", type=int, default=None, help="total env steps (YAML default)")
+    p.add_argument("--n-envs", type=int, default=None, help="training envs (YAML default)")
+    p.add_argument("--seed", type=int, default=0, help="seed of PPO and the envs")
+    p.add_argument("--hyperparams", type=Path, default=None, help="YAML file (default: shipped)")
+    p.add_argument("--out", type=Path, default=Path("runs/train/labrador"), help="run folder")
+    p.add_argument("--resume", action="store_true", help="continue from the latest checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    p.set_defaults(func=_train)
+
+
+def _train(args) -> int:
+    from train.config import DEFAULT_HYPERPARAMS, load_config
+
+    config = load_config(
+        args.env,
+        args.hyperparams or DEFAULT_HYPERPARAMS,
+        seed=args.seed,
+        total_timesteps=args.timesteps,
+        n_envs=args.n_envs,
+    )
+    from train.ppo import train
+
+    train(config, args.out, resume=args.resume, progress=not args.no_progress)
+    print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="quadgym",
@@ -229,6 +459,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     sub = parser.add_subparsers(dest="command", required=True)
     _solve_parser(sub)
+    _sweep_parser(sub)
+    _report_parser(sub)
+    _render_parser(sub)
+    _train_parser(sub)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -126,3 +126,23 @@ class Trajectory:
     def distance(self) -> float:
         """Fore-aft distance travelled by the COM over the trajectory [l_B]."""
         return float(self.trunk[-1, 0] - self.trunk[0, 0])
+
+    def window(self, start: float, stop: float) -> Trajectory:
+        """The samples with ``start <= t' <= stop`` (1e-9 T slack), time shifted to start at 0.
+
+        E.g. ``window(k, k + 1)`` is stride k of a multi-stride rollout, in the one-stride form
+        that gait analysis reads.
+        """
+        keep = (self.time >= start - 1e-9) & (self.time <= stop + 1e-9)
+        if keep.sum() < 2:
+            raise ValueError(f"window [{start}, {stop}] holds fewer than two samples")
+        rate = None if self.force_rate is None else self.force_rate[keep]
+        return Trajectory(
+            self.time[keep] - self.time[keep][0],
+            self.trunk[keep],
+            self.force[keep],
+            self.foot[keep],
+            self.morphology,
+            self.condition,
+            rate,
+        )

@@ -1,0 +1,424 @@
+"""Sweeps: the optimal gait over a grid of conditions, every solve kept in a resumable store.
+
+A sweep is the product presets x speeds x c'_1D values (:func:`grid`), each condition solved
+from the same seeded random guesses, then its best valid solves polished on a finer mesh, as
+``quadgym solve`` does for one condition. Layout of a sweep folder::
+
+    ROOT/
+      sweep.json              the spec: guesses, seeds, solver and polishing settings,
+                              tolerances, and for each condition its key, preset, morphology,
+                              condition, c'_1 and T_hat
+      sweep_summary.csv       one row per condition (columns: CSV_COLUMNS, below)
+      conditions/<key>/       an ordinary results store (optim.store), exactly what
+                              ``quadgym solve --out`` writes: run.json, summary.json,
+                              solves/, refined/
+
+The key of a condition is ``<preset>/U<U'_H>_c1D<c'_1D>``, e.g. ``malinois/U0.300_c1D3.0e-03``
+(numbers with more digits where needed to read back exactly); a custom morphology appends its
+parameters to the preset's name (``malinois_mF0.600_lH1.010_lF0.920/...``), a stride length
+other than the preset's D'(U'_H) adds ``_D<D'>``.
+
+All (condition, seed) solves of the sweep go into one task pool, seed by seed across the
+conditions (so a partial sweep covers every condition evenly), then all polishing re-solves
+into another: the cores stay busy to the end. Each result is written by the worker that solved
+it (:mod:`optim.backends`), atomically. Resuming: rerunning the same sweep skips every stored
+solve and re-solve, so a kill loses nothing finished and repeats nothing. A sweep of other
+conditions, settings, tolerances or polishing mesh in the same ROOT is refused; a larger
+``guesses``, another ``first_seed`` or ``polish`` count extends the sweep (sweep.json is
+updated).
+
+CSV columns, one row per condition (empty where a condition has no valid solution):
+key, preset, m_F, l_H, l_F (m'_F, l'_Hmax, l'_Fmax), U_H (U'_H), D (D'), c1 (c'_1 used),
+c1D (c'_1D), guesses and valid (solves stored, valid ones), J_tot (the pseudo-global optimum's
+cost of transport, Eq 19), gait (Hildebrand class), mechanics (walk or run), HL, PL, FL (Hind,
+Pair, Fore Lag), DF_LH, DF_RH, DF_LF, DF_RF (duty factors), force_rate_share (of J_tot), seed,
+folder (solves or refined) and mesh_intervals of the optimum.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+from tqdm import tqdm
+
+from optim.backends import Backend
+from optim.job import Job, run_job
+from optim.multistart import run_description, write_summary
+from optim.polish import PolishJob, polish_jobs, run_polish
+from optim.solve import SolverSettings
+from optim.store import ResultStore, atomic_write
+from optim.validate import Tolerances
+from quadgym.checks import check_range
+from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
+
+__all__ = [
+    "CSV_COLUMNS",
+    "SweepPoint",
+    "SweepSpec",
+    "grid",
+    "parse_list",
+    "parse_speeds",
+    "run_sweep",
+]
+
+CONDITIONS = "conditions"
+
+CSV_COLUMNS = (
+    "key",
+    "preset",
+    "m_F",
+    "l_H",
+    "l_F",
+    "U_H",
+    "D",
+    "c1",
+    "c1D",
+    "guesses",
+    "valid",
+    "J_tot",
+    "gait",
+    "mechanics",
+    "HL",
+    "PL",
+    "FL",
+    "DF_LH",
+    "DF_RH",
+    "DF_LF",
+    "DF_RF",
+    "force_rate_share",
+    "seed",
+    "folder",
+    "mesh_intervals",
+)
+
+#: sweep.json entries that may change between runs of one sweep: they extend it.
+_EXTENDABLE = ("guesses", "first_seed", "polish")
+
+
+def _number(value: float, digits: int, kind: str) -> str:
+    """``value`` as ``f"{value:.{digits}{kind}}"``, with more digits until it reads back exactly."""
+    for d in range(digits, 18):
+        text = f"{value:.{d}{kind}}"
+        if float(text) == value:
+            return text
+    return repr(value)
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One condition of a sweep.
+
+    Attributes:
+        preset: name of the Table 2 preset it was built from (:data:`quadgym.PRESETS`).
+        morphology: the morphology solved: the preset's or a custom one.
+        condition: speed U'_H, stride length D' and force-rate coefficient.
+    """
+
+    preset: str
+    morphology: Morphology
+    condition: Condition
+
+    def __post_init__(self):
+        preset(self.preset)  # a known name, or an error listing them
+
+    @property
+    def key(self) -> str:
+        """Folder of the condition below ``ROOT/conditions/``: stable and readable."""
+        base, m, c = preset(self.preset), self.morphology, self.condition
+        label = self.preset
+        if m != base.morphology:
+            label += (
+                f"_mF{_number(m.fore_mass, 3, 'f')}_lH{_number(m.hind_leg_length, 3, 'f')}"
+                f"_lF{_number(m.fore_leg_length, 3, 'f')}"
+            )
+            if m.body_length != base.morphology.body_length:
+                label += f"_lB{_number(m.body_length, 3, 'f')}"
+        name = f"U{_number(c.speed, 3, 'f')}"
+        if c.stride_length != base.stride(c.speed):
+            name += f"_D{_number(c.stride_length, 3, 'f')}"
+        if c.force_rate_coefficient_override is None:
+            name += f"_c1D{_number(c.force_rate_coefficient_dalmatian, 1, 'e')}"
+        else:
+            name += f"_c1{_number(c.force_rate_coefficient_override, 1, 'e')}"
+        return f"{label}/{name}"
+
+    def as_dict(self) -> dict:
+        """The point's entry in sweep.json."""
+        m, c = self.morphology, self.condition
+        return {
+            "key": self.key,
+            "preset": self.preset,
+            "morphology": asdict(m),
+            "condition": asdict(c),
+            "force_rate_coefficient": c.force_rate_coefficient(m),
+            "t_hat": c.t_hat(m),
+        }
+
+
+def grid(
+    presets: Sequence[str],
+    speeds: Sequence[float] | None = None,
+    c1d: Sequence[float] = (DALMATIAN_FORCE_RATE_COEFFICIENT,),
+    morphology: Mapping[str, float] | None = None,
+) -> tuple[SweepPoint, ...]:
+    """The conditions presets x speeds x c'_1D values, in that order.
+
+    Args:
+        presets: Table 2 preset names; each supplies a morphology and the stride length
+            D'(U'_H) (fixed for the single-speed presets, 1.04 + 1.36 U'_H for malinois).
+        speeds: U'_H values; ``None``: each preset's measured speed.
+        c1d: c'_1D values (force-rate coefficient at the Dalmatian's T_hat, scaled to
+            c'_1 = c'_1D T_hat_D / T_hat).
+        morphology: :class:`Morphology` fields to set in every preset's morphology (a custom
+            morphology), e.g. ``{"fore_mass": 0.6}``.
+    """
+    for name, values in (("presets", presets), ("speeds", speeds), ("c1d", c1d)):
+        if values is not None and len(values) == 0:
+            raise ValueError(f"{name} must hold at least one value")
+    points = []
+    for name in presets:
+        base = preset(name)
+        body = replace(base.morphology, **(morphology or {}))
+        for speed in [base.speed] if speeds is None else speeds:
+            for value in c1d:
+                condition = base.condition(speed, force_rate_coefficient_dalmatian=value)
+                points.append(SweepPoint(name, body, condition))
+    return tuple(points)
+
+
+def _check_count(name: str, value: int, low: int) -> None:
+    if not (isinstance(value, int) and not isinstance(value, bool) and value >= low):
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep: conditions x seeded random guesses, with solver and polishing settings.
+
+    Attributes:
+        points: the conditions (:func:`grid`), with distinct keys; at least one.
+        guesses: random guesses per condition, >= 1.
+        first_seed: seed of the first guess, >= 0; guess i uses ``first_seed + i`` in every
+            condition.
+        settings: solver settings of the multistart (its mesh: ``SolverSettings.with_mesh``).
+        polish: how many of each condition's lowest-cost valid solves are re-solved on
+            ``polish_intervals`` mesh intervals (>= 2), >= 0 (0: no polishing).
+        tolerances: validity thresholds.
+        contact_threshold: force above which a limb is in contact, for the gait readout
+            [m g], in (0, 10).
+    """
+
+    points: tuple[SweepPoint, ...]
+    guesses: int = 8
+    first_seed: int = 0
+    settings: SolverSettings = field(default_factory=SolverSettings)
+    polish: int = 5
+    polish_intervals: int = 48
+    tolerances: Tolerances = field(default_factory=Tolerances)
+    contact_threshold: float = 0.01
+
+    def __post_init__(self):
+        object.__setattr__(self, "points", tuple(self.points))
+        if not self.points:
+            raise ValueError("a sweep needs at least one condition")
+        keys = [p.key for p in self.points]
+        twice = sorted({k for k in keys if keys.count(k) > 1})
+        if twice:
+            raise ValueError(f"the conditions of a sweep must differ; given twice: {twice}")
+        _check_count("guesses", self.guesses, 1)
+        _check_count("first_seed", self.first_seed, 0)
+        _check_count("polish", self.polish, 0)
+        _check_count("polish_intervals", self.polish_intervals, 2)
+        check_range("contact_threshold (m g)", self.contact_threshold, 0.0, 10.0)
+
+    @property
+    def seeds(self) -> range:
+        return range(self.first_seed, self.first_seed + self.guesses)
+
+    def job(self, point: SweepPoint, root: str | Path) -> Job:
+        """The job template of ``point`` (seed ``first_seed``), storing to its folder."""
+        return Job(
+            point.morphology,
+            point.condition,
+            seed=self.first_seed,
+            store=str(Path(root).resolve() / CONDITIONS / point.key),
+            settings=self.settings,
+            tolerances=self.tolerances,
+            contact_threshold=self.contact_threshold,
+        )
+
+    def as_dict(self) -> dict:
+        """sweep.json: the spec in JSON types."""
+        spec = {
+            "guesses": self.guesses,
+            "first_seed": self.first_seed,
+            "polish": self.polish,
+            "polish_intervals": self.polish_intervals,
+            "mesh": [stage.intervals for stage in self.settings.stages],
+            "settings": repr(self.settings),
+            "tolerances": asdict(self.tolerances),
+            "contact_threshold": self.contact_threshold,
+            "conditions": [p.as_dict() for p in self.points],
+        }
+        return json.loads(json.dumps(spec))
+
+
+# -- command-line syntax -----------------------------------------------------------------------
+def parse_list(flag: str, text: str, kind: type = float) -> list:
+    """Comma-separated values (``"0.3,0.5"``) of ``kind``; errors name ``flag``."""
+    items = [item.strip() for item in text.split(",")]
+    if not any(items):
+        raise ValueError(f"{flag} must list at least one value, got {text!r}")
+    try:
+        return [kind(item) for item in items if item]
+    except ValueError:
+        raise ValueError(
+            f"{flag} must be a comma-separated list of {kind.__name__} values, got {text!r}"
+        ) from None
+
+
+def parse_speeds(text: str, flag: str = "--speeds") -> list[float]:
+    """U'_H values: a comma list, or ``start:stop:step`` with ``stop`` included when on the grid.
+
+    ``"0.3:2.8:0.125"`` gives the 21 speeds 0.3, 0.425, ..., 2.8 (rounded to 12 decimals, so
+    that they read as written).
+    """
+    if ":" not in text:
+        return parse_list(flag, text)
+    syntax = f"{flag} must be a comma list or start:stop:step with step > 0, got {text!r}"
+    try:
+        start, stop, step = (float(part) for part in text.split(":"))
+    except ValueError:
+        raise ValueError(syntax) from None
+    if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
+        raise ValueError(syntax)
+    count = math.floor((stop - start) / step + 1e-9) + 1
+    return [round(start + i * step, 12) for i in range(count)]
+
+
+# -- running a sweep ---------------------------------------------------------------------------
+def _solve(job: Job) -> dict:
+    """Pool task: one multistart solve, and the store it went to."""
+    return {"store": job.store, "record": run_job(job)}
+
+
+def _polish(task: PolishJob) -> dict:
+    """Pool task: one polishing re-solve, and the store it went to."""
+    return {"store": task.job.store, "record": run_polish(task)}
+
+
+def _check_spec(spec: SweepSpec, root: Path) -> None:
+    """Write sweep.json on first use; refuse another sweep in the same folder."""
+    path, new = root / "sweep.json", spec.as_dict()
+    if path.exists():
+        stored = json.loads(path.read_text())
+        fixed = {k: v for k, v in stored.items() if k not in _EXTENDABLE}
+        if fixed != {k: v for k, v in new.items() if k not in _EXTENDABLE}:
+            raise ValueError(
+                f"out folder {root} holds a different sweep (see {path}: other conditions, "
+                "settings, tolerances or polishing mesh); choose another --out or delete it"
+            )
+        if stored == new:
+            return
+    ResultStore(root).write_json(path, new)
+
+
+def run_sweep(
+    spec: SweepSpec,
+    root: str | Path,
+    backend: str = "local",
+    jobs: int = 1,
+    progress: bool = True,
+    address: str | None = None,
+) -> list[dict]:
+    """Solve, polish and summarise every condition of ``spec`` into ``root``, resumably.
+
+    Args:
+        spec: the sweep.
+        root: the sweep folder (layout: module docstring). With the ray backend on a
+            cluster it must be on a filesystem shared by every node.
+        backend: ``"local"`` or ``"ray"`` (:class:`optim.backends.Backend`).
+        jobs: local worker processes, or CPUs of a local Ray instance, >= 1.
+        progress: show progress bars.
+        address: Ray cluster address (``"HOST:6379"``); ``None``: a local Ray instance.
+
+    Returns:
+        The rows of sweep_summary.csv (dicts keyed by :data:`CSV_COLUMNS`), one per condition.
+    """
+    pool = Backend(backend, jobs, address)
+    root = Path(root)
+    _check_spec(spec, root)
+    templates = [spec.job(point, root) for point in spec.points]
+    for template in templates:
+        ResultStore(template.store).check_run(run_description(template))
+    done = {t.store: ResultStore(t.store).completed() for t in templates}
+    tasks = [replace(t, seed=s) for s in spec.seeds for t in templates if s not in done[t.store]]
+    total = len(templates) * spec.guesses
+    with pool.open() as run:
+        with tqdm(
+            total=total,
+            initial=total - len(tasks),
+            desc="sweep",
+            unit="solve",
+            disable=not progress,
+        ) as bar:
+
+            def solved(result: dict) -> None:
+                write_summary(ResultStore(result["store"]))
+                bar.update()
+
+            run(_solve, tasks, solved)
+        todo = [p for t in templates for p in polish_jobs(t, spec.polish, spec.polish_intervals)]
+        with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
+            run(_polish, todo, lambda result: bar.update())
+    rows = [
+        _row(point, write_summary(ResultStore(t.store)))
+        for point, t in zip(spec.points, templates, strict=True)
+    ]
+    _write_csv(root / "sweep_summary.csv", rows)
+    return rows
+
+
+def _row(point: SweepPoint, summary: dict) -> dict:
+    """The sweep_summary.csv row of one condition."""
+    m, c, best = point.morphology, point.condition, summary["best"] or {}
+    duty = best.get("duty_factor", {})
+    return {
+        "key": point.key,
+        "preset": point.preset,
+        "m_F": m.fore_mass,
+        "l_H": m.hind_leg_length,
+        "l_F": m.fore_leg_length,
+        "U_H": c.speed,
+        "D": c.stride_length,
+        "c1": c.force_rate_coefficient(m),
+        "c1D": c.force_rate_coefficient_dalmatian,
+        "guesses": summary["guesses"],
+        "valid": summary["valid"],
+        "J_tot": best.get("cost_of_transport"),
+        "gait": best.get("gait"),
+        "mechanics": best.get("mechanics"),
+        "HL": best.get("hind_lag"),
+        "PL": best.get("pair_lag"),
+        "FL": best.get("fore_lag"),
+        **{f"DF_{limb}": duty.get(limb) for limb in ("LH", "RH", "LF", "RF")},
+        "force_rate_share": best.get("force_rate_share"),
+        "seed": best.get("seed"),
+        "folder": best.get("folder"),
+        "mesh_intervals": best.get("mesh_intervals"),
+    }
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    """Write ``rows`` as CSV atomically (None as an empty cell)."""
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write(path, lambda tmp: tmp.write_text(text.getvalue()))

@@ -1,0 +1,55 @@
+"""Offscreen rendering (MUJOCO_GL=egl) and the ``quadgym render`` command."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+iio = pytest.importorskip("imageio.v3")
+
+from quadgym.cli import main  # noqa: E402
+from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
+
+TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
+
+
+def test_rgb_array_frames_show_the_moving_body():
+    env = QuadrupedEnv(render_mode="rgb_array", width=96, height=64)
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (64, 96, 3) and first.dtype == np.uint8
+    assert first.std() > 5  # not a blank frame
+    for _ in range(10):
+        env.step(np.r_[-np.ones(2), np.zeros(2), np.zeros(4)])  # hind legs released
+    assert np.abs(env.render().astype(int) - first).sum() > 0
+    env.close()
+
+
+def test_render_command_writes_a_gif(tmp_path, capsys):
+    out = tmp_path / "trot.gif"
+    argv = ["render", str(TROT), "--strides", "0.2", "--width", "64", "--height", "48"]
+    assert main([*argv, "--out", str(out), "--no-progress"]) == 0
+    frames = iio.imread(out)
+    assert frames.shape == (11, 48, 64, 3)  # the start and 10 steps of T/50
+    assert "11 frames" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--out", "x.avi"], "must end in one of"),
+        (["--strides", "0"], "--strides"),
+        (["--every", "0"], "--every"),
+    ],
+)
+def test_render_command_rejects_bad_input(tmp_path, capsys, argv, message):
+    with pytest.raises(SystemExit) as exit_:
+        main(["render", str(TROT), "--no-progress", *argv])
+    assert exit_.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_render_command_names_a_missing_solution(capsys):
+    with pytest.raises(SystemExit):
+        main(["render", "no/such.npz"])
+    assert "no/such.npz does not exist" in capsys.readouterr().err

@@ -1,0 +1,99 @@
+"""PPO training runs, resumes and reloads (tiny runs: a few thousand steps)."""
+
+import csv
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+import gymnasium as gym  # noqa: E402
+import yaml  # noqa: E402
+
+from quadgym.cli import main  # noqa: E402
+from train.config import TrainConfig, load_config  # noqa: E402
+from train.evaluate import rollout  # noqa: E402
+from train.ppo import load_policy, train  # noqa: E402
+
+TINY = {
+    "n_envs": 2,
+    "total_timesteps": 1024,
+    "eval_freq": 512,
+    "checkpoint_freq": 512,
+    "n_eval_episodes": 1,
+    "ppo": {"n_steps": 256, "batch_size": 128, "n_epochs": 2},
+    "env_kwargs": {"max_episode_steps": 100},
+}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("train") / "run"
+    config = TrainConfig(env_id="quadgym/Quadruped-Labrador-v0", seed=3, **TINY)
+    train(config, folder, progress=False)
+    return config, folder
+
+
+def test_run_folder_holds_config_revision_checkpoints_and_evaluations(run):
+    config, folder = run
+    stored = yaml.safe_load((folder / "config.yml").read_text())
+    assert stored["seed"] == 3 and stored["git_revision"] and "torch" in stored["versions"]
+    assert TrainConfig.read(folder / "config.yml") == config
+    assert sorted(p.name for p in (folder / "checkpoints").iterdir()) == [
+        "ppo_1024_steps.zip",
+        "ppo_512_steps.zip",
+        "ppo_vecnormalize_1024_steps.pkl",
+        "ppo_vecnormalize_512_steps.pkl",
+    ]
+    rows = list(csv.DictReader((folder / "evaluations.csv").open()))
+    assert [int(r["timesteps"]) for r in rows] == [512, 1024]
+    assert {"cost_of_transport", "speed_ratio", "gait", "PL"} <= set(rows[0])
+    assert (folder / "policy.zip").exists() and any((folder / "tb").iterdir())
+
+
+def test_reloaded_policy_reproduces_its_rollout_under_a_seed(run):
+    _, folder = run
+    model, normalize, config = load_policy(folder)
+    env = gym.make(config.env_id, max_episode_steps=60)
+    first, traj_a = rollout(model, env, seed=7, normalize=normalize)
+    again, traj_b = rollout(model, env, seed=7, normalize=normalize)
+    assert first == again and first.steps > 0
+    np.testing.assert_array_equal(traj_a.trunk, traj_b.trunk)
+
+
+def test_resume_continues_from_the_latest_checkpoint(run, tmp_path):
+    config, folder = run
+    longer = TrainConfig(**{**config.as_dict(), "total_timesteps": 1536})
+    with pytest.raises(ValueError, match="configuration stored"):
+        train(longer, folder, resume=True, progress=False)
+    with pytest.raises(ValueError, match="already holds a run"):
+        train(config, folder, progress=False)
+    copy = tmp_path / "copy"
+    copy.mkdir()
+    longer.write(copy / "config.yml")
+    (copy / "checkpoints").mkdir()
+    for p in (folder / "checkpoints").glob("*1024*"):
+        (copy / "checkpoints" / p.name).write_bytes(p.read_bytes())
+    model = train(longer, copy, resume=True, progress=False)
+    assert model.num_timesteps == 1536
+    rows = list(csv.DictReader((copy / "evaluations.csv").open()))
+    assert [int(r["timesteps"]) for r in rows] == [1536]
+
+
+def test_config_errors_name_the_parameter(tmp_path):
+    with pytest.raises(ValueError, match="no hyperparameters for env id 'nope'"):
+        load_config("nope")
+    with pytest.raises(ValueError, match="total_timesteps must be an integer >= 1"):
+        load_config("quadgym/Quadruped-Labrador-v0", total_timesteps=0)
+    bad = tmp_path / "bad.yml"
+    bad.write_text("x:\n  ppo:\n    policy_kwargs:\n      activation_fn: os.system\n")
+    with pytest.raises(ValueError, match="activation_fn must be one of"):
+        load_config("x", bad)
+
+
+def test_train_command_runs_a_tiny_training(tmp_path, capsys):
+    params = tmp_path / "tiny.yml"
+    params.write_text(yaml.safe_dump({"quadgym/Quadruped-Dalmatian-v0": TINY}))
+    argv = ["train", "--env", "quadgym/Quadruped-Dalmatian-v0", "--hyperparams", str(params)]
+    assert main([*argv, "--out", str(tmp_path / "run"), "--no-progress"]) == 0
+    assert "policy:" in capsys.readouterr().out

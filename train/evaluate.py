@@ -1,0 +1,91 @@
+"""What a policy does in the env: its rollout, cost of transport, speed and gait class."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import gymnasium as gym
+import numpy as np
+
+from quadgym.gait import analyse_gait
+from quadgym.trajectory import Trajectory
+
+__all__ = ["PolicyRollout", "rollout"]
+
+
+@dataclass(frozen=True)
+class PolicyRollout:
+    """One deterministic episode of a policy.
+
+    Attributes:
+        steps: env steps taken; terminated: whether the trunk fell (or left its bounds).
+        strides: strides completed.
+        cost_of_transport: mean ``stride_cost_of_transport`` over the completed strides after
+            the first (the first starts from the standing reset state); NaN if there are none.
+        speed_ratio: mean fore-aft speed over those strides / the target D' [1].
+        gait: class of the last completed stride by :func:`quadgym.gait.analyse_gait`, or
+            ``"none"`` if no stride completed.
+        duty_factors, lags: of that stride (LH, RH, LF, RF; HL, PL, FL), NaN if none.
+    """
+
+    steps: int
+    terminated: bool
+    strides: int
+    cost_of_transport: float
+    speed_ratio: float
+    gait: str
+    duty_factors: tuple
+    lags: tuple
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def rollout(
+    policy,
+    env: gym.Env,
+    seed: int,
+    max_steps: int | None = None,
+    normalize=None,
+) -> tuple[PolicyRollout, Trajectory]:
+    """Run ``policy`` deterministically for one episode of ``env`` from ``env.reset(seed)``.
+
+    Args:
+        policy: anything with ``predict(obs, deterministic=True)`` (an SB3 model).
+        env: a (wrapped) quadgym env; its unwrapped env records the trajectory.
+        seed: reset seed.
+        max_steps: stop after this many steps (default: until the episode ends).
+        normalize: a ``VecNormalize`` whose observation statistics the policy was trained with.
+
+    Returns:
+        The rollout's summary and its trajectory.
+    """
+    obs, _ = env.reset(seed=seed)
+    strides, steps, terminated = [], 0, False
+    while max_steps is None or steps < max_steps:
+        x = normalize.normalize_obs(obs[None])[0] if normalize is not None else obs
+        action, _ = policy.predict(x, deterministic=True)
+        obs, _, terminated, truncated, info = env.step(action)
+        steps += 1
+        if "stride_cost_of_transport" in info:
+            strides.append(info)
+        if terminated or truncated:
+            break
+    trajectory = env.unwrapped.trajectory()
+    steady = strides[1:]
+    d = env.unwrapped.condition.stride_length
+    if steady:
+        cot = float(np.mean([s["stride_cost_of_transport"] for s in steady]))
+        speed = float(np.mean([s["stride_distance"] for s in steady])) / d
+    else:
+        cot = speed = math.nan
+    gait, duty, lags = "none", (math.nan,) * 4, (math.nan,) * 3
+    if strides:
+        k = len(strides)
+        summary = analyse_gait(trajectory.window(k - 1, k))
+        gait = summary.gait
+        duty = tuple(float(v) for v in summary.duty_factor.values())
+        lags = (summary.hind_lag, summary.pair_lag, summary.fore_lag)
+    result = PolicyRollout(steps, bool(terminated), len(strides), cot, speed, gait, duty, lags)
+    return result, trajectory

@@ -1,0 +1,39 @@
+# PPO hyperparameters keyed by env id (rl-baselines3-zoo style). Values are plain YAML: no
+# strings are evaluated. policy_kwargs.activation_fn names a torch.nn activation class
+# (one of the names in train.config.ACTIVATIONS). Keys under `ppo` go to
+# stable_baselines3.PPO as they are; `env_kwargs` to gymnasium.make; `normalize` to VecNormalize.
+default: &default
+  n_envs: 4
+  total_timesteps: 1000000
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    gamma: 0.99
+  ppo:
+    n_steps: 512
+    batch_size: 256
+    n_epochs: 10
+    learning_rate: 0.0003
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.2
+    ent_coef: 0.0
+    policy_kwargs:
+      net_arch: [64, 64]
+      activation_fn: Tanh
+      log_std_init: -1.0
+  eval_freq: 20000
+  n_eval_episodes: 2
+  checkpoint_freq: 50000
+
+quadgym/Quadruped-Labrador-v0:
+  <<: *default
+
+quadgym/Quadruped-Dalmatian-v0:
+  <<: *default
+
+quadgym/Quadruped-RidgebackMix-v0:
+  <<: *default
+
+quadgym/Quadruped-Malinois-v0:
+  <<: *default
