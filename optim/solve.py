@@ -25,6 +25,7 @@ __all__ = [
     "SolverSettings",
     "StageReport",
     "StrideSolution",
+    "WARM_STAGES",
     "refine",
     "solve_stride",
 ]
@@ -74,6 +75,12 @@ PAPER_STAGES = (
     Stage(16, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=1),
     Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
 )
+#: Stages for a warm start (a guess that already has a footfall pattern, e.g. from a policy):
+#: the paper's stages without the first. Stage 1 (no complementarity penalties) exists to let a
+#: random guess find a footfall structure; from a good guess it wanders off (measured: the
+#: Labrador trot optimum, phase-shifted, came back at J_tot 2.9 through stage 1 and 0.458
+#: without it, against 0.449 on the same 24-interval mesh).
+WARM_STAGES = PAPER_STAGES[1:]
 
 
 @dataclass(frozen=True)

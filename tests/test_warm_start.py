@@ -1,0 +1,93 @@
+"""Initial guesses from trajectories (warm starts): conventions, physics, and a solve."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from optim.guess import guess_from_trajectory
+from optim.model import FORCE_IS_LEADING, N_FORCES, N_TRUNK
+from optim.solution import limb_forces, to_trajectory
+from optim.solution_file import load_trajectory
+from optim.solve import WARM_STAGES, SolverSettings, solve_stride
+from optim.transcription import Bounds, NLPStructure, build_nlp
+from quadgym.cost import cost_of_transport
+from quadgym.dynamics import integrate_trunk
+from quadgym.gait import analyse_gait
+from quadgym.trajectory import Trajectory
+
+TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
+
+
+@pytest.fixture(scope="module")
+def trot():
+    return load_trajectory(TROT)
+
+
+def _shifted(stride: Trajectory, shift: float) -> Trajectory:
+    """The same periodic stride with its time origin moved by ``shift`` (a fraction of T)."""
+    t = stride.time[:-1]
+    d = stride.distance
+    grid = np.linspace(0.0, 1.0, 401)
+    q = (grid + shift) % 1.0
+    wrap = grid + shift >= 1.0
+    trunk = np.stack([np.interp(q, t, c) for c in stride.trunk[:-1].T], axis=1)
+    trunk[:, 0] += np.where(wrap, d, 0.0)
+    force = np.stack([np.interp(q, t, c) for c in stride.force[:-1].T], axis=1)
+    idx = np.clip(np.searchsorted(t, q, side="right") - 1, 0, t.size - 1)
+    foot = stride.foot[idx] + np.where(wrap, d, 0.0)[:, None]
+    return Trajectory(grid, trunk, force, foot, stride.morphology, stride.condition)
+
+
+def test_guess_follows_the_optimiser_conventions_and_bounds(trot):
+    d = trot.condition.stride_length
+    guess = guess_from_trajectory(_shifted(trot, 0.37))
+    forces = guess.states[N_TRUNK : N_TRUNK + N_FORCES]
+    assert guess.states[0, 0] == 0.0 and guess.states[0, -1] == pytest.approx(d)
+    assert forces[0, 0] == forces[0, -1] == 0.0  # left hind in swing at both ends
+    assert np.all(forces[FORCE_IS_LEADING, 0] == 0.0)  # leading contacts start unloaded
+    assert np.all(forces[~FORCE_IS_LEADING, -1] <= 0.01)  # trailing contacts end unloaded
+    transcription = build_nlp(NLPStructure(2, 1, relaxed=True))
+    lbw, ubw = transcription.variable_bounds(d, (0.86, 0.72), Bounds())
+    lo_x, lo_u, lo_f = transcription.unpack(lbw)
+    hi_x, hi_u, hi_f = transcription.unpack(ubw)
+    assert np.all(guess.states >= lo_x[:, [1]]) and np.all(guess.states <= hi_x[:, [1]])
+    assert np.all(guess.controls >= lo_u[:, [0]]) and np.all(guess.controls <= hi_u[:, [0]])
+    assert np.all(guess.footfalls >= lo_f) and np.all(guess.footfalls <= hi_f)
+
+
+def test_guess_does_not_depend_on_the_phase_origin(trot):
+    a = guess_from_trajectory(_shifted(trot, 0.0))
+    b = guess_from_trajectory(_shifted(trot, 0.61))
+    np.testing.assert_allclose(a.states, b.states, atol=0.02)
+    np.testing.assert_allclose(a.footfalls, b.footfalls, atol=0.02)
+
+
+def test_guess_is_a_motion_of_the_model(trot):
+    """Its trunk is what Eq 6 makes of its forces and feet (SciPy forward integration)."""
+    g = guess_from_trajectory(_shifted(trot, 0.37), points=201)
+    d = trot.condition.stride_length
+    force, foot = limb_forces(g.states[N_TRUNK : N_TRUNK + N_FORCES], g.footfalls, d)
+    stride = Trajectory(g.times, g.states[:N_TRUNK].T, force, foot, trot.morphology, trot.condition)
+    error = np.abs(integrate_trunk(stride) - stride.trunk)
+    assert error[:, :3].max() < 5e-3
+
+
+def test_warm_start_solves_back_to_a_trot(trot):
+    settings = replace(SolverSettings(), stages=WARM_STAGES).with_mesh((8, 12, 16))
+    solution = solve_stride(
+        trot.morphology, trot.condition, guess_from_trajectory(_shifted(trot, 0.37)), settings
+    )
+    result = to_trajectory(solution.stride, trot.morphology, trot.condition)
+    assert solution.reports[-1].success
+    assert analyse_gait(result).gait == "trot"
+    assert cost_of_transport(result).total == pytest.approx(cost_of_transport(trot).total, rel=0.06)
+
+
+def test_a_stride_without_a_left_hind_stance_is_refused(trot):
+    still = Trajectory(
+        trot.time, trot.trunk, trot.force * [0, 1, 1, 1], trot.foot, trot.morphology, trot.condition
+    )
+    with pytest.raises(ValueError, match="left hind is never in stance"):
+        guess_from_trajectory(still)

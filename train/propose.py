@@ -1,0 +1,112 @@
+"""Warm starts from a policy: rollout -> steady stride -> footfall pattern -> optimiser guess.
+
+A policy's deterministic rollout at a condition is cut into strides (the env's stride clock);
+the proposer takes the completed strides after the first (the first starts from the standing
+reset state), starting each at a left-hind touchdown so that the window is one stride in the
+optimiser's convention, and turns each into a :class:`optim.guess.Guess` with
+:func:`optim.guess.guess_from_trajectory` (trailing/leading split, footfalls, force profiles).
+Several proposals per condition come from rollout seeds and from the different strides of
+each rollout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from optim.guess import Guess, guess_from_trajectory
+from quadgym.gait import contact_intervals
+from quadgym.trajectory import Trajectory
+from train.evaluate import PolicyRollout, rollout
+
+__all__ = ["Proposal", "propose", "stride_windows"]
+
+
+@dataclass(frozen=True)
+class Proposal:
+    """One warm start: the guess, the stride it came from and the rollout it is part of."""
+
+    guess: Guess
+    stride: Trajectory
+    rollout: PolicyRollout
+    seed: int
+    start: float
+
+
+def stride_windows(trajectory: Trajectory, threshold: float = 0.01, skip: float = 1.0):
+    """Start times of one-stride windows that begin at a left-hind touchdown.
+
+    Touchdowns are the threshold crossings of the left hind's force after ``skip`` strides; a
+    window [t, t + 1] is returned when it lies inside the trajectory.
+    """
+    t, f = trajectory.time, trajectory.force[:, 0]
+    rising = np.flatnonzero((f[1:] > threshold) & (f[:-1] <= threshold))
+    # linear interpolation of the crossing between the two straddling samples
+    starts = t[rising] + (threshold - f[rising]) / (f[rising + 1] - f[rising]) * (
+        t[rising + 1] - t[rising]
+    )
+    return [float(s) for s in starts if s >= skip and s + 1.0 <= t[-1] + 1e-9]
+
+
+def _is_stride(window: Trajectory, threshold: float) -> bool:
+    """Every limb has a stance in the window (a proposal needs a full footfall pattern)."""
+    return all(contact_intervals(window.time, window.force, threshold))
+
+
+def propose(
+    policy,
+    env,
+    seeds: list[int],
+    normalize=None,
+    per_rollout: int = 2,
+    threshold: float = 0.01,
+) -> list[Proposal]:
+    """Proposals from deterministic rollouts of ``policy`` in ``env`` under ``seeds``.
+
+    Args:
+        policy: an SB3 model (anything with ``predict``).
+        env: the (wrapped) quadgym env at the condition.
+        seeds: one rollout per seed.
+        normalize: the policy's ``VecNormalize`` observation statistics.
+        per_rollout: at most this many strides per rollout, the last ones (the steadiest).
+        threshold: contact threshold [m g].
+
+    Returns:
+        The proposals, possibly fewer than ``len(seeds) * per_rollout`` (rollouts that fall
+        before completing two strides, or strides where a limb never touches down, give none).
+    """
+    proposals = []
+    for seed in seeds:
+        summary, trajectory = rollout(policy, env, seed, normalize=normalize)
+        starts = stride_windows(trajectory, threshold)
+        for start in starts[::-1][: max(per_rollout, 0)]:
+            window = _resample_window(trajectory, start)
+            if not _is_stride(window, threshold):
+                continue
+            guess = guess_from_trajectory(window, threshold=threshold)
+            proposals.append(Proposal(guess, window, summary, seed, start))
+    return proposals
+
+
+def _resample_window(trajectory: Trajectory, start: float) -> Trajectory:
+    """The stride [start, start + 1] of ``trajectory``, linearly resampled at its step size."""
+    t = trajectory.time
+    step = float(np.median(np.diff(t)))
+    n = int(round(1.0 / step)) + 1
+    grid = start + np.linspace(0.0, 1.0, n)
+
+    def at(values, kind="linear"):
+        if kind == "previous":
+            idx = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, t.size - 1)
+            return values[idx]
+        return np.stack([np.interp(grid, t, col) for col in values.T], axis=1)
+
+    return Trajectory(
+        grid - start,
+        at(trajectory.trunk),
+        at(trajectory.force),
+        at(trajectory.foot, "previous"),
+        trajectory.morphology,
+        trajectory.condition,
+    )
