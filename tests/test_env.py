@@ -83,7 +83,7 @@ def test_standing_feet_do_not_slip_and_rollout_is_a_trajectory():
     env = QuadrupedEnv(reset_noise_scale=0.0)
     env.reset(seed=0)
     feet = env.data.site_xpos[-4:, 0].copy()
-    hold = np.concatenate([env._force / env.max_force * 2 - 1, np.zeros(4)])
+    hold = env.action_for(env._force, np.zeros(4))
     for _ in range(5):
         _, _, terminated, _, info = env.step(hold)
         assert info["contact"].all() and not terminated

@@ -55,9 +55,7 @@ class OpenLoop:
         end = start + env.dt_normalised
         force = self._force(end % 1.0 if end > 1.0 else end)
         offset = self._next_foot(min(start + 1e-9, 1.0)) - self._attach(start)
-        return np.concatenate(
-            [force / env.max_force * 2.0 - 1.0, offset / env.max_touchdown_offset]
-        ).clip(-1.0, 1.0)
+        return env.action_for(force, offset)
 
     def run(self, strides: int) -> list[dict]:
         """Reset and step up to ``strides`` strides; returns the info of each completed stride.

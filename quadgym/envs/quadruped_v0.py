@@ -46,7 +46,7 @@ class QuadrupedEnv(gym.Env):
 
     | Num | Action                                              | Maps to                      |
     |-----|-----------------------------------------------------|------------------------------|
-    | 0-3 | axial force command of LH, RH, LF, RF               | F'_cmd = (a+1)/2 F'_max [m g]|
+    | 0-3 | axial force command of LH, RH, LF, RF               | F'_cmd = max(a, 0) F'_max [m g]|
     | 4-7 | touchdown offset of LH, RH, LF, RF                  | a * max_touchdown_offset[l_B]|
 
     Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride`` [T]):
@@ -66,6 +66,9 @@ class QuadrupedEnv(gym.Env):
        penalty that grows as the step shrinks, so a policy learns to unload before full
        extension.
     4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
+
+    So a force action <= 0 releases the leg (it unloads over the step and lifts off, or stays
+    in swing), and :meth:`action_for` gives the action that asks for given forces and offsets.
 
     Bad actions: NaN entries are replaced by the neutral value (-1 for a force, i.e. zero
     force; 0 for an offset), +-inf and out-of-range values are clipped to [-1, 1]. A wrong shape
@@ -317,6 +320,17 @@ class QuadrupedEnv(gym.Env):
         a[nan] = _NEUTRAL_ACTION[nan]
         return np.clip(a, -1.0, 1.0, out=a)
 
+    def action_for(self, force, offset) -> np.ndarray:
+        """The action asking for axial forces ``force`` [m g] and touchdown offsets ``offset``
+        [l_B] (each (4,)), clipped to the action space."""
+        a = np.concatenate(
+            [
+                np.asarray(force, float) / self.max_force,
+                np.asarray(offset, float) / self.max_touchdown_offset,
+            ]
+        )
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
     def _touch_down(self, down: np.ndarray, offset: np.ndarray) -> None:
         """Rule 1: plant each swing foot in ``down`` whose shoulder/hip is low enough."""
         height = self._attachment_y()
@@ -347,7 +361,7 @@ class QuadrupedEnv(gym.Env):
 
     def step(self, action):
         a = self._sanitise(action)
-        command = (a[:4] + 1.0) * (0.5 * self.max_force)  # [m g]
+        command = np.maximum(a[:4], 0.0) * self.max_force  # [m g]
         x_before = self.data.qpos[0]
         on = command > self.contact_threshold
         down = on & ~self._contact
