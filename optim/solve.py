@@ -111,6 +111,10 @@ class SolverSettings:
         ("warm_start_mult_bound_push", 1e-6),
     )
 
+    def warm(self) -> SolverSettings:
+        """These settings for a warm start: every stage but the first (see WARM_STAGES)."""
+        return replace(self, stages=self.stages[1:])
+
     def with_mesh(self, intervals: tuple[int, ...]) -> SolverSettings:
         """These settings with the stages' mesh intervals replaced by ``intervals``."""
         if len(intervals) != len(self.stages):

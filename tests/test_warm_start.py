@@ -75,7 +75,11 @@ def test_guess_is_a_motion_of_the_model(trot):
 
 
 def test_warm_start_solves_back_to_a_trot(trot):
-    settings = replace(SolverSettings(), stages=WARM_STAGES).with_mesh((8, 12, 16))
+    settings = SolverSettings().with_mesh((8, 8, 12, 16)).warm()
+    assert (
+        settings.stages
+        == replace(SolverSettings(), stages=WARM_STAGES).with_mesh((8, 12, 16)).stages
+    )
     solution = solve_stride(
         trot.morphology, trot.condition, guess_from_trajectory(_shifted(trot, 0.37)), settings
     )

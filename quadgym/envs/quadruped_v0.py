@@ -46,7 +46,7 @@ class QuadrupedEnv(gym.Env):
 
     | Num | Action                                              | Maps to                      |
     |-----|-----------------------------------------------------|------------------------------|
-    | 0-3 | axial force command of LH, RH, LF, RF               | F'_cmd = max(a, 0) F'_max [m g]|
+    | 0-3 | axial force command of LH, RH, LF, RF               | see below [m g]              |
     | 4-7 | touchdown offset of LH, RH, LF, RF                  | a * max_touchdown_offset[l_B]|
 
     Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride`` [T]):
@@ -67,8 +67,11 @@ class QuadrupedEnv(gym.Env):
        extension.
     4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
 
-    So a force action <= 0 releases the leg (it unloads over the step and lifts off, or stays
-    in swing), and :meth:`action_for` gives the action that asks for given forces and offsets.
+    The force command is F'_cmd = clip(F'_stand + a F'_max, 0, F'_max), with F'_stand the leg's
+    share of body weight when standing on all four (m'_H / 2 hind, m'_F / 2 fore): a = 0 holds
+    the standing share, and a <= -F'_stand / F'_max (about -0.1) releases the leg (it unloads
+    over the step and lifts off, or stays in swing). :meth:`action_for` gives the action that
+    asks for given forces and offsets.
 
     Bad actions: NaN entries are replaced by the neutral value (-1 for a force, i.e. zero
     force; 0 for an offset), +-inf and out-of-range values are clipped to [-1, 1]. A wrong shape
@@ -217,6 +220,8 @@ class QuadrupedEnv(gym.Env):
             HIND, self.morphology.hind_leg_length, self.morphology.fore_leg_length
         )
         self._max_tendon = self._max_length * self._lb  # [m]
+        m = self.morphology
+        self._standing_force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)  # [m g]
         self._rate_scale = self._period / self._lb  # tendon velocity [m/s] -> l'dot [l_B/T]
         self._inverse_dt = 1.0 / self.dt  # [1/s]
         self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
@@ -275,8 +280,7 @@ class QuadrupedEnv(gym.Env):
         if noise is not None:
             trunk = trunk + noise
         attach_x = trunk[0] + self._offset * math.cos(theta)
-        force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)
-        return {"trunk": trunk, "foot": attach_x, "force": force}
+        return {"trunk": trunk, "foot": attach_x, "force": self._standing_force}
 
     def _reset_state(self, options: dict):
         trunk = _option(options, "trunk", 6)
@@ -325,7 +329,7 @@ class QuadrupedEnv(gym.Env):
         [l_B] (each (4,)), clipped to the action space."""
         a = np.concatenate(
             [
-                np.asarray(force, float) / self.max_force,
+                (np.asarray(force, float) - self._standing_force) / self.max_force,
                 np.asarray(offset, float) / self.max_touchdown_offset,
             ]
         )
@@ -361,7 +365,7 @@ class QuadrupedEnv(gym.Env):
 
     def step(self, action):
         a = self._sanitise(action)
-        command = np.maximum(a[:4], 0.0) * self.max_force  # [m g]
+        command = np.clip(self._standing_force + a[:4] * self.max_force, 0.0, self.max_force)
         x_before = self.data.qpos[0]
         on = command > self.contact_threshold
         down = on & ~self._contact

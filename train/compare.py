@@ -1,0 +1,164 @@
+"""Warm-started against random-multistart optima: which finds the lowest J_tot, and how fast.
+
+``compare(...)`` solves N seeded random guesses (``DIR/random/``, the paper's method) and K
+proposals of a trained policy (``DIR/warm/``, solved without the first continuation stage:
+:meth:`optim.solve.SolverSettings.warm`), each a resumable results store, then writes
+``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/anytime.png``: the best valid J_tot
+of each method (on the multistart mesh), its gait and lags, the policy's own cost of
+transport in simulation, and the solves and solver seconds each method needed to come within
+1 % of the best found by either (solves counted in seed order, as a sequential run would meet
+them; seconds are summed per-solve times, so independent of how many workers ran them).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from optim.job import Job, run_job
+from optim.multistart import multistart, pool_map
+from optim.store import ResultStore
+
+__all__ = ["MethodResult", "anytime", "compare"]
+
+#: How close to the best found by either method counts as "reached" (relative).
+WITHIN = 0.01
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One method's side of the comparison (J_tot on the multistart mesh)."""
+
+    method: str
+    solves: int
+    valid: int
+    best_cost: float
+    best_gait: str
+    hind_lag: float
+    pair_lag: float
+    fore_lag: float
+    solves_to_best: float
+    seconds_to_best: float
+    policy_cost_of_transport: float = math.nan
+
+
+def anytime(records: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+    """(best valid J_tot after each solve, cumulative solver seconds), records in seed order."""
+    best, seconds = [], []
+    current, total = math.inf, 0.0
+    for record in sorted(records, key=lambda r: r["seed"]):
+        total += record.get("seconds", 0.0)
+        if record["valid"] and record["cost_of_transport"] < current:
+            current = record["cost_of_transport"]
+        best.append(current)
+        seconds.append(total)
+    return np.array(best), np.array(seconds)
+
+
+def _summarise(method: str, records: list[dict], target: float, policy_cot: float):
+    best, seconds = anytime(records)
+    valid = [r for r in records if r["valid"]]
+    reached = np.flatnonzero(best <= target * (1 + WITHIN))
+    top = min(valid, key=lambda r: r["cost_of_transport"]) if valid else None
+    gait = top["gait"] if top else {}
+    return MethodResult(
+        method=method,
+        solves=len(records),
+        valid=len(valid),
+        best_cost=top["cost_of_transport"] if top else math.nan,
+        best_gait=gait.get("gait", "none"),
+        hind_lag=gait.get("hind_lag", math.nan),
+        pair_lag=gait.get("pair_lag", math.nan),
+        fore_lag=gait.get("fore_lag", math.nan),
+        solves_to_best=float(reached[0] + 1) if reached.size else math.nan,
+        seconds_to_best=float(seconds[reached[0]]) if reached.size else math.nan,
+        policy_cost_of_transport=policy_cot,
+    )
+
+
+def _solve_warm(template: Job, guesses: list, jobs: int) -> None:
+    store = ResultStore(Path(template.store))
+    done = store.completed()
+    tasks = [
+        replace(template, seed=i, guess=g, settings=template.settings.warm())
+        for i, g in enumerate(guesses)
+        if i not in done
+    ]
+    pool_map(run_job, tasks, jobs)
+
+
+def compare(
+    template: Job,
+    proposals: list,
+    random: int,
+    out: str | Path,
+    jobs: int = 1,
+    progress: bool = True,
+    policy_cot: float = math.nan,
+) -> list[MethodResult]:
+    """Run both methods into ``out`` (resumable) and write the comparison files.
+
+    Args:
+        template: the problem and solver settings (its ``store`` and ``seed`` are replaced).
+        proposals: :class:`train.propose.Proposal` objects (their guesses are solved in order).
+        random: number of random guesses, >= 1.
+        out: output folder.
+        jobs: worker processes.
+        progress: progress bar for the random multistart.
+        policy_cot: the policy's own mean cost of transport in simulation.
+    """
+    out = Path(out)
+    random_job = replace(template, store=str(out / "random"))
+    multistart(random_job, random, first_seed=0, jobs=jobs, progress=progress)
+    warm_job = replace(template, store=str(out / "warm"))
+    ResultStore(out / "warm").check_run({"warm_starts": len(proposals)})
+    _solve_warm(warm_job, [p.guess for p in proposals], jobs)
+    random_records = ResultStore(out / "random").records()[:random]
+    warm_records = ResultStore(out / "warm").records()[: len(proposals)]
+    costs = [r["cost_of_transport"] for r in random_records + warm_records if r["valid"]]
+    target = min(costs) if costs else math.nan
+    results = [
+        _summarise(f"random multistart ({random})", random_records, target, math.nan),
+        _summarise(f"policy warm starts ({len(proposals)})", warm_records, target, policy_cot),
+    ]
+    _write(out, results, random_records, warm_records)
+    return results
+
+
+def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
+    import matplotlib.pyplot as plt
+
+    rows = [r.__dict__ for r in results]
+    with (out / "comparison.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    header = (
+        "| method | solves | valid | best J_tot | gait | HL | PL | FL | solves to within 1 % "
+        "| solver s to within 1 % | policy CoT in sim |\n|" + " --- |" * 11
+    )
+    lines = [header]
+    for r in results:
+        lines.append(
+            f"| {r.method} | {r.solves} | {r.valid} | {r.best_cost:.4f} | {r.best_gait} "
+            f"| {r.hind_lag:.3f} | {r.pair_lag:.3f} | {r.fore_lag:.3f} | {r.solves_to_best:.0f} "
+            f"| {r.seconds_to_best:.0f} | {r.policy_cost_of_transport:.3f} |"
+        )
+    (out / "comparison.md").write_text("\n".join(lines) + "\n")
+    fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for records, r in zip((random_records, warm_records), results, strict=True):
+        best, seconds = anytime(records)
+        n = np.arange(1, best.size + 1)
+        by_solve.step(n, best, where="post", label=r.method)
+        by_time.step(seconds, best, where="post", label=r.method)
+    by_solve.set(xlabel="solves (seed order)", ylabel="best valid J_tot", xscale="log")
+    by_time.set(xlabel="summed solver time [s]", xscale="log")
+    by_solve.legend()
+    fig.suptitle("Anytime best cost of transport")
+    fig.tight_layout()
+    fig.savefig(out / "anytime.png", dpi=120)
+    plt.close(fig)
