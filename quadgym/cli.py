@@ -28,9 +28,17 @@ def _solve_parser(sub) -> None:
         ),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
+    _problem_arguments(p, "dalmatian")
+    _multistart_arguments(p)
+    _output_arguments(p, "runs/dalmatian", "results folder: summary.json, solves/, figures/")
+    p.set_defaults(func=_solve)
+
+
+def _problem_arguments(p, default_preset: str) -> None:
+    """The problem: preset, speed, stride, custom morphology, force-rate coefficient."""
     p.add_argument(
         "--preset",
-        default="dalmatian",
+        default=default_preset,
         help="Table 2 case supplying the morphology, speed and stride length: "
         "ridgeback_mix, dalmatian, labrador or malinois",
     )
@@ -62,9 +70,6 @@ def _solve_parser(sub) -> None:
         default=None,
         help="c'_1 used as is, without the T_hat scaling (overrides --c1d)",
     )
-    _multistart_arguments(p)
-    _output_arguments(p, "runs/dalmatian", "results folder: summary.json, solves/, figures/")
-    p.set_defaults(func=_solve)
 
 
 def _morphology_arguments(p) -> None:
@@ -90,11 +95,26 @@ def _morphology_arguments(p) -> None:
 
 
 def _multistart_arguments(p) -> None:
-    """Guesses, workers, meshes, polishing and validity flags (solve, sweep)."""
+    """Guesses, seeds, polishing, and the solver flags (solve, sweep)."""
     p.add_argument("--guesses", type=int, default=8, help="number of random initial guesses")
     p.add_argument(
         "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
     )
+    p.add_argument(
+        "--polish",
+        type=int,
+        default=5,
+        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
+        "the optimum among them (0: report the multistart's own)",
+    )
+    p.add_argument(
+        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+    )
+    _solver_arguments(p)
+
+
+def _solver_arguments(p) -> None:
+    """Workers, continuation meshes and validity flags (solve, sweep, compare)."""
     p.add_argument(
         "--jobs",
         type=int,
@@ -107,16 +127,6 @@ def _multistart_arguments(p) -> None:
         help="mesh intervals of the four continuation stages (no complementarity "
         "penalties; c_3 = [100, 10, 10]; c_3 = [1000, 100, 100] with one mesh "
         "redistribution; c_3 = [1000, 100, 100]), each with 3 Radau points",
-    )
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=5,
-        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
-        "the optimum among them (0: report the multistart's own)",
-    )
-    p.add_argument(
-        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
     )
     p.add_argument(
         "--mesh-tolerance",

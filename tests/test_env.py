@@ -249,3 +249,25 @@ def test_stable_baselines3_vectorised_envs_and_env_checker():
         assert np.all(np.isfinite(obs)) and reward.shape == (2,) and "reward_cost" in info[0]
         venv.close()
     assert sb3.__version__
+
+
+def test_symmetric_gait_repeats_the_left_limbs_half_a_stride_later():
+    from quadgym.envs.symmetric import SymmetricGait
+
+    env = gym.make("quadgym/QuadrupedSymmetric-Labrador-v0")
+    assert env.action_space.shape == (4,)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    sym = SymmetricGait(QuadrupedEnv())
+    sym.reset(seed=0)
+    rng = np.random.default_rng(0)
+    lefts = [rng.uniform(-1, 1, 4) for _ in range(60)]
+    fulls = [sym.action(a) for a in lefts]
+    for k, full in enumerate(fulls):
+        np.testing.assert_array_equal(full[[0, 2, 4, 6]], lefts[k])
+        expected = lefts[k - 25] if k >= 25 else np.zeros(4)
+        np.testing.assert_array_equal(full[[1, 3, 5, 7]], expected)
+    with pytest.raises(ValueError, match="even number of env steps"):
+        SymmetricGait(QuadrupedEnv(substeps_per_stride=51))
+    with pytest.raises(ValueError, match="4 entries"):
+        sym.action(np.zeros(8))

@@ -2,7 +2,9 @@
 
 Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; any
 ``preset=``, ``morphology=``, ``speed=`` ... keyword) and one id per Table 2 preset,
-``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``). Entry points are
+``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), and the same ids
+of the symmetrical-gait variant (:mod:`quadgym.envs.symmetric`), ``quadgym/QuadrupedSymmetric-v0``
+and ``quadgym/QuadrupedSymmetric-<Preset>-v0``. Entry points are
 strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
 stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``: Gymnasium
 imports ``quadgym`` first, which registers the ids.
@@ -21,27 +23,35 @@ __all__ = ["ENV_IDS", "register_envs"]
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
 
-#: Steps per episode at the default frame_skip (20 MuJoCo steps of T/1000): 20 strides.
+#: Steps per episode at the default 50 env steps per stride: 20 strides.
 MAX_EPISODE_STEPS = 1000
-_ENTRY_POINT = "quadgym.envs.quadruped_v0:QuadrupedEnv"
+#: Entry points of the two families: the full env and its symmetrical-gait wrapper.
+_FAMILIES = {
+    "Quadruped": "quadgym.envs.quadruped_v0:QuadrupedEnv",
+    "QuadrupedSymmetric": "quadgym.envs.symmetric:make_symmetric",
+}
 
 
-def _preset_id(name: str) -> str:
-    return "quadgym/Quadruped-" + "".join(p.capitalize() for p in name.split("_")) + "-v0"
+def _env_id(family: str, name: str | None) -> str:
+    case = "" if name is None else "-" + "".join(p.capitalize() for p in name.split("_"))
+    return f"quadgym/{family}{case}-v0"
 
 
-ENV_IDS = ("quadgym/Quadruped-v0", *(_preset_id(name) for name in PRESETS))
+_SPECS = [
+    (_env_id(family, name), entry, {} if name is None else {"preset": name})
+    for family, entry in _FAMILIES.items()
+    for name in (None, *PRESETS)
+]
+ENV_IDS = tuple(env_id for env_id, _, _ in _SPECS)
 
 
 def register_envs() -> None:
     """Register the quadgym ids with Gymnasium (idempotent)."""
-    specs = [("quadgym/Quadruped-v0", {})]
-    specs += [(_preset_id(name), {"preset": name}) for name in PRESETS]
-    for env_id, kwargs in specs:
+    for env_id, entry_point, kwargs in _SPECS:
         if env_id not in registry:
             register(
                 id=env_id,
-                entry_point=_ENTRY_POINT,
+                entry_point=entry_point,
                 max_episode_steps=MAX_EPISODE_STEPS,
                 kwargs=kwargs,
             )

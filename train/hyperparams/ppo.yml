@@ -5,6 +5,12 @@
 default: &default
   n_envs: 4
   total_timesteps: 1000000
+  # Survival must outweigh the cost of an untrained policy's jittery forces, or PPO learns to
+  # fall early: healthy_reward 50 per stride (1 per step) against J_tot ~ 0.2-0.5 per stride
+  # for a good gait (measured: with healthy_reward 1 the episodes shrank to one stride).
+  env_kwargs:
+    healthy_reward: 50.0
+    speed_weight: 10.0
   normalize:
     norm_obs: true
     norm_reward: true
@@ -36,4 +42,10 @@ quadgym/Quadruped-RidgebackMix-v0:
   <<: *default
 
 quadgym/Quadruped-Malinois-v0:
+  <<: *default
+
+quadgym/QuadrupedSymmetric-Labrador-v0:
+  <<: *default
+
+quadgym/QuadrupedSymmetric-Dalmatian-v0:
   <<: *default
