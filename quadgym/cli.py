@@ -462,6 +462,82 @@ def _train(args) -> int:
     return 0
 
 
+def _compare_parser(sub) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="warm starts from a trained policy against random multistart",
+        description=(
+            "Solve N seeded random guesses and K guesses proposed by a trained policy's "
+            "rollouts (train.propose) at one condition; write DIR/comparison.csv, "
+            "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
+            "lags, the policy's own cost of transport in simulation, and the solves and solver "
+            "time each needed to come within 1 % of the best found by either."
+        ),
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    _problem_arguments(p, "labrador")
+    p.add_argument("--random", type=int, default=50, help="random guesses N")
+    p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
+    p.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default: the "
+        "shipped policy of the preset, train/policies/<preset>",
+    )
+    _solver_arguments(p)
+    _output_arguments(p, "runs/compare/labrador", "comparison folder")
+    p.set_defaults(func=_compare)
+
+
+def _compare(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--random", args.random, 1, 100000, open_low=False)
+    check_range("--warm", args.warm, 1, 1000, open_low=False)
+    check_range("--jobs", args.jobs, 1, 1024, open_low=False)
+    import gymnasium as gym
+    import numpy as np
+
+    from optim.job import Job
+    from train.compare import compare
+    from train.policies import shipped_policy
+    from train.ppo import load_policy
+    from train.propose import propose
+
+    morph, cond = _problem(args)
+    folder = args.policy or shipped_policy(args.preset)
+    model, normalize, config = load_policy(folder)
+    env = gym.make(
+        config.env_id,
+        **{
+            **config.env_kwargs,
+            "morphology": morph,
+            "speed": cond.speed,
+            "stride_length": cond.stride_length,
+        },
+    )
+    proposals = []
+    for seed in range(3 * args.warm):
+        if len(proposals) >= args.warm:
+            break
+        proposals += propose(model, env, [seed], normalize=normalize)
+    proposals = proposals[: args.warm]
+    if not proposals:
+        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
+    policy_cot = float(np.nanmean([p.rollout.cost_of_transport for p in proposals]))
+    print(
+        f"{len(proposals)} proposals from {folder}; policy in simulation: CoT {policy_cot:.3f}, "
+        f"gaits {sorted({p.rollout.gait for p in proposals})}"
+    )
+    job = Job(morph, cond, seed=0, store=str(args.out / "random"), **_solver_options(args))
+    results = compare(
+        job, proposals, args.random, args.out, args.jobs, not args.no_progress, policy_cot
+    )
+    print((args.out / "comparison.md").read_text())
+    return 0 if all(r.valid for r in results) else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="quadgym",
@@ -473,6 +549,7 @@ def main(argv: list[str] | None = None) -> int:
     _report_parser(sub)
     _render_parser(sub)
     _train_parser(sub)
+    _compare_parser(sub)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -1,0 +1,79 @@
+"""Warm-start against random-multistart comparison: bookkeeping, files, a tiny real run."""
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from optim.guess import guess_from_trajectory
+from optim.job import Job
+from optim.solution_file import load_trajectory
+from optim.solve import SolverSettings
+from optim.validate import Tolerances
+from train.compare import anytime, compare
+from train.evaluate import PolicyRollout
+from train.propose import Proposal, stride_windows
+
+TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
+
+
+def _record(seed, cost, valid=True, seconds=2.0):
+    return {"seed": seed, "cost_of_transport": cost, "valid": valid, "seconds": seconds}
+
+
+def test_anytime_is_the_running_best_valid_cost_in_seed_order():
+    records = [_record(2, 0.5), _record(0, 0.7), _record(1, 0.4, valid=False), _record(3, 0.45)]
+    best, seconds = anytime(records)
+    np.testing.assert_array_equal(best, [0.7, 0.7, 0.5, 0.45])
+    np.testing.assert_array_equal(seconds, [2.0, 4.0, 6.0, 8.0])
+    assert math.isinf(anytime([_record(0, 0.3, valid=False)])[0][0])
+
+
+def test_stride_windows_start_at_left_hind_touchdowns():
+    trot = load_trajectory(TROT)
+    two = np.concatenate([trot.time[:-1], trot.time + 1.0])
+    force = np.concatenate([trot.force[:-1], trot.force])
+    t_on = trot.time[np.argmax(trot.force[:, 0] > 0.01)]
+    from quadgym.trajectory import Trajectory
+
+    rollout = Trajectory(
+        two,
+        np.concatenate([trot.trunk[:-1], trot.trunk + [trot.distance, 0, 0, 0, 0, 0]]),
+        force,
+        np.concatenate([trot.foot[:-1], trot.foot + trot.distance]),
+        trot.morphology,
+        trot.condition,
+    )
+    (start,) = stride_windows(rollout, skip=0.0)  # the second window runs past the end
+    assert start == pytest.approx(t_on, abs=1e-2)
+    assert stride_windows(rollout, skip=0.5) == []
+
+
+def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
+    trot = load_trajectory(TROT)
+    summary = PolicyRollout(100, False, 2, 0.9, 1.0, "trot", (0.5,) * 4, (0.5, 0.5, 0.5))
+    proposal = Proposal(guess_from_trajectory(trot), trot, summary, seed=0, start=0.0)
+    job = Job(
+        trot.morphology,
+        trot.condition,
+        seed=0,
+        store=str(tmp_path / "x"),
+        settings=SolverSettings().with_mesh((6, 6, 8, 10)),
+        tolerances=Tolerances(mesh_error=1e-2),
+    )
+    results = compare(job, [proposal], random=2, out=tmp_path, progress=False, policy_cot=0.9)
+    rows = list(csv.DictReader((tmp_path / "comparison.csv").open()))
+    assert [r["method"] for r in rows] == ["random multistart (2)", "policy warm starts (1)"]
+    assert int(rows[0]["solves"]) == 2 and int(rows[1]["solves"]) == 1
+    assert (tmp_path / "anytime.png").stat().st_size > 10_000
+    assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()
+    assert results[1].policy_cost_of_transport == 0.9
+    best = min(r.best_cost for r in results if r.valid)
+    for r in results:
+        if r.valid and r.best_cost <= best * 1.01:
+            assert r.solves_to_best >= 1 and r.seconds_to_best > 0
+    # resuming solves nothing new
+    again = compare(job, [proposal], random=2, out=tmp_path, progress=False, policy_cot=0.9)
+    assert [r.best_cost for r in again] == [r.best_cost for r in results]
