@@ -244,7 +244,7 @@ def test_stable_baselines3_vectorised_envs_and_env_checker():
         # "module:id" makes fresh subprocesses import quadgym, which registers the ids
         venv = make_vec_env("quadgym:quadgym/Quadruped-Labrador-v0", n_envs=2, seed=0, **kwargs)
         obs = venv.reset()
-        assert obs.shape == (2, 28)
+        assert obs.shape == (2, 32)
         obs, reward, done, info = venv.step(np.zeros((2, 8), dtype=np.float32))
         assert np.all(np.isfinite(obs)) and reward.shape == (2,) and "reward_cost" in info[0]
         venv.close()
@@ -271,3 +271,18 @@ def test_symmetric_gait_repeats_the_left_limbs_half_a_stride_later():
         SymmetricGait(QuadrupedEnv(substeps_per_stride=51))
     with pytest.raises(ValueError, match="4 entries"):
         sym.action(np.zeros(8))
+
+
+def test_a_lifted_foot_swings_for_min_swing_before_it_can_touch_down():
+    env = QuadrupedEnv(preset="labrador", reset_noise_scale=0.0, min_swing=0.1)
+    env.reset(seed=0)
+    stand = env.action_for(env._force, np.zeros(4))
+    release = stand.copy()
+    release[0] = -1.0  # left hind: no force
+    _, _, _, _, info = env.step(release)
+    assert not info["contact"][0]
+    contacts = [env.step(stand)[4]["contact"][0] for _ in range(6)]
+    # lifted at the end of the release step (t' = 0.02): touches down at t' = 0.12
+    assert contacts == [False, False, False, False, False, True]
+    obs, *_ = env.step(stand)
+    assert obs[28] == 0.0 and obs.shape == (32,)

@@ -18,7 +18,7 @@ from quadgym.trajectory import HIND, Trajectory
 
 __all__ = ["QuadrupedEnv", "replay"]
 
-_OBS_SIZE = 28
+_OBS_SIZE = 32
 #: What NaN entries of an action are replaced by: no force, no touchdown offset.
 _NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
 
@@ -52,7 +52,8 @@ class QuadrupedEnv(gym.Env):
     Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride`` [T]):
 
     1. Touchdown: a foot in swing touches down at the start of the step when its command is
-       > ``contact_threshold`` and its shoulder/hip is lower than l'_max; the anchor is placed
+       > ``contact_threshold``, it has been in swing for at least ``min_swing`` [T] and its
+       shoulder/hip is lower than l'_max; the anchor is placed
        at (x'_attach + offset, 0), the offset clipped to the leg's reach
        +-sqrt(l'_max^2 - y'_attach^2), and stays there until liftoff.
     2. Force: the axial force F' is continuous and ramps linearly over the step from its value
@@ -67,6 +68,10 @@ class QuadrupedEnv(gym.Env):
        extension.
     4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
 
+    ``min_swing`` is not part of the paper's model, whose massless legs swing in no time: it
+    keeps a policy from re-planting a foot every step (PPO does exactly that without it,
+    measured). The optimiser's optima swing for 0.3-0.5 T, so the default 0.15 T excludes none.
+
     The force command is F'_cmd = clip(F'_stand + a F'_max, 0, F'_max), with F'_stand the leg's
     share of body weight when standing on all four (m'_H / 2 hind, m'_F / 2 fore): a = 0 holds
     the standing share, and a <= -F'_stand / F'_max (about -0.1) releases the leg (it unloads
@@ -78,7 +83,7 @@ class QuadrupedEnv(gym.Env):
     raises ``ValueError``.
 
     ## Observation space
-    ``Box(low, high, (28,), float64)``; the x position is excluded. Observations are clipped to
+    ``Box(low, high, (32,), float64)``; the x position is excluded. Observations are clipped to
     the bounds below (states that reach them are terminal or implausible).
 
     | Num   | Observation                                              | Unit     | Bound     |
@@ -95,6 +100,7 @@ class QuadrupedEnv(gym.Env):
     | 21-24 | contact flags (1 planted, 0 swing)                       | 1        | [0, 1]    |
     | 25-26 | phase clock sin(2 pi t'), cos(2 pi t')                   | 1        | +-1       |
     | 27    | target mean fore-aft speed D' (one stride per T)         | l_B / T  | [0, 10]   |
+    | 28-31 | swing readiness: time in swing / min_swing (0 planted)   | 1        | [0, 1]    |
 
     ## Rewards
     Per env step k, from t'_k to t'_k+1 = t'_k + dt' [T], with F' and l'dot at both ends:
@@ -142,8 +148,8 @@ class QuadrupedEnv(gym.Env):
     ``frame_skip`` (MuJoCo steps per env step), ``substeps_per_stride`` (MuJoCo RK4 timestep =
     T / this; default 50 with ``frame_skip`` 1, i.e. 50 env steps per stride), ``max_force``
     (F'_max, m g), ``max_touchdown_offset`` (l_B), ``max_pitch`` (rad), ``contact_threshold``
-    (m g), ``reset_noise_scale``, ``mass`` (kg, physical scale only), ``render_mode``
-    (``None`` or ``"rgb_array"``), ``width``, ``height``.
+    (m g), ``min_swing`` (T), ``reset_noise_scale``, ``mass`` (kg, physical scale only),
+    ``render_mode`` (``None`` or ``"rgb_array"``), ``width``, ``height``.
 
     ## Version history
     - v0: first version.
@@ -167,6 +173,7 @@ class QuadrupedEnv(gym.Env):
         max_touchdown_offset: float = 0.5,
         max_pitch: float = 0.8,
         contact_threshold: float = 0.01,
+        min_swing: float = 0.15,
         reset_noise_scale: float = 0.01,
         mass: float = 1.0,
         render_mode: str | None = None,
@@ -189,6 +196,8 @@ class QuadrupedEnv(gym.Env):
         ):
             if not value > 0:
                 raise ValueError(f"{name} must be > 0, got {value}")
+        if not 0.0 <= min_swing < 0.5:
+            raise ValueError(f"min_swing must be in [0, 0.5) strides, got {min_swing}")
         if not reset_noise_scale >= 0:
             raise ValueError(f"reset_noise_scale must be >= 0, got {reset_noise_scale}")
         if render_mode not in (None, "rgb_array"):
@@ -202,6 +211,7 @@ class QuadrupedEnv(gym.Env):
         self.max_touchdown_offset = float(max_touchdown_offset)
         self.max_pitch = float(max_pitch)
         self.contact_threshold = float(contact_threshold)
+        self.min_swing = float(min_swing)
         self.reset_noise_scale = float(reset_noise_scale)
         self.mass = float(mass)
         self.render_mode = render_mode
@@ -240,9 +250,10 @@ class QuadrupedEnv(gym.Env):
             + [self.max_force] * 4
             + [1.0] * 6
             + [10.0]
+            + [1.0] * 4
         )
         low = -high
-        low[[0, *range(5, 9), *range(17, 25), 27]] = 0.0
+        low[[0, *range(5, 9), *range(17, 25), *range(27, 32)]] = 0.0
         return low, high
 
     # -- units and kinematics ------------------------------------------------------------------
@@ -296,6 +307,7 @@ class QuadrupedEnv(gym.Env):
         self.data.qvel[:] = [trunk[3] * s, trunk[4] * s, trunk[5] / self._period]
         self.data.mocap_pos[:, 0] = self._foot * self._lb
         self._force = force.copy()
+        self._lifted_at = np.full(4, -np.inf)  # [T]
         self.data.act[:] = self._force * self._weight
         mujoco.mj_forward(self.model, self.data)
         self._power = self._force * self.data.ten_velocity * self._rate_scale
@@ -368,7 +380,7 @@ class QuadrupedEnv(gym.Env):
         command = np.clip(self._standing_force + a[:4] * self.max_force, 0.0, self.max_force)
         x_before = self.data.qpos[0]
         on = command > self.contact_threshold
-        down = on & ~self._contact
+        down = on & ~self._contact & (self._time - self._lifted_at >= self.min_swing - 1e-9)
         if down.any():
             self._touch_down(down, a[4:] * self.max_touchdown_offset)
         force = self._advance(np.where(on & self._contact, command, 0.0))
@@ -378,8 +390,10 @@ class QuadrupedEnv(gym.Env):
         work = trapezoid_abs(dt, self._power, power)
         rate = self._c1 * linear_force_rate(dt, self._force, force)
         self._force, self._power = force, power
-        self._contact = self._contact & (force > 0.0)
         self._time += dt
+        lifted = self._contact & (force <= 0.0)
+        self._lifted_at[lifted] = self._time
+        self._contact = self._contact & ~lifted
         trunk = self.trunk_state()
         self._history.append((self._time, trunk, force, self._foot))
 
@@ -442,10 +456,18 @@ class QuadrupedEnv(gym.Env):
                 c,
                 [math.sin(2 * math.pi * self._time), math.cos(2 * math.pi * self._time)],
                 [self.condition.stride_length],
+                self._swing_readiness(),
             ]
         )
         obs[5:17].reshape(3, 4)[:, ~c] = 0.0  # leg length, rate and foot are 0 in swing
         return np.clip(obs, self._obs_low, self._obs_high, out=obs)
+
+    def _swing_readiness(self) -> np.ndarray:
+        """(4,) time since liftoff / min_swing in [0, 1]; 0 for planted feet."""
+        if self.min_swing == 0.0:
+            return np.where(self._contact, 0.0, 1.0)
+        ready = np.clip((self._time - self._lifted_at) / self.min_swing, 0.0, 1.0)
+        return np.where(self._contact, 0.0, ready)
 
     def _get_info(self) -> dict:
         return {
