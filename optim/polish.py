@@ -4,7 +4,8 @@ The multistart explores on a mesh chosen for speed (24 intervals); there J_tot i
 about 2 % (measured: a Dalmatian singlefoot walk gave 0.1961, 0.1948, 0.1925, 0.1922 at 24,
 32, 48, 64 intervals), comparable to the cost gaps between competing gaits. So the ``top``
 valid solutions are re-solved on ``intervals`` (default 48) with :func:`optim.solve.refine`
-and the pseudo-global optimum is chosen among those. Results go to ``refined/`` in the store,
+and the pseudo-global optimum is chosen among those. Solves that fail only the mesh-error check
+are polished too (:func:`polishable`). Results go to ``refined/`` in the store,
 one record per seed, written as each completes, skipped when present (resumable).
 """
 
@@ -53,7 +54,7 @@ def run_polish(task: PolishJob) -> dict:
 def polish(
     template: Job, top: int = 5, intervals: int = 48, jobs: int = 1, progress: bool = False
 ) -> list[dict]:
-    """Refine the ``top`` valid solves of lowest J_tot in ``template.store``.
+    """Refine the ``top`` polishable solves of lowest J_tot in ``template.store``.
 
     Returns the refined records (stored in ``refined/``), lowest J_tot first.
     """
@@ -67,7 +68,7 @@ def polish(
 
 
 def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[PolishJob]:
-    """The re-solves :func:`polish` runs: the ``top`` best valid seeds not yet refined."""
+    """The re-solves :func:`polish` runs: the ``top`` best polishable seeds not yet refined."""
     refined = ResultStore(template.store, REFINED).completed()
     return [
         PolishJob(replace(template, seed=s), intervals)
@@ -76,10 +77,18 @@ def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[Polish
     ]
 
 
+def polishable(record: dict) -> bool:
+    """Valid, or failing only the discretisation-error check, which refinement is there to cure
+    (at low force-rate penalties the forces are near impulsive, and every solve on the
+    multistart's mesh fails that check alone: measured for the Dalmatian at c'_1D = 3e-5)."""
+    reasons = record["validity"].get("reasons", [])
+    return record["valid"] or all(r.startswith("mesh_error") for r in reasons)
+
+
 def _top_seeds(template: Job, top: int) -> list[int]:
-    """Seeds of the ``top`` valid solves of lowest J_tot in ``template.store``."""
+    """Seeds of the ``top`` polishable solves of lowest J_tot in ``template.store``."""
     if not (isinstance(top, int) and top >= 0):
         raise ValueError(f"top must be an integer >= 0, got {top!r}")
     records = ResultStore(template.store).records()
-    valid = sorted((r for r in records if r["valid"]), key=lambda r: r["cost_of_transport"])
-    return [r["seed"] for r in valid[:top]]
+    candidates = sorted(filter(polishable, records), key=lambda r: r["cost_of_transport"])
+    return [r["seed"] for r in candidates[:top]]
