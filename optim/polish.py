@@ -18,9 +18,11 @@ from tqdm import tqdm
 
 from optim.job import Job, store_solution
 from optim.multistart import pool_map
+from optim.solution import to_trajectory
 from optim.solution_file import load_stride
 from optim.solve import refine
 from optim.store import ResultStore
+from optim.validate import validate
 
 __all__ = ["PolishJob", "polish", "polish_jobs", "run_polish"]
 
@@ -29,10 +31,17 @@ REFINED = "refined"
 
 @dataclass(frozen=True)
 class PolishJob:
-    """Refine the stored solve of ``job.seed`` on ``intervals`` mesh intervals."""
+    """Refine the stored solve of ``job.seed`` on ``intervals`` mesh intervals.
+
+    A re-solve that fails only the mesh-error check is refined again on twice the intervals,
+    while that stays within ``max_intervals`` (measured: the Dalmatian's singlefoot optimum
+    at c'_1D = 3e-5 has J_tot 0.0848 and mesh error 1.07e-3 on 48 intervals, 0.0845 and
+    1.7e-4 on 96).
+    """
 
     job: Job
     intervals: int = 48
+    max_intervals: int = 96
 
 
 def run_polish(task: PolishJob) -> dict:
@@ -41,7 +50,12 @@ def run_polish(task: PolishJob) -> dict:
     job = task.job
     stride = load_stride(ResultStore(job.store).solution_path(job.seed))
     coarse = ResultStore(job.store).records_by_seed()[job.seed]
-    solution = refine(stride, job.morphology, job.condition, task.intervals, job.settings)
+    intervals = task.intervals
+    while True:
+        solution = refine(stride, job.morphology, job.condition, intervals, job.settings)
+        if 2 * intervals > task.max_intervals or not _fails_only_mesh_error(job, solution):
+            break
+        intervals *= 2
     extra = {
         "refined_from": {
             "intervals": coarse["nlp"]["intervals"],
@@ -75,6 +89,12 @@ def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[Polish
         for s in _top_seeds(template, top)
         if s not in refined
     ]
+
+
+def _fails_only_mesh_error(job: Job, solution) -> bool:
+    m, c = job.morphology, job.condition
+    validity = validate(solution, m, c, job.tolerances, to_trajectory(solution.stride, m, c))
+    return not validity.valid and all(r.startswith("mesh_error") for r in validity.reasons)
 
 
 def polishable(record: dict) -> bool:
