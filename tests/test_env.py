@@ -47,16 +47,19 @@ def test_deterministic_under_seed():
 
 
 def test_reward_is_sum_of_terms():
-    env = QuadrupedEnv()
+    env = QuadrupedEnv(touchdown_cost=0.3)
     env.reset(seed=0)
     env.action_space.seed(0)
-    for _ in range(20):
+    touchdown_terms = []
+    for _ in range(40):
         _, reward, terminated, _, info = env.step(env.action_space.sample())
         terms = [v for k, v in info.items() if k.startswith("reward_")]
-        assert len(terms) == 3
+        assert len(terms) == 4
         assert reward == pytest.approx(sum(terms), abs=1e-12)
+        touchdown_terms.append(info["reward_touchdown"])
         if terminated:
             break
+    assert min(touchdown_terms) <= -0.3  # some step had a touchdown, charged 0.3 each
 
 
 @pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf, 1e9, -1e9])

@@ -115,9 +115,13 @@ class QuadrupedEnv(gym.Env):
     - ``reward_speed = -speed_weight * ((x'dot_step - D') / D')^2 dt'``, with x'dot_step the
       step's mean fore-aft speed.
     - ``reward_alive = healthy_reward * dt'`` while not terminated, else 0.
+    - ``reward_touchdown = -touchdown_cost * (touchdowns in the step)``: not part of the
+      paper's cost (its massless legs touch down for free); a training prior against
+      re-planting feet, 0 by default.
 
-    ``reward = reward_cost + reward_speed + reward_alive``. All terms scale with dt', so their
-    sums over a stride are per-stride figures independent of the step length.
+    ``reward = reward_cost + reward_speed + reward_alive + reward_touchdown``. The first three
+    scale with dt', so their sums over a stride are per-stride figures independent of the step
+    length.
 
     ``info`` holds each ``reward_<term>``, ``force`` (4, m g), ``contact`` (4, bool),
     ``x_position`` [l_B], ``x_velocity`` [l_B/T], ``time`` [T], ``work`` and ``force_rate``
@@ -145,6 +149,7 @@ class QuadrupedEnv(gym.Env):
     ``preset`` (Table 2 name, supplies defaults), ``morphology``, ``speed`` (U'_H),
     ``stride_length`` (D'), ``force_rate_coefficient`` (c'_1; ``None``: the paper's scaling
     c'_1D T_hat_D / T_hat), ``cost_weight``, ``speed_weight``, ``healthy_reward``,
+    ``touchdown_cost``,
     ``frame_skip`` (MuJoCo steps per env step), ``substeps_per_stride`` (MuJoCo RK4 timestep =
     T / this; default 50 with ``frame_skip`` 1, i.e. 50 env steps per stride), ``max_force``
     (F'_max, m g), ``max_touchdown_offset`` (l_B), ``max_pitch`` (rad), ``contact_threshold``
@@ -167,6 +172,7 @@ class QuadrupedEnv(gym.Env):
         cost_weight: float = 1.0,
         speed_weight: float = 1.0,
         healthy_reward: float = 1.0,
+        touchdown_cost: float = 0.0,
         frame_skip: int = 1,
         substeps_per_stride: int = 50,
         max_force: float = 3.0,
@@ -205,6 +211,7 @@ class QuadrupedEnv(gym.Env):
         self.cost_weight = float(cost_weight)
         self.speed_weight = float(speed_weight)
         self.healthy_reward = float(healthy_reward)
+        self.touchdown_cost = float(touchdown_cost)
         self.frame_skip = int(frame_skip)
         self.substeps_per_stride = int(substeps_per_stride)
         self.max_force = float(max_force)
@@ -381,8 +388,11 @@ class QuadrupedEnv(gym.Env):
         x_before = self.data.qpos[0]
         on = command > self.contact_threshold
         down = on & ~self._contact & (self._time - self._lifted_at >= self.min_swing - 1e-9)
+        touchdowns = 0
         if down.any():
+            was_planted = self._contact
             self._touch_down(down, a[4:] * self.max_touchdown_offset)
+            touchdowns = int(np.count_nonzero(self._contact & ~was_planted))
         force = self._advance(np.where(on & self._contact, command, 0.0))
 
         dt = self.dt_normalised
@@ -407,6 +417,7 @@ class QuadrupedEnv(gym.Env):
             "reward_cost": reward_cost,
             "reward_speed": reward_speed,
             "reward_alive": reward_alive,
+            "reward_touchdown": -self.touchdown_cost * touchdowns,
             "force": force.copy(),
             "contact": self._contact.copy(),
             "x_position": trunk[0],
@@ -419,7 +430,7 @@ class QuadrupedEnv(gym.Env):
         self._stride_rate += rate
         if self._time + 1e-9 >= self._stride_index + 1:
             info.update(self._close_stride(trunk[0]))
-        reward = reward_cost + reward_speed + reward_alive
+        reward = reward_cost + reward_speed + reward_alive + info["reward_touchdown"]
         return self._get_obs(trunk), reward, terminated, False, info
 
     def _close_stride(self, x: float) -> dict:
