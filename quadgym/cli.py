@@ -15,8 +15,19 @@ from pathlib import Path
 __all__ = ["main"]
 
 
+def _command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand whose --help shows every default."""
+    return sub.add_parser(
+        name,
+        help=help,
+        description=description,
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+
+
 def _solve_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "solve",
         help="find the energetically optimal gait by random multistart trajectory optimisation",
         description=(
@@ -26,7 +37,6 @@ def _solve_parser(sub) -> None:
             "lowest cost (the pseudo-global optimum) with its gait. Every solve is stored in "
             "--out as it completes; rerunning the same command resumes where it stopped."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     _problem_arguments(p, "dalmatian")
     _multistart_arguments(p)
@@ -252,7 +262,8 @@ def _solve(args) -> int:
 
 
 def _sweep_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "sweep",
         help="optimal gaits over a grid of presets, speeds and force-rate coefficients",
         description=(
@@ -263,7 +274,6 @@ def _sweep_parser(sub) -> None:
             "in OUT/conditions/<preset>/U<U'_H>_c1D<c'_1D>/ as `quadgym solve --out` would "
             "store it; rerunning the same command resumes where it stopped."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
         "--preset",
@@ -340,7 +350,8 @@ def _sweep(args) -> int:
 
 
 def _report_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "report",
         help="tabulate and plot a results store against the paper's reported values",
         description=(
@@ -367,7 +378,8 @@ def _report(args) -> int:
 
 
 def _render_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "render",
         help="write a video of a stored stride driven open loop through the MuJoCo env",
         description=(
@@ -376,7 +388,6 @@ def _render_parser(sub) -> None:
             "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
             "after a few strides: the video shows that too."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("solution", type=Path, help="a solution .npz from a results store")
     p.add_argument("--strides", type=float, default=3.0, help="strides to simulate")
@@ -423,7 +434,8 @@ def _render(args) -> int:
 
 
 def _train_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "train",
         help="train a PPO policy on a quadgym env (stable-baselines3)",
         description=(
@@ -432,7 +444,6 @@ def _train_parser(sub) -> None:
             "checkpoints, TensorBoard logs and evaluations.csv (cost of transport, speed, gait "
             "class) to --out; --resume continues from the latest checkpoint."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--env", default="quadgym/Quadruped-Labrador-v0", help="env id")
     p.add_argument("--timesteps", type=int, default=None, help="total env steps (YAML default)")
@@ -463,7 +474,8 @@ def _train(args) -> int:
 
 
 def _compare_parser(sub) -> None:
-    p = sub.add_parser(
+    p = _command(
+        sub,
         "compare",
         help="warm starts from a trained policy against random multistart",
         description=(
@@ -473,7 +485,6 @@ def _compare_parser(sub) -> None:
             "lags, the policy's own cost of transport in simulation, and the solves and solver "
             "time each needed to come within 1 % of the best found by either."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     _problem_arguments(p, "labrador")
     p.add_argument("--random", type=int, default=50, help="random guesses N")
