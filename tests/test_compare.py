@@ -77,3 +77,14 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
     # resuming solves nothing new
     again = compare(job, [proposal], random=2, out=tmp_path, progress=False, policy_cot=0.9)
     assert [r.best_cost for r in again] == [r.best_cost for r in results]
+
+
+def test_compare_command_names_a_missing_policy(capsys):
+    from quadgym.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["compare", "--preset", "labrador", "--random", "2", "--warm", "1"])
+    assert "no policy shipped for preset 'labrador'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["compare", "--random", "0"])
+    assert "--random" in capsys.readouterr().err
