@@ -389,11 +389,16 @@ def fig8_speed(table: StoreTable, out_dir: Path) -> list[Path]:
         ax.set_xlabel("U'_H")
         ax.grid(alpha=0.3)
         _legend_below(ax)
-    fig.suptitle(
+    title = (
         f"Fig 8: best optimum per speed ({runs[0].preset or 'custom'}, c'_1D = {_g(runs[0].c1d)})"
-        + ("; red: paper" if ours else "; not the paper's case, no paper values")
     )
-    return [_save(fig, Path(out_dir) / "fig8_speed_sweep.png")]
+    return _finish_speed_figure(fig, title, ours, Path(out_dir) / "fig8_speed_sweep.png")
+
+
+def _finish_speed_figure(fig, title: str, ours: bool, path: Path) -> list[Path]:
+    """Title a speed-sweep figure (saying whether paper values are drawn) and save it."""
+    fig.suptitle(title + ("; red: paper" if ours else "; not the paper's case, no paper values"))
+    return [_save(fig, path)]
 
 
 # -- Fig 9: local optima in phase-lag space ----------------------------------------------------
@@ -517,8 +522,5 @@ def fig10_cost(table: StoreTable, out_dir: Path) -> list[Path]:
     for a in (ax, ax_sd):
         a.grid(alpha=0.3)
         _legend_below(a)
-    fig.suptitle(
-        f"Fig 10: cost of transport against speed ({runs[0].preset or 'custom'})"
-        + ("; red: paper" if ours else "; not the paper's case, no paper values")
-    )
-    return [_save(fig, Path(out_dir) / "fig10_cost_vs_speed.png")]
+    title = f"Fig 10: cost of transport against speed ({runs[0].preset or 'custom'})"
+    return _finish_speed_figure(fig, title, ours, Path(out_dir) / "fig10_cost_vs_speed.png")
