@@ -4,7 +4,9 @@ Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; an
 ``preset=``, ``morphology=``, ``speed=`` ... keyword) and one id per Table 2 preset,
 ``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), and the same ids
 of the symmetrical-gait variant (:mod:`quadgym.envs.symmetric`), ``quadgym/QuadrupedSymmetric-v0``
-and ``quadgym/QuadrupedSymmetric-<Preset>-v0``. Entry points are
+and ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env
+(:mod:`quadgym.envs.footfall_v0`, one step per stride), ``quadgym/Footfall-v0`` and
+``quadgym/Footfall-<Preset>-v0``. Entry points are
 strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
 stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``: Gymnasium
 imports ``quadgym`` first, which registers the ids.
@@ -23,12 +25,15 @@ __all__ = ["ENV_IDS", "register_envs"]
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
 
-#: Steps per episode at the default 50 env steps per stride: 20 strides.
-MAX_EPISODE_STEPS = 1000
-#: Entry points of the two families: the full env and its symmetrical-gait wrapper.
+#: Episode length of every family: 20 strides (50 env steps per stride by default, one env
+#: step per stride for the footfall-pattern env).
+STRIDES_PER_EPISODE = 20
+#: Entry point and episode steps of each family: the full env, its symmetrical-gait wrapper,
+#: and the footfall-pattern env.
 _FAMILIES = {
-    "Quadruped": "quadgym.envs.quadruped_v0:QuadrupedEnv",
-    "QuadrupedSymmetric": "quadgym.envs.symmetric:make_symmetric",
+    "Quadruped": ("quadgym.envs.quadruped_v0:QuadrupedEnv", 50 * STRIDES_PER_EPISODE),
+    "QuadrupedSymmetric": ("quadgym.envs.symmetric:make_symmetric", 50 * STRIDES_PER_EPISODE),
+    "Footfall": ("quadgym.envs.footfall_v0:FootfallEnv", STRIDES_PER_EPISODE),
 }
 
 
@@ -38,21 +43,21 @@ def _env_id(family: str, name: str | None) -> str:
 
 
 _SPECS = [
-    (_env_id(family, name), entry, {} if name is None else {"preset": name})
-    for family, entry in _FAMILIES.items()
+    (_env_id(family, name), entry, steps, {} if name is None else {"preset": name})
+    for family, (entry, steps) in _FAMILIES.items()
     for name in (None, *PRESETS)
 ]
-ENV_IDS = tuple(env_id for env_id, _, _ in _SPECS)
+ENV_IDS = tuple(spec[0] for spec in _SPECS)
 
 
 def register_envs() -> None:
     """Register the quadgym ids with Gymnasium (idempotent)."""
-    for env_id, entry_point, kwargs in _SPECS:
+    for env_id, entry_point, steps, kwargs in _SPECS:
         if env_id not in registry:
             register(
                 id=env_id,
                 entry_point=entry_point,
-                max_episode_steps=MAX_EPISODE_STEPS,
+                max_episode_steps=steps,
                 kwargs=kwargs,
             )
 

@@ -1,0 +1,185 @@
+"""``quadgym/Footfall-v0``: one action = one stride's footfall pattern, run in QuadrupedEnv."""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from quadgym.envs.gait_generator import FootfallPattern, ForceProfileGenerator, GeneratorGains
+from quadgym.envs.quadruped_v0 import QuadrupedEnv
+from quadgym.trajectory import Trajectory
+
+__all__ = ["FootfallEnv"]
+
+_FIELDS = tuple(f.name for f in fields(FootfallPattern))
+
+
+class FootfallEnv(gym.Env):
+    """The quadruped of :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv`, driven stride by stride.
+
+    ## Description
+    Each step is one stride (period T) of the same MuJoCo model and leg rules as
+    ``quadgym/Quadruped-v0``. The action is a symmetrical footfall pattern
+    (:class:`~quadgym.envs.gait_generator.FootfallPattern`: duty factors, the fore limbs'
+    phase, touchdown offsets, stance heights), which
+    :class:`~quadgym.envs.gait_generator.ForceProfileGenerator` executes: sin-shaped stance
+    forces whose amplitude is fed back from the shoulder/hip heights and the fore-aft speed,
+    and touchdowns at the neutral point plus the pattern's offset. The reward is the stride's
+    negative work + force-rate cost of transport plus task terms, so a policy searches the
+    space of footfall patterns, which is what the optimiser's warm starts need from it.
+
+    ## Action space
+    ``Box(-1, 1, (7,), float32)``, mapped linearly by :meth:`FootfallPattern.from_action`:
+
+    | Num | Pattern entry  | Range                      | Unit   |
+    |-----|----------------|----------------------------|--------|
+    | 0   | duty_hind      | [0.25, 0.8]                | 1      |
+    | 1   | duty_fore      | [0.25, 0.8]                | 1      |
+    | 2   | fore_phase     | (a + 1) / 2 mod 1: [0, 1)  | T      |
+    | 3   | offset_hind    | +-0.2                      | l_B    |
+    | 4   | offset_fore    | +-0.2                      | l_B    |
+    | 5   | height_hind    | [0.6, 1] l'_Hmax           | l_B    |
+    | 6   | height_fore    | [0.6, 1] l'_Fmax           | l_B    |
+
+    NaN entries become 0 (the middle of each range) and +-inf or out-of-range entries are
+    clipped; a wrong shape raises ``ValueError``.
+
+    ## Observation space
+    ``Box(low, high, (40,), float64)``: QuadrupedEnv's 32-entry observation at the stride's
+    start (trunk state, legs, contacts, phase clock, target D', swing readiness; see its
+    table), then the previous stride's action (7 entries, 0 before the first) and its mean
+    fore-aft speed / D' (1 entry, 1 before the first, clipped to [0, 3]).
+
+    ## Rewards
+    Per stride, with J the stride's work + force-rate cost per D' (the sum of QuadrupedEnv's
+    ``reward_cost`` over the stride's steps with cost_weight 1) and s the stride's distance
+    / D':
+
+    - ``reward_cost = -cost_weight * J``
+    - ``reward_speed = -speed_weight * (s - 1)^2``
+    - ``reward_alive = healthy_reward`` if the stride completed without falling, else 0.
+
+    ``reward = reward_cost + reward_speed + reward_alive``. ``info`` holds each term, the
+    pattern (``pattern``, a dict), and QuadrupedEnv's per-stride figures
+    (``stride_cost_of_transport``, ``stride_work``, ``stride_force_rate``,
+    ``stride_distance``) when the stride completed.
+
+    ## Starting state
+    The start of a stride of ``reset_pattern`` (action 0, the middle of each range), by
+    :meth:`ForceProfileGenerator.start_state`: trunk level at the pattern's heights moving at
+    D', the limbs in stance at t' = 0 planted at their neutral points with the feedforward
+    forces, the others in swing; uniform noise of +-``reset_noise_scale`` on the six trunk
+    states. ``reset(options=...)`` takes QuadrupedEnv's reset options instead.
+
+    ## Episode end
+    ``terminated`` when QuadrupedEnv terminates within the stride (the trunk reaches the
+    ground or exceeds ``max_pitch``). Truncation: ``max_episode_steps`` strides at
+    registration (20).
+
+    ## Arguments
+    ``preset``, ``morphology``, ``speed``, ``stride_length``, ``force_rate_coefficient``,
+    ``substeps_per_stride``, ``max_force``, ``max_pitch``, ``min_swing``,
+    ``reset_noise_scale``, ``render_mode``, ``width``, ``height`` as in QuadrupedEnv;
+    ``cost_weight``, ``speed_weight``, ``healthy_reward`` (per stride, above); ``gains``, the
+    generator's :class:`~quadgym.envs.gait_generator.GeneratorGains` (or a dict of them).
+
+    ## Version history
+    - v0: first version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+
+    def __init__(
+        self,
+        preset: str = "labrador",
+        cost_weight: float = 1.0,
+        speed_weight: float = 10.0,
+        healthy_reward: float = 1.0,
+        gains: GeneratorGains | dict | None = None,
+        render_mode: str | None = None,
+        **quadruped_kwargs,
+    ):
+        for name in ("cost_weight", "speed_weight", "healthy_reward", "frame_skip"):
+            if name in quadruped_kwargs:
+                raise ValueError(f"FootfallEnv does not take {name!r} for its QuadrupedEnv")
+        self.base = QuadrupedEnv(preset=preset, render_mode=render_mode, **quadruped_kwargs)
+        self.cost_weight = float(cost_weight)
+        self.speed_weight = float(speed_weight)
+        self.healthy_reward = float(healthy_reward)
+        self.gains = GeneratorGains(**gains) if isinstance(gains, dict) else gains
+        self.generator = ForceProfileGenerator(self.base, self.gains)
+        self.render_mode = render_mode
+        self.morphology, self.condition = self.base.morphology, self.base.condition
+        self.steps_per_stride = self.base.substeps_per_stride
+        self.action_space = spaces.Box(-1.0, 1.0, (len(_FIELDS),), np.float32)
+        base = self.base.observation_space
+        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), [0.0]])
+        high = np.concatenate([base.high, np.ones(len(_FIELDS)), [3.0]])
+        self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        self._previous = np.zeros(len(_FIELDS))
+        self._speed = 1.0
+        #: The pattern whose stride the reset state is the start of: the middle of each range.
+        self.reset_pattern = FootfallPattern.from_action(self._previous)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options is None:
+            s = self.base.reset_noise_scale
+            noise = self.np_random.uniform(-s, s, size=6)
+            options = self.generator.start_state(self.reset_pattern, noise)
+        obs, info = self.base.reset(seed=seed, options=options)
+        self.generator.reset()
+        self._previous, self._speed = np.zeros(len(_FIELDS)), 1.0
+        return self._get_obs(obs), info
+
+    def _sanitise(self, action) -> np.ndarray:
+        a = np.array(action, dtype=np.float64).reshape(-1)
+        if a.shape != (len(_FIELDS),):
+            raise ValueError(f"action must have {len(_FIELDS)} entries, got {np.shape(action)}")
+        return np.clip(np.nan_to_num(a, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
+
+    def step(self, action):
+        a = self._sanitise(action)
+        pattern = FootfallPattern.from_action(a)
+        base, generator = self.base, self.generator
+        start_time, start_x = base._time, base.trunk_state()[0]
+        generator.plan(pattern, start_time)
+        cost, terminated, info = 0.0, False, {}
+        for _ in range(self.steps_per_stride):
+            force, offset = generator.command(base._time, base.dt_normalised)
+            obs, _, terminated, _, info = base.step(base.action_for(force, offset))
+            cost += info["work"] + info["force_rate"]
+            if terminated:
+                break
+        d = self.condition.stride_length
+        distance = (info["x_position"] - start_x) / d
+        self._previous, self._speed = a, min(max(distance, 0.0), 3.0)
+        terms = {
+            "reward_cost": -self.cost_weight * cost,
+            "reward_speed": -self.speed_weight * (distance - 1.0) ** 2,
+            "reward_alive": 0.0 if terminated else self.healthy_reward,
+        }
+        info = {
+            **{k: v for k, v in info.items() if k.startswith("stride_")},
+            **terms,
+            "pattern": dict(zip(_FIELDS, pattern.as_array(), strict=True)),
+            "x_position": info["x_position"],
+            "time": info["time"],
+        }
+        return self._get_obs(obs), sum(terms.values()), terminated, False, info
+
+    def _get_obs(self, base_obs: np.ndarray) -> np.ndarray:
+        return np.concatenate([base_obs, self._previous, [self._speed]])
+
+    def trajectory(self) -> Trajectory:
+        """The episode so far, one sample per QuadrupedEnv step (see its ``trajectory``)."""
+        return self.base.trajectory()
+
+    def render(self):
+        return self.base.render()
+
+    def close(self):
+        self.base.close()
