@@ -14,7 +14,7 @@ from quadgym.envs.gait_generator import FootfallPattern, GeneratorGains  # noqa:
 from quadgym.gait import analyse_gait, contact_intervals, duty_factors  # noqa: E402
 
 #: Hand-made patterns: a Labrador trot and a Dalmatian lateral-sequence walk.
-TROT = FootfallPattern(0.4, 0.4, 0.5, -0.05, -0.05, 0.75, 0.75)
+TROT = FootfallPattern(0.4, 0.4, 0.5, 0.0, 0.0, 0.75, 0.75)
 WALK = FootfallPattern(0.7, 0.7, 0.25, 0.0, 0.0, 0.85, 0.85)
 
 
@@ -27,7 +27,7 @@ def _action(pattern: FootfallPattern) -> np.ndarray:
         [
             (pattern.duty_hind - duty[0]) / duty[1],
             (pattern.duty_fore - duty[0]) / duty[1],
-            2 * pattern.fore_phase - 1,
+            4 * pattern.fore_phase - 1,
             pattern.offset_hind / p.OFFSET_MAX,
             pattern.offset_fore / p.OFFSET_MAX,
             (pattern.height_hind - height[0]) / height[1],
@@ -49,11 +49,11 @@ def _run(env, pattern, strides):
 
 def test_pattern_from_action_maps_onto_the_ranges():
     p = FootfallPattern
-    low, high = p.from_action(-np.ones(7)), p.from_action(np.ones(7) * 0.999999)
+    low, high = p.from_action(-np.ones(7)), p.from_action(np.ones(7))
     assert low.duty_hind == pytest.approx(p.DUTY_MIN) and high.duty_fore == pytest.approx(
         p.DUTY_MAX
     )
-    assert low.fore_phase == 0.0 and high.fore_phase == pytest.approx(1.0, abs=1e-5)
+    assert low.fore_phase == 0.0 and high.fore_phase == 0.5
     assert low.offset_hind == -p.OFFSET_MAX and low.height_fore == pytest.approx(p.HEIGHT_MIN)
     assert p.from_action(_action(TROT)).as_array() == pytest.approx(TROT.as_array())
     assert TROT.touchdown_phases() == pytest.approx([0.0, 0.5, 0.5, 0.0])
@@ -64,7 +64,7 @@ def test_pattern_from_action_maps_onto_the_ranges():
     ("field", "value", "message"),
     [
         ("duty_hind", 0.9, r"duty_hind must be in \[0.25, 0.8\]"),
-        ("fore_phase", 1.0, r"fore_phase must be in \[0, 1\)"),
+        ("fore_phase", 0.6, r"fore_phase must be in \[0.0, 0.5\]"),
         ("offset_fore", 0.3, r"offset_fore must be in \[-0.2, 0.2\]"),
         ("height_hind", 0.5, r"height_hind must be in \[0.6, 1.0\]"),
     ],
@@ -148,6 +148,6 @@ def test_footfall_ids_are_registered_with_twenty_stride_episodes():
     assert env.spec.max_episode_steps == 20
     assert env.unwrapped.condition.speed == pytest.approx(0.39)
     obs, _ = env.reset(seed=0)
-    assert obs.shape == (40,) and env.observation_space.contains(obs)
+    assert obs.shape == (41,) and env.observation_space.contains(obs)
     with pytest.raises(ValueError, match="does not take 'frame_skip'"):
         FootfallEnv(frame_skip=2)

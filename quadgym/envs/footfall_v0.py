@@ -38,7 +38,7 @@ class FootfallEnv(gym.Env):
     |-----|----------------|----------------------------|--------|
     | 0   | duty_hind      | [0.25, 0.8]                | 1      |
     | 1   | duty_fore      | [0.25, 0.8]                | 1      |
-    | 2   | fore_phase     | (a + 1) / 2 mod 1: [0, 1)  | T      |
+    | 2   | fore_phase     | [0, 0.5] (0.25 singlefoot) | T      |
     | 3   | offset_hind    | +-0.2                      | l_B    |
     | 4   | offset_fore    | +-0.2                      | l_B    |
     | 5   | height_hind    | [0.6, 1] l'_Hmax           | l_B    |
@@ -48,10 +48,11 @@ class FootfallEnv(gym.Env):
     clipped; a wrong shape raises ``ValueError``.
 
     ## Observation space
-    ``Box(low, high, (40,), float64)``: QuadrupedEnv's 32-entry observation at the stride's
+    ``Box(low, high, (41,), float64)``: QuadrupedEnv's 32-entry observation at the stride's
     start (trunk state, legs, contacts, phase clock, target D', swing readiness; see its
-    table), then the previous stride's action (7 entries, 0 before the first) and its mean
-    fore-aft speed / D' (1 entry, 1 before the first, clipped to [0, 3]).
+    table), then the previous stride's action (7 entries, 0 before the first), its mean
+    fore-aft speed / D' (1 before the first, clipped to [0, 3]) and the generator's touchdown
+    trim [l_B] (+-0.3).
 
     ## Rewards
     Per stride, with J the stride's work + force-rate cost per D' (the sum of QuadrupedEnv's
@@ -116,11 +117,12 @@ class FootfallEnv(gym.Env):
         self.steps_per_stride = self.base.substeps_per_stride
         self.action_space = spaces.Box(-1.0, 1.0, (len(_FIELDS),), np.float32)
         base = self.base.observation_space
-        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), [0.0]])
-        high = np.concatenate([base.high, np.ones(len(_FIELDS)), [3.0]])
+        trim = ForceProfileGenerator.TRIM_MAX
+        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), [0.0, -trim]])
+        high = np.concatenate([base.high, np.ones(len(_FIELDS)), [3.0, trim]])
         self.observation_space = spaces.Box(low, high, dtype=np.float64)
         self._previous = np.zeros(len(_FIELDS))
-        self._speed = 1.0
+        self._speed, self._first = 1.0, True
         #: The pattern whose stride the reset state is the start of: the middle of each range.
         self.reset_pattern = FootfallPattern.from_action(self._previous)
 
@@ -132,7 +134,7 @@ class FootfallEnv(gym.Env):
             options = self.generator.start_state(self.reset_pattern, noise)
         obs, info = self.base.reset(seed=seed, options=options)
         self.generator.reset()
-        self._previous, self._speed = np.zeros(len(_FIELDS)), 1.0
+        self._previous, self._speed, self._first = np.zeros(len(_FIELDS)), 1.0, True
         return self._get_obs(obs), info
 
     def _sanitise(self, action) -> np.ndarray:
@@ -146,7 +148,8 @@ class FootfallEnv(gym.Env):
         pattern = FootfallPattern.from_action(a)
         base, generator = self.base, self.generator
         start_time, start_x = base._time, base.trunk_state()[0]
-        generator.plan(pattern, start_time)
+        generator.plan(pattern, start_time, None if self._first else self._speed)
+        self._first = False
         cost, terminated, info = 0.0, False, {}
         for _ in range(self.steps_per_stride):
             force, offset = generator.command(base._time, base.dt_normalised)
@@ -156,7 +159,7 @@ class FootfallEnv(gym.Env):
                 break
         d = self.condition.stride_length
         distance = (info["x_position"] - start_x) / d
-        self._previous, self._speed = a, min(max(distance, 0.0), 3.0)
+        self._previous, self._speed = a, distance
         terms = {
             "reward_cost": -self.cost_weight * cost,
             "reward_speed": -self.speed_weight * (distance - 1.0) ** 2,
@@ -172,7 +175,8 @@ class FootfallEnv(gym.Env):
         return self._get_obs(obs), sum(terms.values()), terminated, False, info
 
     def _get_obs(self, base_obs: np.ndarray) -> np.ndarray:
-        return np.concatenate([base_obs, self._previous, [self._speed]])
+        speed = min(max(self._speed, 0.0), 3.0)
+        return np.concatenate([base_obs, self._previous, [speed, self.generator.trim]])
 
     def trajectory(self) -> Trajectory:
         """The episode so far, one sample per QuadrupedEnv step (see its ``trajectory``)."""

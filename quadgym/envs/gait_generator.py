@@ -24,13 +24,17 @@ the fore legs'), so each pair regulates its own end. The second pushes with legs
 shoulder/hip (c > 0) and brakes with legs ahead of it when the trunk is too slow, and the
 reverse when it is too fast. A swing foot touches down at
 
-    x'_foot - x'_attach = x'dot beta_i / 2 + offset_i + k_p (x'dot - D'),
+    x'_foot - x'_attach = x'dot beta_i / 2 + offset_i + trim + k_p (x'dot - D'),
 
-the neutral point (the stance centred below the shoulder/hip) plus the pattern's offset and a
-Raibert-style speed correction. The env's leg rules then apply (Eq 7, reach, ``min_swing``).
-The gains were tuned by hand on scripted walks and trots (Dalmatian and Labrador presets) to
-hold them for 15 strides and more; the steady speed they reach depends on the offsets, which a
-policy sets.
+the neutral point (the stance centred below the shoulder/hip) plus the pattern's offset, a
+per-stride integral ``trim`` of the speed error and a Raibert-style speed correction. After
+each stride of mean speed s D', trim -= k_s (1 - s) (clipped to +-``TRIM_MAX``): feet land
+further back, so the legs push more, after a stride that was too slow. The env's leg rules
+then apply (Eq 7, reach, ``min_swing``). The gains were tuned by hand on scripted walks and
+trots (Dalmatian and Labrador presets) to hold them for 15 strides and more at the target
+speed; without the trim the steady speed depends on the offsets (measured: Labrador trot, an
+offset of -0.05 l_B changes it by about 12 %). A continuous integral of the speed error
+destabilised the trots (measured), hence the per-stride one.
 """
 
 from __future__ import annotations
@@ -57,8 +61,11 @@ class FootfallPattern:
     Attributes:
         duty_hind, duty_fore: stance duration / T of each hind and fore limb, in
             [``DUTY_MIN``, ``DUTY_MAX``].
-        fore_phase: touchdown of the left fore after the left hind [T], in [0, 1): about 0.25
-            a lateral-sequence walk, 0.5 a trot, 0 a pace.
+        fore_phase: touchdown of the left fore after the left hind [T], in [0, 0.5]: about
+            0.25 a singlefoot walk, 0.5 a trot, 0 a pace. In the planar model the left and
+            right limbs of a pair act at the same shoulder/hip, so a phase and the phase + 0.5
+            (the fore limbs relabelled) are the same gait: trot and pace coincide, and
+            [0, 0.5] covers every symmetrical gait once.
         offset_hind, offset_fore: touchdown offset from the neutral point [l_B], in
             +-``OFFSET_MAX``.
         height_hind, height_fore: hip and shoulder height held in stance / l'_max, in
@@ -81,8 +88,7 @@ class FootfallPattern:
     def __post_init__(self):
         for name in ("duty_hind", "duty_fore"):
             _range(name, getattr(self, name), self.DUTY_MIN, self.DUTY_MAX)
-        if not 0.0 <= self.fore_phase < 1.0:
-            raise ValueError(f"fore_phase must be in [0, 1), got {self.fore_phase}")
+        _range("fore_phase", self.fore_phase, 0.0, 0.5)
         for name in ("offset_hind", "offset_fore"):
             _range(name, getattr(self, name), -self.OFFSET_MAX, self.OFFSET_MAX)
         for name in ("height_hind", "height_fore"):
@@ -91,7 +97,8 @@ class FootfallPattern:
     @classmethod
     def from_action(cls, action) -> FootfallPattern:
         """The pattern of an action in [-1, 1]^7, each entry mapped linearly onto its range
-        in the order of the attributes (``fore_phase``: a -> (a + 1) / 2 mod 1)."""
+        in the order of the attributes: a = 0 is the middle of each range (a singlefoot walk
+        with ``fore_phase`` 0.25), a = +-1 its ends."""
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
         if a.shape != (len(fields(cls)),):
             raise ValueError(f"action must have {len(fields(cls))} entries, got {a.shape}")
@@ -100,7 +107,7 @@ class FootfallPattern:
         return cls(
             duty_hind=mid_duty + half_duty * a[0],
             duty_fore=mid_duty + half_duty * a[1],
-            fore_phase=((a[2] + 1.0) / 2.0) % 1.0,
+            fore_phase=(a[2] + 1.0) / 4.0,
             offset_hind=cls.OFFSET_MAX * a[3],
             offset_fore=cls.OFFSET_MAX * a[4],
             height_hind=mid_height + half_height * a[5],
@@ -138,12 +145,14 @@ class GeneratorGains:
         damping: k_v, relative force change per unit vertical velocity / l'_max [T].
         speed: k_x, force [m g] per unit relative speed error and unit lean.
         placement: k_p, touchdown offset per unit speed error [T].
+        trim: k_s, change of the touchdown trim per stride per unit speed-ratio error [l_B].
     """
 
     height: float = 4.0
     damping: float = 0.5
     speed: float = 2.0
     placement: float = 0.1
+    trim: float = 0.15
 
     def __post_init__(self):
         for f in fields(self):
@@ -172,21 +181,31 @@ class ForceProfileGenerator:
         self._max_length = env._max_length
         self.reset()
 
+    #: Largest touchdown trim [l_B].
+    TRIM_MAX = 0.3
+
     def reset(self) -> None:
-        """Forget all stances; the next :meth:`plan` starts the schedule."""
+        """Forget all stances and the trim; the next :meth:`plan` starts the schedule."""
+        self.trim = 0.0  # [l_B]
         self._start = np.full(4, -np.inf)  # [T] scheduled touchdown of the current stance
         self._duty = np.ones(4)
         self._next = np.full(4, np.inf)  # [T] next scheduled touchdown
         self._next_duty = np.ones(4)
         self._pattern = None
 
-    def plan(self, pattern: FootfallPattern, stride_start: float) -> None:
-        """Schedule each limb's touchdown at ``stride_start`` + its phase, with its duty.
+    def plan(
+        self, pattern: FootfallPattern, stride_start: float, speed_ratio: float | None = None
+    ) -> None:
+        """Schedule each limb's touchdown at ``stride_start`` + its phase, with its duty, and
+        update the trim from the previous stride's mean speed / D' (``None``: no update).
 
         The first plan after :meth:`reset` also starts the stances that the pattern, had it
         run for the stride before, would have under way at ``stride_start`` (the reset
         state's feet are all planted; the others unload and lift off).
         """
+        if speed_ratio is not None:
+            trim = self.trim - self.gains.trim * (1.0 - speed_ratio)
+            self.trim = min(max(trim, -self.TRIM_MAX), self.TRIM_MAX)
         if self._pattern is None:
             self._start = stride_start + pattern.touchdown_phases() - 1.0
             self._duty = pattern.duty_factors()
@@ -243,5 +262,5 @@ class ForceProfileGenerator:
         lean = np.clip((env._attachment_x() - env._foot) / lmax, -1.0, 1.0) * env._contact
         speed_error = (d - trunk[3]) / d
         force = amplitude * np.maximum(support, 0.0) * shape + g.speed * shape * lean * speed_error
-        offset = trunk[3] * self._duty / 2 + p.offsets() + g.placement * (trunk[3] - d)
+        offset = trunk[3] * self._duty / 2 + p.offsets() + self.trim + g.placement * (trunk[3] - d)
         return np.maximum(force, 0.0), offset

@@ -21,7 +21,9 @@ default) and ``g = 9.81 m/s^2``.
   Left and right limbs sit at y = +-``LATERAL_OFFSET`` l_B for rendering only: tendon and
   anchor share y, so the force stays in the sagittal plane.
 - Ground: a visual plane. All contacts are disabled (``<flag contact="disable"/>``); the
-  environment checks "trunk above ground" (Eq 9) in Python.
+  environment checks "trunk above ground" (Eq 9) in Python. With no contacts, joint limits or
+  equalities the model has no constraints, so the constraint stage is disabled too
+  (``constraint="disable"``): the same motion, about 0.5 us less per step.
 - Integrator RK4, timestep ``T / substeps_per_stride``.
 """
 
@@ -96,7 +98,7 @@ def make_xml(
     return f"""<mujoco model="quadgym_quadruped">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{dt:.9g}" gravity="0 0 {-GRAVITY}" integrator="RK4">
-    <flag contact="disable"/>
+    <flag contact="disable" constraint="disable"/>
   </option>
   <visual><global offwidth="640" offheight="480"/></visual>
   <asset>

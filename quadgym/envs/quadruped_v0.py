@@ -10,7 +10,6 @@ import numpy as np
 from gymnasium import spaces
 from scipy.interpolate import interp1d
 
-from quadgym.cost import linear_force_rate, trapezoid_abs
 from quadgym.envs.model import GRAVITY, make_xml
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
@@ -19,6 +18,12 @@ from quadgym.trajectory import HIND, Trajectory
 __all__ = ["QuadrupedEnv", "replay"]
 
 _OBS_SIZE = 32
+#: The attributes that :meth:`QuadrupedEnv._bind_data` sets: views of the env's MjData.
+_DATA_VIEWS = ("_qpos", "_qvel", "_act", "_ctrl", "_ten_length", "_ten_velocity")
+#: ``mj_forwardSkip``'s skip stage to recompute everything, or only actuation and acceleration
+#: (as ints: the binding converts an int faster than its enum).
+_FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
+_FROM_ACTUATION = int(mujoco.mjtStage.mjSTAGE_VEL)
 #: What NaN entries of an action are replaced by: no force, no touchdown offset.
 _NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
 
@@ -38,7 +43,10 @@ class QuadrupedEnv(gym.Env):
     Each leg is a spatial tendon from its shoulder/hip to a foot anchor (a mocap body) that the
     env places on the ground at touchdown, with a motor actuator on the tendon. A planted foot
     cannot slip (the anchor is fixed until liftoff); contacts are disabled, so no other force
-    acts on the trunk than gravity and the four axial leg forces.
+    acts on the trunk than gravity and the four axial leg forces. ``model`` and ``data`` are
+    the MuJoCo model and state; :meth:`step` takes ``data`` as computed at its state, so code
+    that changes ``data`` by hand must call ``mujoco.mj_forward(env.model, env.data)`` before
+    the next step.
 
     ## Action space
     ``Box(-1, 1, (8,), float32)``; commands are held for one env step (``frame_skip`` MuJoCo
@@ -106,12 +114,13 @@ class QuadrupedEnv(gym.Env):
     Per env step k, from t'_k to t'_k+1 = t'_k + dt' [T], with F' and l'dot at both ends:
 
     - ``reward_cost = -cost_weight * (W_k + c'_1 R_k) / D'``, the step's increment of the cost
-      of transport J_tot (Eq 17-19), computed by the shared functions
+      of transport J_tot (Eq 17-19), by the quadratures of the shared functions
       :func:`quadgym.cost.trapezoid_abs` (W_k = dt'/2 sum_limbs |F' l'dot|_k + |F' l'dot|_k+1)
       and :func:`quadgym.cost.linear_force_rate` (R_k = sum_limbs (F'_k+1 - F'_k)^2 / dt',
-      exact for the linear ramp). These are the quadratures that
-      :func:`quadgym.cost.cost_of_transport` applies to :meth:`trajectory`, so the env's
-      per-stride figures equal the shared cost function on the recorded rollout.
+      exact for the linear ramp), evaluated in scalar arithmetic for speed (equal to
+      round-off). These are the quadratures that :func:`quadgym.cost.cost_of_transport`
+      applies to :meth:`trajectory`, so the env's per-stride figures equal the shared cost
+      function on the recorded rollout.
     - ``reward_speed = -speed_weight * ((x'dot_step - D') / D')^2 dt'``, with x'dot_step the
       step's mean fore-aft speed.
     - ``reward_alive = healthy_reward * dt'`` while not terminated, else 0.
@@ -228,6 +237,7 @@ class QuadrupedEnv(gym.Env):
             make_xml(self.morphology, self.condition, mass, max_force, substeps_per_stride)
         )
         self.data = mujoco.MjData(self.model)
+        self._bind_data()
         self._period = self.condition.period_seconds(self.morphology, GRAVITY)
         self._lb = self.morphology.body_length
         self._weight = self.mass * GRAVITY
@@ -242,12 +252,33 @@ class QuadrupedEnv(gym.Env):
         self._rate_scale = self._period / self._lb  # tendon velocity [m/s] -> l'dot [l_B/T]
         self._inverse_dt = 1.0 / self.dt  # [1/s]
         self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
+        # The same per-limb constants as Python floats: step() works limb by limb in scalar
+        # arithmetic, several times faster on four numbers than NumPy calls are.
+        self._limb_offset = self._offset.tolist()
+        self._limb_max_length = self._max_length.tolist()
+        self._limb_max_tendon = self._max_tendon.tolist()
+        self._limb_standing_force = self._standing_force.tolist()
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
         self._obs_low, self._obs_high = self._observation_bounds()
         self.observation_space = spaces.Box(self._obs_low, self._obs_high, dtype=np.float64)
         self._renderer = None
         self._reset_state(self._standing())
+
+    def _bind_data(self) -> None:
+        """Keep NumPy views of the MjData arrays that step() uses: each attribute access of
+        MjData makes a new view, which costs about as much as step()'s arithmetic on it."""
+        data = self.data
+        self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
+        self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
+
+    def __getstate__(self) -> dict:
+        # the views would unpickle as copies, detached from the unpickled data
+        return {k: v for k, v in self.__dict__.items() if k not in _DATA_VIEWS}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_data()
 
     def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of the observation table in the class docstring."""
@@ -271,11 +302,13 @@ class QuadrupedEnv(gym.Env):
 
     def trunk_state(self) -> np.ndarray:
         """(6,) normalised trunk state (x', y', theta, x'dot, y'dot, theta dot)."""
-        q, v = self.data.qpos, self.data.qvel
-        s = self._period / self._lb
-        return np.array(
-            [q[0] / self._lb, q[1] / self._lb, q[2], v[0] * s, v[1] * s, v[2] * self._period]
-        )
+        return np.array(self._trunk())
+
+    def _trunk(self) -> list[float]:
+        """:meth:`trunk_state` as a list of floats."""
+        (x, y, theta), (vx, vy, omega) = self._qpos.tolist(), self._qvel.tolist()
+        lb, s = self._lb, self._period / self._lb
+        return [x / lb, y / lb, theta, vx * s, vy * s, omega * self._period]
 
     def _attachment_x(self) -> np.ndarray:
         """(4,) fore-aft shoulder/hip positions [l_B] (Eq 2-3)."""
@@ -306,7 +339,7 @@ class QuadrupedEnv(gym.Env):
         self._foot = _option(options, "foot", 4).copy()
         contact = options.get("contact")
         self._contact = force > 0 if contact is None else np.array(contact, dtype=bool)
-        if np.any(force < 0) or np.any(force[~self._contact] != 0):
+        if force.min() < 0 or force[~self._contact].any():
             raise ValueError("options['force'] must be >= 0, and 0 for feet in swing")
         mujoco.mj_resetData(self.model, self.data)
         s = self._lb / self._period
@@ -314,14 +347,17 @@ class QuadrupedEnv(gym.Env):
         self.data.qvel[:] = [trunk[3] * s, trunk[4] * s, trunk[5] / self._period]
         self.data.mocap_pos[:, 0] = self._foot * self._lb
         self._force = force.copy()
-        self._lifted_at = np.full(4, -np.inf)  # [T]
+        self._lifted_at = [-math.inf] * 4  # [T] each limb's last liftoff
         self.data.act[:] = self._force * self._weight
         mujoco.mj_forward(self.model, self.data)
-        self._power = self._force * self.data.ten_velocity * self._rate_scale
+        rates = self._ten_velocity.tolist()
+        self._power = [  # F' l'dot
+            f * v * self._rate_scale for f, v in zip(force.tolist(), rates, strict=True)
+        ]
         self._time = 0.0
         self._stride_index = 0
         self._stride_work = self._stride_rate = 0.0
-        self._stride_start_x = trunk[0]
+        self._stride_start_x = float(trunk[0])
         self._history = [(self._time, trunk, self._force, self._foot.copy())]
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -333,15 +369,22 @@ class QuadrupedEnv(gym.Env):
             self._reset_state(self._standing(self.np_random.uniform(-s, s, size=6)))
         return self._get_obs(), self._get_info()
 
-    def _sanitise(self, action) -> np.ndarray:
-        a = np.array(action, dtype=np.float64).reshape(-1)
-        if a.shape != (8,):
-            raise ValueError(f"action must have 8 entries, got shape {np.shape(action)}")
-        if a.min() >= -1.0 and a.max() <= 1.0:  # False for NaN
-            return a
+    def _sanitise(self, action) -> list[float]:
+        """The action as 8 floats, NaN replaced by the neutral value and clipped to [-1, 1]."""
+        if isinstance(action, np.ndarray) and action.shape == (8,) and action.dtype.char in "fd":
+            values = action.tolist()  # float32 and float64 convert to float exactly
+        else:
+            a = np.asarray(action, dtype=np.float64).reshape(-1)
+            if a.shape != (8,):
+                raise ValueError(f"action must have 8 entries, got shape {np.shape(action)}")
+            values = a.tolist()
+        # a finite sum rules out NaN and +-inf, so that min and max then compare correctly
+        if math.isfinite(sum(values)) and min(values) >= -1.0 and max(values) <= 1.0:
+            return values
+        a = np.array(values)
         nan = np.isnan(a)
         a[nan] = _NEUTRAL_ACTION[nan]
-        return np.clip(a, -1.0, 1.0, out=a)
+        return np.clip(a, -1.0, 1.0, out=a).tolist()
 
     def action_for(self, force, offset) -> np.ndarray:
         """The action asking for axial forces ``force`` [m g] and touchdown offsets ``offset``
@@ -354,84 +397,145 @@ class QuadrupedEnv(gym.Env):
         )
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
-    def _touch_down(self, down: np.ndarray, offset: np.ndarray) -> None:
-        """Rule 1: plant each swing foot in ``down`` whose shoulder/hip is low enough."""
-        height = self._attachment_y()
-        down = down & (height < self._max_length)
-        reach = np.sqrt(np.clip(self._max_length**2 - height**2, 0.0, None))
-        offset = np.clip(offset, -reach, reach)
-        self._foot = np.where(down, self._attachment_x() + offset, self._foot)
-        self._contact = self._contact | down
-        self.data.mocap_pos[:, 0] = self._foot * self._lb
-        self.data.mocap_pos[down, 2] = 0.0  # on the ground (see _pose_swing_legs)
-        self._history[-1] = (*self._history[-1][:3], self._foot.copy())
-
-    def _advance(self, target: np.ndarray) -> np.ndarray:
-        """Rules 2-3: ramp each force to ``target`` over one env step; returns the end forces."""
-        data, weight = self.data, self._weight
-        saved = (data.qpos.copy(), data.qvel.copy(), data.time)
-        start = self._force * weight
-        while True:
-            data.act[:] = start
-            data.ctrl[:] = (target * weight - start) * self._inverse_dt
-            mujoco.mj_step(self.model, data, nstep=self.frame_skip)
-            mujoco.mj_forward(self.model, data)  # tendon lengths and rates at the new state
-            over = data.ten_length > self._max_tendon
-            if not over.any() or not (over & (target > 0.0)).any():
-                return target
-            target = np.where(over, 0.0, target)
-            data.qpos[:], data.qvel[:], data.time = saved
-
     def step(self, action):
         a = self._sanitise(action)
-        command = np.clip(self._standing_force + a[:4] * self.max_force, 0.0, self.max_force)
-        x_before = self.data.qpos[0]
-        on = command > self.contact_threshold
-        down = on & ~self._contact & (self._time - self._lifted_at >= self.min_swing - 1e-9)
-        touchdowns = 0
-        if down.any():
-            was_planted = self._contact
-            self._touch_down(down, a[4:] * self.max_touchdown_offset)
-            touchdowns = int(np.count_nonzero(self._contact & ~was_planted))
-        force = self._advance(np.where(on & self._contact, command, 0.0))
+        f_max, dt, time = self.max_force, self.dt_normalised, self._time
+        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # the step's start
+        saved = (qpos, qvel, self.data.time)
+        contact, start_force = self._contact.tolist(), self._force.tolist()
+        threshold, swung = self.contact_threshold, self.min_swing - 1e-9
+        lifted_at = self._lifted_at
+        # limb by limb, the force targets of rule 2: the command of a planted foot that is on
+        # (> contact_threshold), else 0; and the swing feet that may touch down (rule 1)
+        target, ready = [0.0] * 4, {}
+        for i, standing in enumerate(self._limb_standing_force):
+            # the command clipped to F'_max; clipping it at 0 too would change nothing here, as
+            # only commands above contact_threshold > 0 count
+            command = min(standing + a[i] * f_max, f_max)
+            if command > threshold:
+                if contact[i]:
+                    target[i] = command
+                elif time - lifted_at[i] >= swung:
+                    ready[i] = command
+        planted = self._touch_down(list(ready), a[4:], qpos) if ready else []
+        for i in planted:
+            contact[i], target[i] = True, ready[i]
+        force, length = self._advance(start_force, target, saved, bool(planted))
 
-        dt = self.dt_normalised
-        power = force * self.data.ten_velocity * self._rate_scale
-        work = trapezoid_abs(dt, self._power, power)
-        rate = self._c1 * linear_force_rate(dt, self._force, force)
-        self._force, self._power = force, power
-        self._time += dt
-        lifted = self._contact & (force <= 0.0)
-        self._lifted_at[lifted] = self._time
-        self._contact = self._contact & ~lifted
-        trunk = self.trunk_state()
-        self._history.append((self._time, trunk, force, self._foot))
+        # limb by limb: the step's limb work and force-rate integral (the quadratures of
+        # quadgym.cost.trapezoid_abs and linear_force_rate on the step's two ends), rule 4
+        time = self._time = time + dt
+        rate_scale, start_power = self._rate_scale, self._power
+        tendon_rate = self._ten_velocity.tolist()
+        power = [0.0] * 4
+        work = rate = 0.0
+        for i in range(4):
+            power[i] = force[i] * tendon_rate[i] * rate_scale  # F' l'dot
+            work += abs(start_power[i]) + abs(power[i])
+            rate += (force[i] - start_force[i]) ** 2
+            if contact[i] and force[i] <= 0.0:  # rule 4: liftoff
+                contact[i] = False
+                lifted_at[i] = time
+        work *= 0.5 * dt
+        rate *= self._c1 / dt
+        self._force, self._contact, self._power = np.array(force), np.array(contact), power
+        trunk = self._trunk()
+        self._history.append((time, trunk, self._force, self._foot))
 
         d = self.condition.stride_length
         terminated = self._terminated(trunk)
-        x_velocity = (trunk[0] - x_before / self._lb) / dt
+        x_velocity = (trunk[0] - qpos[0] / self._lb) / dt
         reward_cost = -self.cost_weight * (work + rate) / d
         reward_speed = -self.speed_weight * ((x_velocity - d) / d) ** 2 * dt
         reward_alive = 0.0 if terminated else self.healthy_reward * dt
+        reward_touchdown = -self.touchdown_cost * len(planted)
         info = {
             "reward_cost": reward_cost,
             "reward_speed": reward_speed,
             "reward_alive": reward_alive,
-            "reward_touchdown": -self.touchdown_cost * touchdowns,
-            "force": force.copy(),
+            "reward_touchdown": reward_touchdown,
+            "force": self._force.copy(),
             "contact": self._contact.copy(),
             "x_position": trunk[0],
-            "time": self._time,
+            "time": time,
             "x_velocity": x_velocity,
             "work": work / d,
             "force_rate": rate / d,
         }
         self._stride_work += work
         self._stride_rate += rate
-        if self._time + 1e-9 >= self._stride_index + 1:
+        if time + 1e-9 >= self._stride_index + 1:
             info.update(self._close_stride(trunk[0]))
-        reward = reward_cost + reward_speed + reward_alive + info["reward_touchdown"]
-        return self._get_obs(trunk), reward, terminated, False, info
+        reward = reward_cost + reward_speed + reward_alive + reward_touchdown
+        obs = self._observe(trunk, contact, force, self._foot.tolist(), length, tendon_rate)
+        return obs, reward, terminated, False, info
+
+    def _touch_down(self, limbs: list[int], action: list[float], qpos: list[float]) -> list[int]:
+        """Rule 1: plant the swing feet of ``limbs`` whose shoulder/hip is lower than l'_max,
+        at the touchdown offsets of ``action`` (its entries 4-7) within the leg's reach, the
+        trunk at ``qpos``; returns the limbs planted."""
+        x, y, theta = qpos[0] / self._lb, qpos[1] / self._lb, qpos[2]
+        cos, sin = math.cos(theta), math.sin(theta)
+        foot, planted = self._foot.tolist(), []
+        for i in limbs:
+            max_length, height = self._limb_max_length[i], y + self._limb_offset[i] * sin
+            if height < max_length:
+                reach = math.sqrt(max(max_length**2 - height**2, 0.0))
+                offset = action[i] * self.max_touchdown_offset
+                foot[i] = x + self._limb_offset[i] * cos + min(max(offset, -reach), reach)
+                planted.append(i)
+        if planted:
+            self._foot = np.array(foot)
+            pos = self.data.mocap_pos
+            pos[:, 0] = self._foot * self._lb
+            for i in planted:
+                pos[i, 2] = 0.0  # on the ground (see _pose_swing_legs)
+            # the step's start sample of trajectory() acts through the new feet
+            self._history[-1] = (*self._history[-1][:3], self._foot.copy())
+        return planted
+
+    def _advance(
+        self, start: list[float], target: list[float], saved: tuple, moved: bool
+    ) -> tuple[list[float], list[float]]:
+        """Rules 2-3: ramp each force [m g] from ``start`` to ``target`` over one env step
+        from the state ``saved`` (qpos, qvel, time lists) that ``data`` holds, the feet
+        ``moved`` since ``data`` was last computed or not. Returns the end forces and tendon
+        lengths [m]; ``data``'s position and velocity stages are then those of the end state.
+
+        Each MuJoCo step is mj_step's (forward dynamics, then RK4), the same to the bit, less
+        its checks for a diverged state (NaN or beyond 1e10), which bounded leg forces do not
+        produce. Of the forward dynamics at the env step's start only what changed is
+        recomputed: actuation and acceleration (act and ctrl are new), and the position and
+        velocity stages too when the feet moved or the step is re-run; every env step ends by
+        computing those two stages (for the tendon lengths and rates), as reset does. Code that
+        changes ``data`` by hand between steps must call ``mujoco.mj_forward`` (as
+        :meth:`render` does).
+        """
+        model, data, weight, inverse_dt = self.model, self.data, self._weight, self._inverse_dt
+        start = [f * weight for f in start]
+        stage = _FROM_POSITION if moved else _FROM_ACTUATION
+        while True:
+            self._act[:] = start
+            self._ctrl[:] = [
+                (t * weight - f) * inverse_dt for t, f in zip(target, start, strict=True)
+            ]
+            mujoco.mj_forwardSkip(model, data, stage, 0)  # skips the stages up to ``stage``
+            mujoco.mj_RungeKutta(model, data, 4)
+            if self.frame_skip > 1:
+                mujoco.mj_step(model, data, nstep=self.frame_skip - 1)
+            mujoco.mj_fwdPosition(model, data)  # tendon lengths ...
+            mujoco.mj_fwdVelocity(model, data)  # ... and rates at the new state
+            # rule 3: the loaded legs that end the step longer than l'_max
+            length = self._ten_length.tolist()
+            over = [
+                t > 0.0 and n > m
+                for t, n, m in zip(target, length, self._limb_max_tendon, strict=True)
+            ]
+            if True not in over:
+                return target, length
+            target = [0.0 if o else t for o, t in zip(over, target, strict=True)]
+            self._qpos[:], self._qvel[:], data.time = saved
+            stage = _FROM_POSITION
 
     def _close_stride(self, x: float) -> dict:
         """Per-stride figures at the step that completes a stride; starts the next stride."""
@@ -447,38 +551,53 @@ class QuadrupedEnv(gym.Env):
         self._stride_start_x = x
         return figures
 
-    def _terminated(self, trunk: np.ndarray) -> bool:
-        y, theta = float(trunk[1]), float(trunk[2])
-        if not (math.isfinite(trunk.sum()) and abs(theta) <= self.max_pitch):
+    def _terminated(self, trunk: list[float]) -> bool:
+        y, theta = trunk[1], trunk[2]
+        if not (math.isfinite(sum(trunk)) and abs(theta) <= self.max_pitch):
             return True
-        m, sin = self.morphology, math.sin(theta)
-        return y + min(-m.hip_offset * sin, m.shoulder_offset * sin) <= 0.0  # Eq 9
+        hip, shoulder, sin = self._limb_offset[0], self._limb_offset[2], math.sin(theta)
+        return y + min(hip * sin, shoulder * sin) <= 0.0  # Eq 9: hip or shoulder on the ground
 
-    def _get_obs(self, trunk: np.ndarray | None = None) -> np.ndarray:
-        trunk = self.trunk_state() if trunk is None else trunk
-        c = self._contact
-        obs = np.concatenate(
-            [
-                trunk[1:],
-                self.data.ten_length / self._max_tendon,
-                self.data.ten_velocity * self._rate_scale,
-                self._foot - self._attachment_x(),
-                self._force,
-                c,
-                [math.sin(2 * math.pi * self._time), math.cos(2 * math.pi * self._time)],
-                [self.condition.stride_length],
-                self._swing_readiness(),
-            ]
+    def _get_obs(self) -> np.ndarray:
+        return self._observe(
+            self._trunk(),
+            self._contact.tolist(),
+            self._force.tolist(),
+            self._foot.tolist(),
+            self._ten_length.tolist(),
+            self._ten_velocity.tolist(),
         )
-        obs[5:17].reshape(3, 4)[:, ~c] = 0.0  # leg length, rate and foot are 0 in swing
-        return np.clip(obs, self._obs_low, self._obs_high, out=obs)
 
-    def _swing_readiness(self) -> np.ndarray:
-        """(4,) time since liftoff / min_swing in [0, 1]; 0 for planted feet."""
-        if self.min_swing == 0.0:
-            return np.where(self._contact, 0.0, 1.0)
-        ready = np.clip((self._time - self._lifted_at) / self.min_swing, 0.0, 1.0)
-        return np.where(self._contact, 0.0, ready)
+    def _observe(
+        self,
+        trunk: list[float],
+        contact: list[bool],
+        force: list[float],
+        foot: list[float],
+        tendon: list[float],
+        tendon_rate: list[float],
+    ) -> np.ndarray:
+        """The observation (see the class docstring) at the current time, from the env's trunk
+        state, contact flags, forces and feet, and MuJoCo's tendon lengths and rates."""
+        time, min_swing, lifted_at = self._time, self.min_swing, self._lifted_at
+        max_tendon, offsets, rate_scale = self._limb_max_tendon, self._limb_offset, self._rate_scale
+        x, cos, phase = trunk[0], math.cos(trunk[2]), 2 * math.pi * time
+        obs = [0.0] * _OBS_SIZE  # its entries by the table's numbers
+        obs[0:5] = trunk[1:]
+        obs[17:21] = force
+        obs[25:28] = math.sin(phase), math.cos(phase), self.condition.stride_length
+        for i, planted in enumerate(contact):
+            if planted:  # leg length, rate and foot are observed in stance only
+                obs[5 + i] = tendon[i] / max_tendon[i]
+                obs[9 + i] = tendon_rate[i] * rate_scale
+                obs[13 + i] = foot[i] - (x + offsets[i] * cos)
+                obs[21 + i] = 1.0
+            elif min_swing == 0.0:
+                obs[28 + i] = 1.0
+            else:  # swing readiness: time in swing (>= 0) / min_swing, at most 1
+                obs[28 + i] = min((time - lifted_at[i]) / min_swing, 1.0)
+        array = np.array(obs)
+        return array.clip(self._obs_low, self._obs_high, out=array)
 
     def _get_info(self) -> dict:
         return {
@@ -545,7 +664,7 @@ def _option(options: dict, key: str, size: int) -> np.ndarray:
     if key not in options:
         raise ValueError(f"reset options need {key!r} (shape ({size},)), got {sorted(options)}")
     value = np.array(options[key], dtype=float).reshape(-1)
-    if value.shape != (size,) or not np.all(np.isfinite(value)):
+    if value.shape != (size,) or not np.isfinite(value).all():
         raise ValueError(f"options[{key!r}] must be {size} finite numbers, got {options[key]!r}")
     return value
 

@@ -51,33 +51,36 @@ quadgym/QuadrupedSymmetric-Dalmatian-v0:
   <<: *default
 
 # The footfall-pattern env: one step per stride, a 7-entry pattern per step. Rewards are per
-# stride: J_tot ~ 0.2-0.5 for a steady gait, speed penalty 10 (s - 1)^2, and healthy_reward 10
-# per stride survived, so that surviving a stride pays even at twice the target speed (with
-# healthy_reward 1 and speed weight 20, PPO learned to fall in the first stride: measured).
-# Near a contextual bandit, so a short horizon; log_std_init 0 explores the whole pattern space.
+# stride: J_tot ~ 0.3-0.5 for a steady gait, speed penalty 30 (s - 1)^2 and healthy_reward 3
+# per stride survived. Measured on 40-60k-step runs: with healthy_reward 1 and speed weight 20
+# PPO learned to fall in the first stride (a fall was cheaper than a stride off speed); with
+# healthy_reward 10 it learned to survive its own exploration noise and ignored the cost (the
+# Dalmatian drifted to trots and paces at J_tot 0.7-1.5); with 3 it walks at the Dalmatian.
+# Speed weight 30 puts the optimum of cost (which scales with distance) plus speed penalty at
+# s = 1 - J / 60, within 1 %. Near a contextual bandit, so a short horizon (gamma 0.5).
 footfall: &footfall
   n_envs: 4
-  total_timesteps: 40000
+  total_timesteps: 150000
   env_kwargs:
-    healthy_reward: 10.0
-    speed_weight: 10.0
+    healthy_reward: 3.0
+    speed_weight: 30.0
   normalize:
     norm_obs: true
     norm_reward: true
-    gamma: 0.9
+    gamma: 0.5
   ppo:
-    n_steps: 128
-    batch_size: 128
+    n_steps: 256
+    batch_size: 256
     n_epochs: 10
     learning_rate: 0.0003
-    gamma: 0.9
+    gamma: 0.5
     gae_lambda: 0.9
     clip_range: 0.2
     ent_coef: 0.0
     policy_kwargs:
       net_arch: [64, 64]
       activation_fn: Tanh
-      log_std_init: 0.0
+      log_std_init: -1.0
   eval_freq: 4000
   n_eval_episodes: 1
   checkpoint_freq: 10000
