@@ -8,6 +8,7 @@ Run ``quadgym solve --help`` (``sweep --help``) for the options, stated in the p
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -508,13 +509,12 @@ def _compare(args) -> int:
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
     import gymnasium as gym
-    import numpy as np
 
     from optim.job import Job
     from train.compare import compare
     from train.policies import shipped_policy
     from train.ppo import load_policy
-    from train.propose import propose
+    from train.propose import warm_starts
 
     morph, cond = _problem(args)
     folder = args.policy or shipped_policy(args.preset)
@@ -528,18 +528,15 @@ def _compare(args) -> int:
             "stride_length": cond.stride_length,
         },
     )
-    proposals = []
-    for seed in range(3 * args.warm):
-        if len(proposals) >= args.warm:
-            break
-        proposals += propose(model, env, [seed], normalize=normalize)
-    proposals = proposals[: args.warm]
+    proposals = warm_starts(model, env, args.warm, normalize=normalize)
     if not proposals:
         raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
-    policy_cot = float(np.nanmean([p.rollout.cost_of_transport for p in proposals]))
+    mean_actions = [p.rollout for p in proposals if p.deterministic]
+    policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
     print(
-        f"{len(proposals)} proposals from {folder}; policy in simulation: CoT {policy_cot:.3f}, "
-        f"gaits {sorted({p.rollout.gait for p in proposals})}"
+        f"{len(proposals)} proposals from {folder}; the policy's mean actions in simulation: "
+        f"CoT {policy_cot:.3f}, gait {mean_actions[0].gait if mean_actions else 'none'}; "
+        f"gaits of all proposals' rollouts: {sorted({p.rollout.gait for p in proposals})}"
     )
     job = Job(morph, cond, seed=0, store=str(args.out / "random"), **_solver_options(args))
     results = compare(

@@ -61,6 +61,19 @@ def test_reloaded_policy_reproduces_its_rollout_under_a_seed(run):
     np.testing.assert_array_equal(traj_a.trunk, traj_b.trunk)
 
 
+def test_sampled_rollouts_are_reproducible_under_a_seed_and_differ_from_the_mean(run):
+    _, folder = run
+    model, normalize, config = load_policy(folder)
+    env = gym.make(config.env_id, max_episode_steps=60)
+    kwargs = {"normalize": normalize, "deterministic": False}
+    _, sampled_a = rollout(model, env, seed=7, **kwargs)
+    _, sampled_b = rollout(model, env, seed=7, **kwargs)
+    _, mean = rollout(model, env, seed=7, normalize=normalize)
+    np.testing.assert_array_equal(sampled_a.force, sampled_b.force)
+    n = min(len(mean.time), len(sampled_a.time))
+    assert not np.array_equal(sampled_a.force[:n], mean.force[:n])
+
+
 def test_resume_continues_from_the_latest_checkpoint(run, tmp_path):
     config, folder = run
     longer = TrainConfig(**{**config.as_dict(), "total_timesteps": 1536})

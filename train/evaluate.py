@@ -48,24 +48,31 @@ def rollout(
     seed: int,
     max_steps: int | None = None,
     normalize=None,
+    deterministic: bool = True,
 ) -> tuple[PolicyRollout, Trajectory]:
-    """Run ``policy`` deterministically for one episode of ``env`` from ``env.reset(seed)``.
+    """Run ``policy`` for one episode of ``env`` from ``env.reset(seed)``.
 
     Args:
-        policy: anything with ``predict(obs, deterministic=True)`` (an SB3 model).
-        env: a (wrapped) quadgym env; its unwrapped env records the trajectory.
-        seed: reset seed.
+        policy: anything with ``predict(obs, deterministic=...)`` (an SB3 model).
+        env: a (wrapped) quadgym env with a time limit; its unwrapped env records the
+            trajectory.
+        seed: reset seed; also seeds the policy's action noise when not ``deterministic``
+            (``policy.set_random_seed``, so the rollout is reproducible).
         max_steps: stop after this many steps (default: until the episode ends).
         normalize: a ``VecNormalize`` whose observation statistics the policy was trained with.
+        deterministic: take the policy's mean actions, else sample its action distribution
+            (the exploration noise it was trained with).
 
     Returns:
         The rollout's summary and its trajectory.
     """
     obs, _ = env.reset(seed=seed)
+    if not deterministic:
+        policy.set_random_seed(seed)
     strides, steps, terminated = [], 0, False
     while max_steps is None or steps < max_steps:
         x = normalize.normalize_obs(obs[None])[0] if normalize is not None else obs
-        action, _ = policy.predict(x, deterministic=True)
+        action, _ = policy.predict(x, deterministic=deterministic)
         obs, _, terminated, truncated, info = env.step(action)
         steps += 1
         if "stride_cost_of_transport" in info:

@@ -5,8 +5,9 @@ the proposer takes the completed strides after the first (the first starts from 
 reset state), starting each at a left-hind touchdown so that the window is one stride in the
 optimiser's convention, and turns each into a :class:`optim.guess.Guess` with
 :func:`optim.guess.guess_from_trajectory` (trailing/leading split, footfalls, force profiles).
-Several proposals per condition come from rollout seeds and from the different strides of
-each rollout.
+Several proposals per condition come from rollout seeds, from the different strides of each
+rollout and, as perturbations, from rollouts that sample the policy's action distribution
+(its exploration noise) instead of taking its mean action.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from quadgym.gait import contact_intervals
 from quadgym.trajectory import Trajectory
 from train.evaluate import PolicyRollout, rollout
 
-__all__ = ["Proposal", "propose", "stride_windows"]
+__all__ = ["Proposal", "propose", "stride_windows", "warm_starts"]
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class Proposal:
     rollout: PolicyRollout
     seed: int
     start: float
+    deterministic: bool = True
 
 
 def stride_windows(trajectory: Trajectory, threshold: float = 0.01, skip: float = 1.0):
@@ -61,8 +63,9 @@ def propose(
     normalize=None,
     per_rollout: int = 2,
     threshold: float = 0.01,
+    deterministic: bool = True,
 ) -> list[Proposal]:
-    """Proposals from deterministic rollouts of ``policy`` in ``env`` under ``seeds``.
+    """Proposals from rollouts of ``policy`` in ``env`` under ``seeds``.
 
     Args:
         policy: an SB3 model (anything with ``predict``).
@@ -71,6 +74,7 @@ def propose(
         normalize: the policy's ``VecNormalize`` observation statistics.
         per_rollout: at most this many strides per rollout, the last ones (the steadiest).
         threshold: contact threshold [m g].
+        deterministic: mean actions, or samples of the policy's action distribution.
 
     Returns:
         The proposals, possibly fewer than ``len(seeds) * per_rollout`` (rollouts that fall
@@ -78,15 +82,40 @@ def propose(
     """
     proposals = []
     for seed in seeds:
-        summary, trajectory = rollout(policy, env, seed, normalize=normalize)
+        summary, trajectory = rollout(
+            policy, env, seed, normalize=normalize, deterministic=deterministic
+        )
         starts = stride_windows(trajectory, threshold)
         for start in starts[::-1][: max(per_rollout, 0)]:
             window = _resample_window(trajectory, start)
             if not _is_stride(window, threshold):
                 continue
             guess = guess_from_trajectory(window, threshold=threshold)
-            proposals.append(Proposal(guess, window, summary, seed, start))
+            proposals.append(Proposal(guess, window, summary, seed, start, deterministic))
     return proposals
+
+
+def warm_starts(policy, env, count: int, normalize=None, threshold: float = 0.01):
+    """``count`` proposals: the last stride of the mean-action rollout under seed 0, then the
+    last stride of each rollout that samples the policy's actions under seeds 1, 2, ...
+
+    Rollouts that give no proposal are skipped; at most ``3 count`` rollouts are tried, so
+    fewer than ``count`` proposals come back from a policy that mostly falls.
+    """
+    proposals = []
+    for seed in range(3 * count):
+        if len(proposals) >= count:
+            break
+        proposals += propose(
+            policy,
+            env,
+            [seed],
+            normalize,
+            per_rollout=1,
+            threshold=threshold,
+            deterministic=seed == 0,
+        )
+    return proposals[:count]
 
 
 def _resample_window(trajectory: Trajectory, start: float) -> Trajectory:
