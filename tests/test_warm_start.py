@@ -48,13 +48,53 @@ def test_guess_follows_the_optimiser_conventions_and_bounds(trot):
     assert forces[0, 0] == forces[0, -1] == 0.0  # left hind in swing at both ends
     assert np.all(forces[FORCE_IS_LEADING, 0] == 0.0)  # leading contacts start unloaded
     assert np.all(forces[~FORCE_IS_LEADING, -1] <= 0.01)  # trailing contacts end unloaded
+    _assert_within_bounds(guess, trot)
+
+
+def _assert_within_bounds(guess, stride: Trajectory) -> None:
+    """Every state, control and footfall of ``guess`` lies in the optimiser's bounds."""
+    m = stride.morphology
     transcription = build_nlp(NLPStructure(2, 1, relaxed=True))
-    lbw, ubw = transcription.variable_bounds(d, (0.86, 0.72), Bounds())
+    lbw, ubw = transcription.variable_bounds(
+        stride.condition.stride_length, (m.hind_leg_length, m.fore_leg_length), Bounds()
+    )
     lo_x, lo_u, lo_f = transcription.unpack(lbw)
     hi_x, hi_u, hi_f = transcription.unpack(ubw)
     assert np.all(guess.states >= lo_x[:, [1]]) and np.all(guess.states <= hi_x[:, [1]])
     assert np.all(guess.controls >= lo_u[:, [0]]) and np.all(guess.controls <= hi_u[:, [0]])
     assert np.all(guess.footfalls >= lo_f) and np.all(guess.footfalls <= hi_f)
+
+
+class _WalkPolicy:
+    """A stand-in for an SB3 policy: a fixed walk pattern, plus noise when sampling."""
+
+    def __init__(self):
+        self.rng = np.random.default_rng(0)
+
+    def set_random_seed(self, seed):
+        self.rng = np.random.default_rng(seed)
+
+    def predict(self, obs, deterministic=True):
+        walk = np.array([0.6, 0.6, 0.0, 0.0, 0.0, 0.25, 0.25])  # duty 0.69, phase 0.25
+        noise = 0.0 if deterministic else self.rng.normal(0.0, 0.1, walk.size)
+        return walk + noise, None
+
+
+def test_warm_starts_are_the_mean_stride_then_sampled_strides_within_bounds():
+    gym = pytest.importorskip("gymnasium")
+    pytest.importorskip("mujoco")
+    from train.propose import warm_starts
+
+    env = gym.make("quadgym/Footfall-Dalmatian-v0", max_episode_steps=4)
+    proposals = warm_starts(_WalkPolicy(), env, 3)
+    assert [p.deterministic for p in proposals] == [True, False, False]
+    assert [p.seed for p in proposals] == [0, 1, 2]
+    first, second = (p.stride.force for p in proposals[:2])
+    assert not np.allclose(first, second)
+    for p in proposals:
+        assert p.stride.time[0] == 0.0 and p.stride.time[-1] == pytest.approx(1.0)
+        assert p.guess.states[N_TRUNK, 0] == 0.0  # left hind touches down at t' = 0
+        _assert_within_bounds(p.guess, p.stride)
 
 
 def test_guess_does_not_depend_on_the_phase_origin(trot):
