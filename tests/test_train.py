@@ -13,6 +13,7 @@ import yaml  # noqa: E402
 from quadgym.cli import main  # noqa: E402
 from train.config import TrainConfig, load_config  # noqa: E402
 from train.evaluate import rollout  # noqa: E402
+from train.policies import shipped_policy  # noqa: E402
 from train.ppo import load_policy, train  # noqa: E402
 
 TINY = {
@@ -110,3 +111,24 @@ def test_train_command_runs_a_tiny_training(tmp_path, capsys):
     argv = ["train", "--env", "quadgym/Quadruped-Dalmatian-v0", "--hyperparams", str(params)]
     assert main([*argv, "--out", str(tmp_path / "run"), "--no-progress"]) == 0
     assert "policy:" in capsys.readouterr().out
+
+
+#: Hildebrand's walking classes (four-beat symmetrical gaits), either sequence.
+WALKS = {
+    f"{sequence}{name}"
+    for sequence in ("", "diagonal-sequence ")
+    for name in ("lateral couplets", "singlefoot", "diagonal couplets")
+}
+
+
+@pytest.mark.parametrize(("preset", "gaits"), [("dalmatian", WALKS), ("labrador", {"trot"})])
+def test_shipped_policies_walk_at_the_dalmatian_and_trot_at_the_labrador(preset, gaits):
+    model, normalize, config = load_policy(shipped_policy(preset))
+    assert config.env_id == f"quadgym/Footfall-{preset.capitalize()}-v0"
+    env = gym.make(config.env_id, **config.env_kwargs)
+    result, _ = rollout(model, env, seed=0, normalize=normalize)
+    assert result.strides == 20 and not result.terminated
+    assert result.speed_ratio == pytest.approx(1.0, abs=0.05)
+    assert result.gait in gaits
+    if gaits is WALKS:
+        assert min(result.duty_factors) > 0.5
