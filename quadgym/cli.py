@@ -491,6 +491,12 @@ def _compare_parser(sub) -> None:
     p.add_argument("--random", type=int, default=50, help="random guesses N")
     p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
     p.add_argument(
+        "--polish",
+        type=int,
+        default=3,
+        help="re-solve this many of each method's best solves on 48 intervals (0: none)",
+    )
+    p.add_argument(
         "--policy",
         type=Path,
         default=None,
@@ -507,6 +513,7 @@ def _compare(args) -> int:
 
     check_range("--random", args.random, 1, 100000, open_low=False)
     check_range("--warm", args.warm, 1, 1000, open_low=False)
+    check_range("--polish", args.polish, 0, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
     import gymnasium as gym
 
@@ -540,7 +547,14 @@ def _compare(args) -> int:
     )
     job = Job(morph, cond, seed=0, store=str(args.out / "random"), **_solver_options(args))
     results = compare(
-        job, proposals, args.random, args.out, args.jobs, not args.no_progress, policy_cot
+        job,
+        proposals,
+        args.random,
+        args.out,
+        args.jobs,
+        not args.no_progress,
+        policy_cot,
+        polish=args.polish,
     )
     print((args.out / "comparison.md").read_text())
     return 0 if all(r.valid for r in results) else 1

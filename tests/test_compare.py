@@ -63,19 +63,43 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
         settings=SolverSettings().with_mesh((6, 6, 8, 10)),
         tolerances=Tolerances(mesh_error=1e-2),
     )
-    results = compare(job, [proposal], random=2, out=tmp_path, progress=False, policy_cot=0.9)
+    results = compare(
+        job,
+        [proposal],
+        random=2,
+        out=tmp_path,
+        progress=False,
+        policy_cot=0.9,
+        polish=1,
+        polish_intervals=12,
+    )
     rows = list(csv.DictReader((tmp_path / "comparison.csv").open()))
     assert [r["method"] for r in rows] == ["random multistart (2)", "policy warm starts (1)"]
     assert int(rows[0]["solves"]) == 2 and int(rows[1]["solves"]) == 1
     assert (tmp_path / "anytime.png").stat().st_size > 10_000
     assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()
     assert results[1].policy_cost_of_transport == 0.9
+    # each method's best solve re-solved on a finer mesh, stored under refined/
+    assert (tmp_path / "random" / "refined").is_dir() and (tmp_path / "warm" / "refined").is_dir()
+    for r in results:
+        if r.valid and math.isfinite(r.polished_cost):
+            assert r.polished_cost == pytest.approx(r.best_cost, rel=0.1)
+    assert "best polished J_tot" in (tmp_path / "comparison.md").read_text()
     best = min(r.best_cost for r in results if r.valid)
     for r in results:
         if r.valid and r.best_cost <= best * 1.01:
             assert r.solves_to_best >= 1 and r.seconds_to_best > 0
     # resuming solves nothing new
-    again = compare(job, [proposal], random=2, out=tmp_path, progress=False, policy_cot=0.9)
+    again = compare(
+        job,
+        [proposal],
+        random=2,
+        out=tmp_path,
+        progress=False,
+        policy_cot=0.9,
+        polish=1,
+        polish_intervals=12,
+    )
     assert [r.best_cost for r in again] == [r.best_cost for r in results]
 
 

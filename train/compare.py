@@ -8,6 +8,9 @@ of each method (on the multistart mesh), its gait and lags, the policy's own cos
 transport in simulation, and the solves and solver seconds each method needed to come within
 1 % of the best found by either (solves counted in seed order, as a sequential run would meet
 them; seconds are summed per-solve times, so independent of how many workers ran them).
+Because J_tot on the multistart mesh is converged to about 2 % only (see
+:mod:`optim.polish`), the best ``polish`` solves of each method are then re-solved on a finer mesh
+(48 intervals) and the best of those is reported too.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import numpy as np
 
 from optim.job import Job, run_job
 from optim.multistart import multistart, pool_map
+from optim.polish import polish as polish_best
 from optim.store import ResultStore
 
 __all__ = ["MethodResult", "anytime", "compare"]
@@ -44,6 +48,9 @@ class MethodResult:
     solves_to_best: float
     seconds_to_best: float
     policy_cost_of_transport: float = math.nan
+    polished_cost: float = math.nan
+    polished_gait: str = "none"
+    polished_pair_lag: float = math.nan
 
 
 def anytime(records: list[dict]) -> tuple[np.ndarray, np.ndarray]:
@@ -99,6 +106,8 @@ def compare(
     jobs: int = 1,
     progress: bool = True,
     policy_cot: float = math.nan,
+    polish: int = 3,
+    polish_intervals: int = 48,
 ) -> list[MethodResult]:
     """Run both methods into ``out`` (resumable) and write the comparison files.
 
@@ -110,6 +119,8 @@ def compare(
         jobs: worker processes.
         progress: progress bar for the random multistart.
         policy_cot: the policy's own mean cost of transport in simulation.
+        polish: re-solve this many of each method's best solves on ``polish_intervals`` mesh
+            intervals (0: none).
     """
     out = Path(out)
     random_job = replace(template, store=str(out / "random"))
@@ -125,8 +136,27 @@ def compare(
         _summarise(f"random multistart ({random})", random_records, target, math.nan),
         _summarise(f"policy warm starts ({len(proposals)})", warm_records, target, policy_cot),
     ]
+    if polish > 0:
+        results = [
+            _with_polished(r, polish_best(job, polish, polish_intervals, jobs=jobs))
+            for r, job in zip(results, (random_job, warm_job), strict=True)
+        ]
     _write(out, results, random_records, warm_records)
     return results
+
+
+def _with_polished(result: MethodResult, refined: list[dict]) -> MethodResult:
+    """``result`` with the best valid of its ``refined`` records (lowest J_tot first)."""
+    valid = [r for r in refined if r["valid"]]
+    if not valid:
+        return result
+    gait = valid[0]["gait"]
+    return replace(
+        result,
+        polished_cost=valid[0]["cost_of_transport"],
+        polished_gait=gait.get("gait", "none"),
+        polished_pair_lag=gait.get("pair_lag", math.nan),
+    )
 
 
 def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
@@ -139,14 +169,16 @@ def _write(out: Path, results: list[MethodResult], random_records, warm_records)
         writer.writerows(rows)
     header = (
         "| method | solves | valid | best J_tot | gait | HL | PL | FL | solves to within 1 % "
-        "| solver s to within 1 % | policy CoT in sim |\n|" + " --- |" * 11
+        "| solver s to within 1 % | policy CoT in sim | best polished J_tot | its gait | its PL "
+        "|\n|" + " --- |" * 14
     )
     lines = [header]
     for r in results:
         lines.append(
             f"| {r.method} | {r.solves} | {r.valid} | {r.best_cost:.4f} | {r.best_gait} "
             f"| {r.hind_lag:.3f} | {r.pair_lag:.3f} | {r.fore_lag:.3f} | {r.solves_to_best:.0f} "
-            f"| {r.seconds_to_best:.0f} | {r.policy_cost_of_transport:.3f} |"
+            f"| {r.seconds_to_best:.0f} | {r.policy_cost_of_transport:.3f} "
+            f"| {r.polished_cost:.4f} | {r.polished_gait} | {r.polished_pair_lag:.3f} |"
         )
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
