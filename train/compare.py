@@ -161,6 +161,7 @@ def _with_polished(result: MethodResult, refined: list[dict]) -> MethodResult:
 
 def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     rows = [r.__dict__ for r in results]
     with (out / "comparison.csv").open("w", newline="") as fh:
@@ -187,8 +188,13 @@ def _write(out: Path, results: list[MethodResult], random_records, warm_records)
         n = np.arange(1, best.size + 1)
         by_solve.step(n, best, where="post", label=r.method)
         by_time.step(seconds, best, where="post", label=r.method)
-    by_solve.set(xlabel="solves (seed order)", ylabel="best valid J_tot", xscale="log")
-    by_time.set(xlabel="summed solver time [s]", xscale="log")
+    best = min((r.best_cost for r in results if r.valid), default=math.nan)
+    for ax in (by_solve, by_time):
+        ax.axhline(best * (1 + WITHIN), color="grey", ls=":", lw=1, label="within 1 % of the best")
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())  # major ticks only: no overlapping labels
+    by_solve.set(xlabel="solves (seed order)", ylabel="best valid J_tot")
+    by_time.set(xlabel="summed solver time [s]")
     by_solve.legend()
     fig.suptitle("Anytime best cost of transport")
     fig.tight_layout()
