@@ -63,7 +63,8 @@ class FootfallEnv(gym.Env):
     - ``reward_speed = -speed_weight * (s - 1)^2``
     - ``reward_alive = healthy_reward`` if the stride completed without falling, else 0.
 
-    ``reward = reward_cost + reward_speed + reward_alive``. ``info`` holds each term, the
+    ``reward = reward_cost + reward_speed + reward_alive``. A stride that ends in a fall
+    counts its cost and distance up to the fall. ``info`` holds each term, the
     pattern (``pattern``, a dict), and QuadrupedEnv's per-stride figures
     (``stride_cost_of_transport``, ``stride_work``, ``stride_force_rate``,
     ``stride_distance``) when the stride completed.
