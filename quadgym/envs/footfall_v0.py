@@ -52,7 +52,8 @@ class FootfallEnv(gym.Env):
     start (trunk state, legs, contacts, phase clock, target D', swing readiness; see its
     table), then the previous stride's action (7 entries, 0 before the first), its mean
     fore-aft speed / D' (1 before the first, clipped to [0, 3]) and the generator's touchdown
-    trim [l_B] (+-0.3).
+    trim [l_B] (+-0.3). With ``speed_range``, a 42nd entry: the episode's target speed U'_H
+    (Eq 28), in [0, 10].
 
     ## Rewards
     Per stride, with J the stride's work + force-rate cost per D' (the sum of QuadrupedEnv's
@@ -76,6 +77,12 @@ class FootfallEnv(gym.Env):
     forces, the others in swing; uniform noise of +-``reset_noise_scale`` on the six trunk
     states. ``reset(options=...)`` takes QuadrupedEnv's reset options instead.
 
+    With ``speed_range = (low, high)`` the env is speed-conditioned: each reset draws the
+    target speed U'_H uniformly from the range (or takes ``options["speed"]``, which must lie
+    in it) and rebuilds the QuadrupedEnv at that speed, so D' (the preset's stride relation,
+    unless ``stride_length`` is given), the stride period T, c'_1 and everything in
+    normalised units follow it; ``condition`` is the current episode's.
+
     ## Episode end
     ``terminated`` when QuadrupedEnv terminates within the stride (the trunk reaches the
     ground or exceeds ``max_pitch``). Truncation: ``max_episode_steps`` strides at
@@ -85,11 +92,13 @@ class FootfallEnv(gym.Env):
     ``preset``, ``morphology``, ``speed``, ``stride_length``, ``force_rate_coefficient``,
     ``substeps_per_stride``, ``max_force``, ``max_pitch``, ``min_swing``,
     ``reset_noise_scale``, ``render_mode``, ``width``, ``height`` as in QuadrupedEnv;
-    ``cost_weight``, ``speed_weight``, ``healthy_reward`` (per stride, above); ``gains``, the
+    ``speed_range`` (a (low, high) pair of U'_H in (0, 10], low <= high, replacing ``speed``;
+    see Starting state); ``cost_weight``, ``speed_weight``, ``healthy_reward`` (per stride, above); ``gains``, the
     generator's :class:`~quadgym.envs.gait_generator.GeneratorGains` (or a dict of them).
 
     ## Version history
-    - v0: first version.
+    - v0: first version; ``speed_range`` added (off by default, so v0 observations are
+      unchanged).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
@@ -101,35 +110,63 @@ class FootfallEnv(gym.Env):
         speed_weight: float = 10.0,
         healthy_reward: float = 1.0,
         gains: GeneratorGains | dict | None = None,
+        speed_range: tuple[float, float] | None = None,
         render_mode: str | None = None,
         **quadruped_kwargs,
     ):
         for name in ("cost_weight", "speed_weight", "healthy_reward", "frame_skip"):
             if name in quadruped_kwargs:
                 raise ValueError(f"FootfallEnv does not take {name!r} for its QuadrupedEnv")
-        self.base = QuadrupedEnv(preset=preset, render_mode=render_mode, **quadruped_kwargs)
+        self.speed_range = None if speed_range is None else _check_speed_range(speed_range)
+        if self.speed_range is not None and quadruped_kwargs.get("speed") is not None:
+            raise ValueError("give either speed or speed_range, not both")
         self.cost_weight = float(cost_weight)
         self.speed_weight = float(speed_weight)
         self.healthy_reward = float(healthy_reward)
         self.gains = GeneratorGains(**gains) if isinstance(gains, dict) else gains
-        self.generator = ForceProfileGenerator(self.base, self.gains)
         self.render_mode = render_mode
-        self.morphology, self.condition = self.base.morphology, self.base.condition
-        self.steps_per_stride = self.base.substeps_per_stride
+        self._base_kwargs = {"preset": preset, "render_mode": render_mode, **quadruped_kwargs}
+        # the fastest speed first: its observation bounds (10 D') contain the slower ones'
+        self._build(None if self.speed_range is None else self.speed_range[1])
         self.action_space = spaces.Box(-1.0, 1.0, (len(_FIELDS),), np.float32)
         base = self.base.observation_space
         trim = ForceProfileGenerator.TRIM_MAX
-        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), [0.0, -trim]])
-        high = np.concatenate([base.high, np.ones(len(_FIELDS)), [3.0, trim]])
+        extra_low, extra_high = [0.0, -trim], [3.0, trim]
+        if self.speed_range is not None:
+            extra_low, extra_high = [*extra_low, 0.0], [*extra_high, 10.0]
+        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), extra_low])
+        high = np.concatenate([base.high, np.ones(len(_FIELDS)), extra_high])
         self.observation_space = spaces.Box(low, high, dtype=np.float64)
         self._previous = np.zeros(len(_FIELDS))
         self._speed, self._first = 1.0, True
         #: The pattern whose stride the reset state is the start of: the middle of each range.
         self.reset_pattern = FootfallPattern.from_action(self._previous)
 
+    def _build(self, speed: float | None) -> None:
+        """(Re)build the QuadrupedEnv and its generator at target speed ``speed`` (U'_H)."""
+        if getattr(self, "base", None) is not None:
+            self.base.close()
+        kwargs = self._base_kwargs if speed is None else {**self._base_kwargs, "speed": speed}
+        self.base = QuadrupedEnv(**kwargs)
+        self.generator = ForceProfileGenerator(self.base, self.gains)
+        self.morphology, self.condition = self.base.morphology, self.base.condition
+        self.steps_per_stride = self.base.substeps_per_stride
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if options is None:
+        options = dict(options or {})
+        if self.speed_range is not None:
+            low, high = self.speed_range
+            speed = options.pop("speed", None)
+            if speed is None:
+                speed = float(self.np_random.uniform(low, high))
+            elif not low <= speed <= high:
+                raise ValueError(f"options['speed'] must be in speed_range [{low}, {high}]")
+            if speed != self.condition.speed:
+                self._build(speed)
+        elif "speed" in options:
+            raise ValueError("options['speed'] needs a speed-conditioned env (speed_range)")
+        if not options:
             s = self.base.reset_noise_scale
             noise = self.np_random.uniform(-s, s, size=6)
             options = self.generator.start_state(self.reset_pattern, noise)
@@ -177,7 +214,10 @@ class FootfallEnv(gym.Env):
 
     def _get_obs(self, base_obs: np.ndarray) -> np.ndarray:
         speed = min(max(self._speed, 0.0), 3.0)
-        return np.concatenate([base_obs, self._previous, [speed, self.generator.trim]])
+        extra = [speed, self.generator.trim]
+        if self.speed_range is not None:
+            extra.append(self.condition.speed)
+        return np.concatenate([base_obs, self._previous, extra])
 
     def trajectory(self) -> Trajectory:
         """The episode so far, one sample per QuadrupedEnv step (see its ``trajectory``)."""
@@ -188,3 +228,14 @@ class FootfallEnv(gym.Env):
 
     def close(self):
         self.base.close()
+
+
+def _check_speed_range(speed_range) -> tuple[float, float]:
+    """``speed_range`` as a (low, high) pair of floats, 0 < low <= high <= 10."""
+    try:
+        low, high = (float(v) for v in speed_range)
+    except (TypeError, ValueError):
+        raise ValueError(f"speed_range must be a (low, high) pair, got {speed_range!r}") from None
+    if not 0.0 < low <= high <= 10.0:
+        raise ValueError(f"speed_range must satisfy 0 < low <= high <= 10, got {speed_range!r}")
+    return low, high

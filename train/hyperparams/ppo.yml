@@ -90,3 +90,13 @@ quadgym/Footfall-Labrador-v0:
 
 quadgym/Footfall-Dalmatian-v0:
   <<: *footfall
+
+# Speed-conditioned (U'_H in the observation): each episode draws its speed from the Malinois
+# range that spans the paper's optimal walks (U'_H < 0.65) and trots (0.7-1.15, Fig 8).
+quadgym/Footfall-Malinois-v0:
+  <<: *footfall
+  total_timesteps: 300000
+  env_kwargs:
+    healthy_reward: 3.0
+    speed_weight: 30.0
+    speed_range: [0.4, 1.2]
