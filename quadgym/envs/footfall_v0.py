@@ -93,8 +93,9 @@ class FootfallEnv(gym.Env):
     ``substeps_per_stride``, ``max_force``, ``max_pitch``, ``min_swing``,
     ``reset_noise_scale``, ``render_mode``, ``width``, ``height`` as in QuadrupedEnv;
     ``speed_range`` (a (low, high) pair of U'_H in (0, 10], low <= high, replacing ``speed``;
-    see Starting state); ``cost_weight``, ``speed_weight``, ``healthy_reward`` (per stride, above); ``gains``, the
-    generator's :class:`~quadgym.envs.gait_generator.GeneratorGains` (or a dict of them).
+    see Starting state); ``cost_weight``, ``speed_weight``, ``healthy_reward`` (per stride,
+    above); ``gains``, the generator's :class:`~quadgym.envs.gait_generator.GeneratorGains`
+    (or a dict of them).
 
     ## Version history
     - v0: first version; ``speed_range`` added (off by default, so v0 observations are
