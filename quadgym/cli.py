@@ -515,10 +515,9 @@ def _compare(args) -> int:
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--polish", args.polish, 0, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
-    import gymnasium as gym
-
     from optim.job import Job
     from train.compare import compare
+    from train.evaluate import env_at
     from train.policies import shipped_policy
     from train.ppo import load_policy
     from train.propose import warm_starts
@@ -526,15 +525,7 @@ def _compare(args) -> int:
     morph, cond = _problem(args)
     folder = args.policy or shipped_policy(args.preset)
     model, normalize, config = load_policy(folder)
-    env = gym.make(
-        config.env_id,
-        **{
-            **config.env_kwargs,
-            "morphology": morph,
-            "speed": cond.speed,
-            "stride_length": cond.stride_length,
-        },
-    )
+    env = env_at(config.env_id, config.env_kwargs, morph, cond)
     proposals = warm_starts(model, env, args.warm, normalize=normalize)
     if not proposals:
         raise ValueError(f"the policy in {folder} completed no usable stride at this condition")

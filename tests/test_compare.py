@@ -114,3 +114,20 @@ def test_compare_command_names_a_missing_policy(capsys):
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err
+
+
+def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
+    pytest.importorskip("mujoco")
+    from quadgym.morphology import preset
+    from train.evaluate import env_at
+
+    case = preset("malinois")
+    kwargs = {"speed_range": [0.4, 1.2], "healthy_reward": 3.0}
+    env = env_at("quadgym/Footfall-Malinois-v0", kwargs, case.morphology, case.condition(0.6))
+    for seed in (0, 1):
+        obs, _ = env.reset(seed=seed)
+        assert obs[-1] == 0.6 and env.unwrapped.condition == case.condition(0.6)
+    fixed = env_at("quadgym/Footfall-Dalmatian-v0", {}, case.morphology, case.condition(0.6))
+    assert fixed.reset(seed=0)[0].shape == (41,) and fixed.unwrapped.condition.speed == 0.6
+    with pytest.raises(ValueError, match=r"outside the policy's trained speed_range \[0.4, 1.2\]"):
+        env_at("quadgym/Footfall-Malinois-v0", kwargs, case.morphology, case.condition(1.5))

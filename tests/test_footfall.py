@@ -151,3 +151,48 @@ def test_footfall_ids_are_registered_with_twenty_stride_episodes():
     assert obs.shape == (41,) and env.observation_space.contains(obs)
     with pytest.raises(ValueError, match="does not take 'frame_skip'"):
         FootfallEnv(frame_skip=2)
+
+
+def test_speed_conditioned_env_draws_its_speed_per_episode_and_observes_it():
+    env = FootfallEnv(preset="malinois", speed_range=(0.5, 1.1))
+    check_env(env, skip_render_check=True)
+    speeds = {env.reset(seed=seed)[0][-1] for seed in range(5)}
+    assert len(speeds) == 5 and all(0.5 <= u <= 1.1 for u in speeds)
+    obs, _ = env.reset(seed=0, options={"speed": 0.8})
+    assert obs.shape == (42,) and env.observation_space.contains(obs)
+    # the condition follows the Malinois stride relation D' = 1.04 + 1.36 U'_H (Table 2)
+    assert obs[-1] == 0.8 and env.condition.speed == 0.8
+    assert env.condition.stride_length == pytest.approx(1.04 + 1.36 * 0.8)
+    assert obs[27] == pytest.approx(env.condition.stride_length)
+    with pytest.raises(ValueError, match=r"must be in speed_range \[0.5, 1.1\]"):
+        env.reset(seed=0, options={"speed": 1.2})
+    with pytest.raises(ValueError, match="needs a speed-conditioned env"):
+        FootfallEnv(preset="malinois").reset(seed=0, options={"speed": 1.2})
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"speed_range": (1.0, 0.5)}, "0 < low <= high <= 10"),
+        ({"speed_range": (0.0, 0.5)}, "0 < low <= high <= 10"),
+        ({"speed_range": 0.5}, r"a \(low, high\) pair"),
+        ({"speed_range": (0.5, 1.0), "speed": 0.7}, "either speed or speed_range"),
+    ],
+)
+def test_speed_range_errors_name_the_parameter(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        FootfallEnv(preset="malinois", **kwargs)
+
+
+def test_speed_conditioned_env_at_a_speed_is_the_fixed_speed_env():
+    # rebuilt at reset, the speed-conditioned env runs the same physics and rewards as the env
+    # made at that speed; only the appended U'_H differs
+    conditioned = FootfallEnv(preset="malinois", speed_range=(0.5, 1.1))
+    fixed = FootfallEnv(preset="malinois", speed=0.9)
+    a, b = conditioned.reset(seed=2, options={"speed": 0.9})[0], fixed.reset(seed=2)[0]
+    np.testing.assert_array_equal(a[:-1], b)
+    for _ in range(3):
+        (a, ra, *_), (b, rb, *_) = conditioned.step(_action(TROT)), fixed.step(_action(TROT))
+        np.testing.assert_array_equal(a[:-1], b)
+        assert ra == rb
+    np.testing.assert_array_equal(conditioned.trajectory().trunk, fixed.trajectory().trunk)

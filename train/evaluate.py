@@ -11,7 +11,7 @@ import numpy as np
 from quadgym.gait import analyse_gait
 from quadgym.trajectory import Trajectory
 
-__all__ = ["PolicyRollout", "rollout"]
+__all__ = ["PolicyRollout", "env_at", "rollout"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,33 @@ class PolicyRollout:
 
     def as_dict(self) -> dict:
         return asdict(self)
+
+
+def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
+    """The env ``env_id`` (made with a policy's training ``env_kwargs``) at one condition.
+
+    A speed-conditioned env (``speed_range`` in ``env_kwargs``) is pinned to the condition's
+    speed by a one-point range, so the policy sees the observation it was trained on.
+
+    Raises:
+        ValueError: if the condition's speed lies outside a speed-conditioned policy's range.
+    """
+    kwargs = {
+        **env_kwargs,
+        "morphology": morphology,
+        "stride_length": condition.stride_length,
+    }
+    u = condition.speed
+    if env_kwargs.get("speed_range") is None:
+        kwargs["speed"] = u
+    else:
+        low, high = env_kwargs["speed_range"]
+        if not low <= u <= high:
+            raise ValueError(
+                f"speed U'_H = {u} is outside the policy's trained speed_range [{low}, {high}]"
+            )
+        kwargs["speed_range"] = (u, u)
+    return gym.make(env_id, **kwargs)
 
 
 def rollout(
