@@ -387,12 +387,19 @@ def _render_parser(sub) -> None:
             "Start the MuJoCo env at a stored solution's first state and drive it open loop "
             "with the solution's forces and footfalls (quadgym.envs.open_loop), rendering "
             "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
-            "after a few strides: the video shows that too."
+            "after a few strides: the video shows that too; --periodic starts on the env's "
+            "own periodic orbit of the replay instead (quadgym.envs.periodic), where it holds "
+            "until its instability has grown from round-off."
         ),
     )
     p.add_argument("solution", type=Path, help="a solution .npz from a results store")
     p.add_argument("--strides", type=float, default=3.0, help="strides to simulate")
     p.add_argument("--every", type=int, default=1, help="render every n-th env step")
+    p.add_argument(
+        "--periodic",
+        action="store_true",
+        help="start on the env's periodic orbit of the replay, not the solution's first state",
+    )
     p.add_argument("--width", type=int, default=640, help="frame width [pixels]")
     p.add_argument("--height", type=int, default=400, help="frame height [pixels]")
     p.add_argument(
@@ -426,9 +433,17 @@ def _render(args) -> int:
         height=args.height,
     )
     loop = OpenLoop(env, stride)
+    start = loop.reset_options()
+    if args.periodic:
+        from quadgym.envs.periodic import periodic_orbit
+
+        orbit = periodic_orbit(loop)
+        moduli = ", ".join(f"{m:.2f}" for m in orbit.moduli)
+        print(f"periodic orbit: {orbit.distance:.3f} l_B per stride; multiplier moduli {moduli}")
+        start = orbit.options
     steps = round(args.strides / env.dt_normalised)
     frames = record_rollout(
-        env, loop.action, steps, args.out, args.every, loop.reset_options(), not args.no_progress
+        env, loop.action, steps, args.out, args.every, start, not args.no_progress
     )
     print(f"{args.out}: {frames} frames, {env.trajectory().time[-1]:.2f} strides simulated")
     return 0

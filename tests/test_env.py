@@ -180,6 +180,39 @@ def test_stride_cost_is_the_shared_cost_function_of_the_rollout():
     assert 0.0 < shared.force_rate < shared.work
 
 
+def test_open_loop_trot_from_its_periodic_orbit_runs_ten_strides_as_a_trot():
+    """The Labrador optimum's forces and footfalls as fixed functions of time (no feedback),
+    started on the env's own periodic orbit of that replay: >= 10 strides, each a trot, each
+    stride's cost in the env equal to the shared cost function on the recorded rollout."""
+    from optim.solution_file import load_trajectory
+    from quadgym.cost import cost_of_transport
+    from quadgym.envs.open_loop import OpenLoop
+    from quadgym.envs.periodic import periodic_orbit
+    from quadgym.gait import analyse_gait
+
+    optimum = load_trajectory(DATA / "labrador_trot.npz")
+    env = QuadrupedEnv(preset="labrador")
+    loop = OpenLoop(env, optimum)
+    orbit = periodic_orbit(loop)
+    assert orbit.residual < 1e-10
+    assert orbit.distance == pytest.approx(env.condition.stride_length, rel=0.05)  # 0.975
+    # unstable (measured moduli 3.3, 3.3, 1.9, ...): from the optimum's own first state, which
+    # is 0.17 l_B/T off the orbit's speed, the replay falls in its third stride
+    assert not orbit.stable and abs(orbit.multipliers[0]) > 2
+    assert len(loop.run(10)) < 5
+    strides = loop.run(12, orbit.options)
+    assert len(strides) == 12
+    rollout = env.trajectory()
+    j_opt = cost_of_transport(optimum).total
+    for k, info in enumerate(strides):
+        window = rollout.window(k, k + 1)
+        assert analyse_gait(window).gait == "trot"
+        assert info["stride_cost_of_transport"] == pytest.approx(
+            cost_of_transport(window).total, rel=1e-9
+        )
+        assert info["stride_cost_of_transport"] == pytest.approx(j_opt, rel=0.01)  # +0.4 %
+
+
 def test_reset_options_start_from_a_given_state():
     env = QuadrupedEnv()
     state = {

@@ -35,6 +35,14 @@ def test_render_command_writes_a_gif(tmp_path, capsys):
     assert "11 frames" in capsys.readouterr().out
 
 
+def test_render_command_starts_on_the_periodic_orbit(tmp_path, capsys):
+    out = tmp_path / "trot.gif"
+    argv = ["render", str(TROT), "--strides", "0.2", "--width", "64", "--height", "48"]
+    assert main([*argv, "--periodic", "--out", str(out), "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    assert "periodic orbit: 1.950 l_B per stride; multiplier moduli 3.30, 3.30, 1.89" in printed
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [

@@ -7,7 +7,10 @@ stride-periodic function of time), and the touchdown offset is the fore-aft dist
 trajectory's shoulder/hip at the step's start to the foot of the limb's next stance. Nothing
 is fed back from the simulated state, so this measures how well the env's rules (touchdown at a
 command > contact threshold, linear force ramps per step, Eq 7 enforced strictly at step ends)
-reproduce the trajectory, and how fast an open-loop gait drifts.
+reproduce the trajectory, and how fast an open-loop gait drifts. Started at the trajectory's
+first state the replay drifts off its gait within a few strides (the Labrador trot falls in its
+third); :func:`quadgym.envs.periodic.periodic_orbit` finds the start state on the env's own
+periodic orbit of the replay, from which it holds until its instability has grown.
 """
 
 from __future__ import annotations
@@ -57,13 +60,15 @@ class OpenLoop:
         offset = self._next_foot(min(start + 1e-9, 1.0)) - self._attach(start)
         return env.action_for(force, offset)
 
-    def run(self, strides: int) -> list[dict]:
+    def run(self, strides: int, options: dict | None = None) -> list[dict]:
         """Reset and step up to ``strides`` strides; returns the info of each completed stride.
 
+        Starts from ``options`` (reset options, e.g. a
+        :class:`~quadgym.envs.periodic.PeriodicOrbit`'s), by default :meth:`reset_options`.
         Stops early when the episode terminates (the list is then shorter than ``strides``).
         """
         env = self.env
-        env.reset(options=self.reset_options())
+        env.reset(options=self.reset_options() if options is None else options)
         steps = round(strides / env.dt_normalised)
         completed = []
         for k in range(steps):

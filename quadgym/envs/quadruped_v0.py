@@ -304,6 +304,11 @@ class QuadrupedEnv(gym.Env):
         """(6,) normalised trunk state (x', y', theta, x'dot, y'dot, theta dot)."""
         return np.array(self._trunk())
 
+    def foot_positions(self) -> np.ndarray:
+        """(4,) fore-aft foot anchor positions [l_B] of LH, RH, LF, RF (a foot in swing keeps
+        its last stance's)."""
+        return self._foot.copy()
+
     def _trunk(self) -> list[float]:
         """:meth:`trunk_state` as a list of floats."""
         (x, y, theta), (vx, vy, omega) = self._qpos.tolist(), self._qvel.tolist()
