@@ -107,10 +107,10 @@ def test_compare_command_names_a_missing_policy(capsys):
     from quadgym.cli import main
 
     with pytest.raises(SystemExit):
-        main(["compare", "--preset", "malinois", "--random", "2", "--warm", "1"])
+        main(["compare", "--preset", "ridgeback_mix", "--random", "2", "--warm", "1"])
     err = capsys.readouterr().err
-    assert "no policy shipped for preset 'malinois'" in err
-    assert "shipped: ['dalmatian', 'labrador']" in err
+    assert "no policy shipped for preset 'ridgeback_mix'" in err
+    assert "shipped: ['dalmatian', 'labrador', 'malinois']" in err
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err

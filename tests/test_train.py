@@ -132,3 +132,20 @@ def test_shipped_policies_walk_at_the_dalmatian_and_trot_at_the_labrador(preset,
     assert result.gait in gaits
     if gaits is WALKS:
         assert min(result.duty_factors) > 0.5
+
+
+@pytest.mark.parametrize(("speed", "gaits"), [(0.4, WALKS), (1.0, {"trot"})])
+def test_shipped_malinois_policy_walks_slow_and_trots_fast(speed, gaits):
+    from quadgym.morphology import preset
+    from train.evaluate import env_at
+
+    model, normalize, config = load_policy(shipped_policy("malinois"))
+    assert config.env_kwargs["speed_range"] == [0.4, 1.2]
+    case = preset("malinois")
+    env = env_at(config.env_id, config.env_kwargs, case.morphology, case.condition(speed))
+    result, _ = rollout(model, env, seed=0, normalize=normalize)
+    assert result.strides == 20 and not result.terminated
+    assert result.speed_ratio == pytest.approx(1.0, abs=0.05)
+    assert result.gait in gaits
+    if gaits is WALKS:  # measured: lateral couplets, duty factors 0.49 hind, 0.67 fore
+        assert np.mean(result.duty_factors) > 0.5

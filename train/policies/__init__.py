@@ -2,7 +2,8 @@
 
 Each folder holds ``policy.zip`` (the stable-baselines3 model), ``vecnormalize.pkl`` (its
 observation statistics), ``config.yml`` (the resolved training configuration with the git
-revision that trained it) and ``evaluations.csv``. ``quadgym train`` retrains them.
+revision that trained it) and ``evaluations.csv``. ``quadgym train`` retrains them. The
+Malinois policy is speed-conditioned (``speed_range`` in its config: U'_H in [0.4, 1.2]).
 """
 
 from __future__ import annotations
