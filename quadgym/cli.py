@@ -566,6 +566,67 @@ def _compare(args) -> int:
     return 0 if all(r.valid for r in results) else 1
 
 
+def _evaluate_parser(sub) -> None:
+    p = _command(
+        sub,
+        "evaluate",
+        help="a trained policy's gait, cost of transport and speed at a range of speeds",
+        description=(
+            "Run a trained policy's mean actions for one episode per seed at each speed "
+            "(a speed-conditioned policy is pinned to each speed in turn) and write "
+            "DIR/evaluation.csv and DIR/evaluation.md: strides completed, whether it fell, "
+            "cost of transport and speed ratio in simulation, gait class, duty factors, lags."
+        ),
+    )
+    p.add_argument("--preset", default="malinois", help="Table 2 case (morphology, D'(U'_H))")
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="U'_H values, a comma list or start:stop:step; default: the policy's "
+        "speed_range in steps of 0.1, or the preset's measured speed",
+    )
+    p.add_argument("--seeds", type=int, default=2, help="episodes (reset seeds 0..) per speed")
+    p.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="trained policy folder; default: the preset's shipped policy",
+    )
+    _output_arguments(p, "runs/evaluate/malinois", "evaluation folder")
+    p.set_defaults(func=_evaluate)
+
+
+def _evaluate(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--seeds", args.seeds, 1, 1000, open_low=False)
+    from optim.sweep import parse_speeds
+    from quadgym.morphology import preset
+    from quadgym.report import markdown_table, write_csv
+    from train.evaluate import speed_table
+    from train.policies import shipped_policy
+    from train.ppo import load_policy
+
+    case = preset(args.preset)
+    folder = args.policy or shipped_policy(args.preset)
+    model, normalize, config = load_policy(folder)
+    if args.speeds is not None:
+        speeds = parse_speeds(args.speeds)
+    elif config.env_kwargs.get("speed_range") is not None:
+        low, high = config.env_kwargs["speed_range"]
+        speeds = parse_speeds(f"{low}:{high}:0.1")
+    else:
+        speeds = [case.speed]
+    conditions = [case.condition(u) for u in speeds]
+    rows = speed_table(model, normalize, config, case.morphology, conditions, args.seeds)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_csv(args.out / "evaluation.csv", rows)
+    table = markdown_table(rows)
+    (args.out / "evaluation.md").write_text(f"Policy {folder}, preset {args.preset}\n\n{table}\n")
+    print(table)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="quadgym",
@@ -578,6 +639,7 @@ def main(argv: list[str] | None = None) -> int:
     _render_parser(sub)
     _train_parser(sub)
     _compare_parser(sub)
+    _evaluate_parser(sub)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -149,3 +149,17 @@ def test_shipped_malinois_policy_walks_slow_and_trots_fast(speed, gaits):
     assert result.gait in gaits
     if gaits is WALKS:  # measured: lateral couplets, duty factors 0.49 hind, 0.67 fore
         assert np.mean(result.duty_factors) > 0.5
+
+
+def test_evaluate_command_tabulates_the_policy_over_speeds(tmp_path, capsys):
+    out = tmp_path / "evaluation"
+    assert main(["evaluate", "--speeds", "0.4,1.0", "--seeds", "1", "--out", str(out)]) == 0
+    with (out / "evaluation.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [float(r["U'_H"]) for r in rows] == [0.4, 1.0]
+    assert [r["gait"] for r in rows] == ["lateral couplets", "trot"]  # the shipped Malinois
+    assert "| 1 | 2.4 | 0 | 20 | no |" in capsys.readouterr().out
+    assert (out / "evaluation.md").read_text().startswith("Policy ")
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--seeds", "0"])
+    assert "--seeds" in capsys.readouterr().err

@@ -9,9 +9,9 @@ import gymnasium as gym
 import numpy as np
 
 from quadgym.gait import analyse_gait
-from quadgym.trajectory import Trajectory
+from quadgym.trajectory import LIMBS, Trajectory
 
-__all__ = ["PolicyRollout", "env_at", "rollout"]
+__all__ = ["PolicyRollout", "env_at", "rollout", "speed_table"]
 
 
 @dataclass(frozen=True)
@@ -123,3 +123,42 @@ def rollout(
         lags = (summary.hind_lag, summary.pair_lag, summary.fore_lag)
     result = PolicyRollout(steps, bool(terminated), len(strides), cot, speed, gait, duty, lags)
     return result, trajectory
+
+
+def speed_table(
+    policy, normalize, config, morphology, conditions: list, seeds: int = 2
+) -> list[dict]:
+    """The policy's mean-action episodes at each condition, one row per (condition, seed).
+
+    Args:
+        policy, normalize, config: as :func:`train.ppo.load_policy` returns them.
+        morphology: the body the episodes run with.
+        conditions: :class:`quadgym.morphology.Condition` objects (e.g. a preset's speeds).
+        seeds: reset seeds 0 .. seeds - 1 per condition.
+
+    Returns:
+        Rows of U'_H, D', seed, strides completed, whether it fell, cost of transport and
+        speed ratio (over the strides after the first), and the last stride's gait class, duty
+        factors and lags (see :class:`PolicyRollout`).
+    """
+    rows = []
+    for condition in conditions:
+        env = env_at(config.env_id, config.env_kwargs, morphology, condition)
+        for seed in range(seeds):
+            r, _ = rollout(policy, env, seed, normalize=normalize)
+            rows.append(
+                {
+                    "U'_H": condition.speed,
+                    "D'": condition.stride_length,
+                    "seed": seed,
+                    "strides": r.strides,
+                    "fell": r.terminated,
+                    "cost_of_transport": r.cost_of_transport,
+                    "speed_ratio": r.speed_ratio,
+                    "gait": r.gait,
+                    **{f"duty_{k}": v for k, v in zip(LIMBS, r.duty_factors, strict=True)},
+                    **dict(zip(("HL", "PL", "FL"), r.lags, strict=True)),
+                }
+            )
+        env.close()
+    return rows
