@@ -93,6 +93,8 @@ quadgym/Footfall-Dalmatian-v0:
 
 # Speed-conditioned (U'_H in the observation): each episode draws its speed from the Malinois
 # range that spans the paper's optimal walks (U'_H < 0.65) and trots (0.7-1.15, Fig 8).
+# Seeds 0 and 1 trained: seed 1 (shipped) runs all 20 strides at every speed in the range,
+# seed 0 fell at U'_H = 0.4; both trot from 0.7.
 quadgym/Footfall-Malinois-v0:
   <<: *footfall
   total_timesteps: 300000
