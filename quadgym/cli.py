@@ -574,8 +574,9 @@ def _evaluate_parser(sub) -> None:
         description=(
             "Run a trained policy's mean actions for one episode per seed at each speed "
             "(a speed-conditioned policy is pinned to each speed in turn) and write "
-            "DIR/evaluation.csv and DIR/evaluation.md: strides completed, whether it fell, "
-            "cost of transport and speed ratio in simulation, gait class, duty factors, lags."
+            "DIR/evaluation.csv and DIR/evaluation.md (strides completed, whether it fell, "
+            "cost of transport and speed ratio in simulation, gait class, duty factors, lags) "
+            "and DIR/evaluation.png (cost, mean duty factor and Pair Lag against U'_H)."
         ),
     )
     p.add_argument("--preset", default="malinois", help="Table 2 case (morphology, D'(U'_H))")
@@ -603,7 +604,7 @@ def _evaluate(args) -> int:
     from optim.sweep import parse_speeds
     from quadgym.morphology import preset
     from quadgym.report import markdown_table, write_csv
-    from train.evaluate import speed_table
+    from train.evaluate import speed_figure, speed_table
     from train.policies import shipped_policy
     from train.ppo import load_policy
 
@@ -623,7 +624,9 @@ def _evaluate(args) -> int:
     write_csv(args.out / "evaluation.csv", rows)
     table = markdown_table(rows)
     (args.out / "evaluation.md").write_text(f"Policy {folder}, preset {args.preset}\n\n{table}\n")
+    speed_figure(rows).savefig(args.out / "evaluation.png", dpi=120)
     print(table)
+    print(f"table and plot: {args.out}/evaluation.csv, .md, .png")
     return 0
 
 

@@ -1,5 +1,7 @@
 """Tests of the footfall-pattern env and its force-profile generator (quadgym.envs)."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -196,3 +198,7 @@ def test_speed_conditioned_env_at_a_speed_is_the_fixed_speed_env():
         np.testing.assert_array_equal(a[:-1], b)
         assert ra == rb
     np.testing.assert_array_equal(conditioned.trajectory().trunk, fixed.trajectory().trunk)
+    # a pickled copy goes on exactly as the original, and draws the same next speed
+    copy = pickle.loads(pickle.dumps(conditioned))
+    np.testing.assert_array_equal(copy.step(_action(TROT))[0], conditioned.step(_action(TROT))[0])
+    np.testing.assert_array_equal(copy.reset()[0], conditioned.reset()[0])

@@ -160,6 +160,7 @@ def test_evaluate_command_tabulates_the_policy_over_speeds(tmp_path, capsys):
     assert [r["gait"] for r in rows] == ["lateral couplets", "trot"]  # the shipped Malinois
     assert "| 1 | 2.4 | 0 | 20 | no |" in capsys.readouterr().out
     assert (out / "evaluation.md").read_text().startswith("Policy ")
+    assert (out / "evaluation.png").stat().st_size > 10_000
     with pytest.raises(SystemExit):
         main(["evaluate", "--seeds", "0"])
     assert "--seeds" in capsys.readouterr().err

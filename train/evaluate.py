@@ -11,7 +11,7 @@ import numpy as np
 from quadgym.gait import analyse_gait
 from quadgym.trajectory import LIMBS, Trajectory
 
-__all__ = ["PolicyRollout", "env_at", "rollout", "speed_table"]
+__all__ = ["PolicyRollout", "env_at", "rollout", "speed_figure", "speed_table"]
 
 
 @dataclass(frozen=True)
@@ -162,3 +162,31 @@ def speed_table(
             )
         env.close()
     return rows
+
+
+def speed_figure(rows: list[dict]):
+    """:func:`speed_table`'s rows against U'_H: cost of transport in simulation, mean duty
+    factor and Pair Lag of the last stride, one marker per episode, by gait class."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10, 3.8), layout="constrained")
+    axes = fig.subplots(1, 3, sharex=True)
+    gaits = sorted({r["gait"] for r in rows})
+    markers = dict(zip(gaits, "osD^v<>p*hX", strict=False))
+    for gait in gaits:
+        mine = [r for r in rows if r["gait"] == gait]
+        u = [r["U'_H"] for r in mine]
+        duty = [np.mean([r[f"duty_{k}"] for k in LIMBS]) for r in mine]
+        for ax, values in zip(
+            axes,
+            ([r["cost_of_transport"] for r in mine], duty, [r["PL"] for r in mine]),
+            strict=True,
+        ):
+            ax.scatter(u, values, marker=markers[gait], label=gait, alpha=0.8)
+    for ax, label in zip(
+        axes, ("CoT in simulation", "mean duty factor", "Pair Lag [T]"), strict=True
+    ):
+        ax.set(xlabel="U'_H", ylabel=label)
+    axes[2].set_ylim(0, 1)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=4)
+    return fig
