@@ -195,6 +195,8 @@ def test_open_loop_trot_from_its_periodic_orbit_runs_ten_strides_as_a_trot():
     loop = OpenLoop(env, optimum)
     orbit = periodic_orbit(loop)
     assert orbit.residual < 1e-10
+    with pytest.raises(RuntimeError, match="no periodic orbit found"):
+        periodic_orbit(loop, tolerance=1e-20)  # below round-off
     assert orbit.distance == pytest.approx(env.condition.stride_length, rel=0.05)  # 0.975
     # unstable (measured moduli 3.3, 3.3, 1.9, ...): from the optimum's own first state, which
     # is 0.17 l_B/T off the orbit's speed, the replay falls in its third stride

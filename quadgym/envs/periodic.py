@@ -86,8 +86,7 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
     def stride_map(z: np.ndarray) -> tuple[np.ndarray, float]:
         env.reset(options=options(z))
         for k in range(steps):
-            *_, terminated, _, info = env.step(replay.action(k))
-            if terminated:
+            if env.step(replay.action(k))[2]:  # terminated
                 raise _Fell
         s = env.trunk_state()
         return np.concatenate([s[1:], env.foot_positions()[planted] - s[0]]), float(s[0]) - x0
