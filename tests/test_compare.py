@@ -123,10 +123,15 @@ def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
 
     case = preset("malinois")
     kwargs = {"speed_range": [0.4, 1.2], "healthy_reward": 3.0}
-    env = env_at("quadgym/Footfall-Malinois-v0", kwargs, case.morphology, case.condition(0.6))
+    expected = case.condition(0.6, force_rate_coefficient_dalmatian=1e-2)
+    env = env_at("quadgym/Footfall-Malinois-v0", kwargs, case.morphology, expected)
     for seed in (0, 1):
         obs, _ = env.reset(seed=seed)
-        assert obs[-1] == 0.6 and env.unwrapped.condition == case.condition(0.6)
+        got = env.unwrapped.condition
+        assert obs[-1] == 0.6 and got.stride_length == expected.stride_length
+        assert got.force_rate_coefficient(case.morphology) == pytest.approx(
+            expected.force_rate_coefficient(case.morphology), rel=1e-12
+        )  # c'_1D 1e-2, not the default 3e-3
     fixed = env_at("quadgym/Footfall-Dalmatian-v0", {}, case.morphology, case.condition(0.6))
     assert fixed.reset(seed=0)[0].shape == (41,) and fixed.unwrapped.condition.speed == 0.6
     with pytest.raises(ValueError, match=r"outside the policy's trained speed_range \[0.4, 1.2\]"):

@@ -46,7 +46,8 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
     """The env ``env_id`` (made with a policy's training ``env_kwargs``) at one condition.
 
     A speed-conditioned env (``speed_range`` in ``env_kwargs``) is pinned to the condition's
-    speed by a one-point range, so the policy sees the observation it was trained on.
+    speed by a one-point range, so the policy sees the observation it was trained on. The
+    env's c'_1 is the condition's, so its cost of transport is the optimiser's J_tot there.
 
     Raises:
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range.
@@ -55,6 +56,7 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
         **env_kwargs,
         "morphology": morphology,
         "stride_length": condition.stride_length,
+        "force_rate_coefficient": condition.force_rate_coefficient(morphology),
     }
     u = condition.speed
     if env_kwargs.get("speed_range") is None:
