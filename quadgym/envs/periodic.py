@@ -76,7 +76,6 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
     env, initial = replay.env, replay.reset_options()
     planted = initial["contact"]
     x0 = float(initial["trunk"][0])
-    steps = round(1.0 / env.dt_normalised)
 
     def options(z: np.ndarray) -> dict:
         trunk, foot = initial["trunk"].copy(), initial["foot"].copy()
@@ -84,10 +83,8 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
         return {**initial, "trunk": trunk, "foot": foot}
 
     def stride_map(z: np.ndarray) -> tuple[np.ndarray, float]:
-        env.reset(options=options(z))
-        for k in range(steps):
-            if env.step(replay.action(k))[2]:  # terminated
-                raise _Fell
+        if not replay.run(1, options(z)):  # fell before completing the stride
+            raise _Fell
         s = env.trunk_state()
         return np.concatenate([s[1:], env.foot_positions()[planted] - s[0]]), float(s[0]) - x0
 
