@@ -121,15 +121,20 @@ WALKS = {
 }
 
 
+def _assert_steady(result, gaits):
+    """A 20-stride episode without a fall, within 5 % of the target speed, in one of ``gaits``."""
+    assert result.strides == 20 and not result.terminated
+    assert result.speed_ratio == pytest.approx(1.0, abs=0.05)
+    assert result.gait in gaits
+
+
 @pytest.mark.parametrize(("preset", "gaits"), [("dalmatian", WALKS), ("labrador", {"trot"})])
 def test_shipped_policies_walk_at_the_dalmatian_and_trot_at_the_labrador(preset, gaits):
     model, normalize, config = load_policy(shipped_policy(preset))
     assert config.env_id == f"quadgym/Footfall-{preset.capitalize()}-v0"
     env = gym.make(config.env_id, **config.env_kwargs)
     result, _ = rollout(model, env, seed=0, normalize=normalize)
-    assert result.strides == 20 and not result.terminated
-    assert result.speed_ratio == pytest.approx(1.0, abs=0.05)
-    assert result.gait in gaits
+    _assert_steady(result, gaits)
     if gaits is WALKS:
         assert min(result.duty_factors) > 0.5
 
@@ -144,9 +149,7 @@ def test_shipped_malinois_policy_walks_slow_and_trots_fast(speed, gaits):
     case = preset("malinois")
     env = env_at(config.env_id, config.env_kwargs, case.morphology, case.condition(speed))
     result, _ = rollout(model, env, seed=0, normalize=normalize)
-    assert result.strides == 20 and not result.terminated
-    assert result.speed_ratio == pytest.approx(1.0, abs=0.05)
-    assert result.gait in gaits
+    _assert_steady(result, gaits)
     if gaits is WALKS:  # measured: lateral couplets, duty factors 0.49 hind, 0.67 fore
         assert np.mean(result.duty_factors) > 0.5
 
