@@ -86,7 +86,7 @@ def test_standing_feet_do_not_slip_and_rollout_is_a_trajectory():
     env = QuadrupedEnv(reset_noise_scale=0.0)
     env.reset(seed=0)
     feet = env.data.site_xpos[-4:, 0].copy()
-    hold = env.action_for(env._force, np.zeros(4))
+    hold = env.action_for(env.leg_forces(), np.zeros(4))
     for _ in range(5):
         _, _, terminated, _, info = env.step(hold)
         assert info["contact"].all() and not terminated
@@ -314,7 +314,7 @@ def test_symmetric_gait_repeats_the_left_limbs_half_a_stride_later():
 def test_a_lifted_foot_swings_for_min_swing_before_it_can_touch_down():
     env = QuadrupedEnv(preset="labrador", reset_noise_scale=0.0, min_swing=0.1)
     env.reset(seed=0)
-    stand = env.action_for(env._force, np.zeros(4))
+    stand = env.action_for(env.leg_forces(), np.zeros(4))
     release = stand.copy()
     release[0] = -1.0  # left hind: no force
     _, _, _, _, info = env.step(release)
@@ -329,8 +329,9 @@ def test_a_lifted_foot_swings_for_min_swing_before_it_can_touch_down():
 def test_step_moves_the_trunk_as_mj_step_does():
     """step() recomputes only the forward-dynamics stages that changed, on a model without the
     (empty) constraint stage: over random steps with touchdowns, liftoffs and Eq 7 re-runs
-    (measured: 30 and 6 of them), each step's end state is, bit for bit, that of one plain
-    mj_step from its start with its force ramp, on the model with the constraint stage."""
+    (measured: 30 touchdowns, 7 legs unloaded), each step's end state is, bit for bit, that
+    of one plain mj_step from its start with its force ramp, on the model with the constraint
+    stage."""
     import copy
 
     import mujoco
@@ -343,12 +344,18 @@ def test_step_moves_the_trunk_as_mj_step_does():
     plain_model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
     plain = mujoco.MjData(plain_model)
     weight, rng = env.mass * GRAVITY, np.random.default_rng(0)
-    touchdowns = 0
+    touchdowns = unloaded = 0
     for _ in range(120):
         qpos, qvel, time = env.data.qpos.copy(), env.data.qvel.copy(), env.data.time
-        start, planted = env._force * weight, env._contact.copy()
-        _, _, terminated, _, info = env.step(rng.uniform(-0.3, 0.6, 8))
+        start, planted = env.leg_forces() * weight, env.contacts()
+        action = rng.uniform(-0.3, 0.6, 8)
+        obs, _, terminated, _, info = env.step(action)
         touchdowns += int(np.count_nonzero(info["contact"] & ~planted))
+        # rule 3: a leg asked to push ends the step unloaded only because it got too long,
+        # and no loaded leg ends a step longer than l'_max
+        asked = env._standing_force + action[:4] * env.max_force > env.contact_threshold
+        unloaded += int(np.count_nonzero(planted & asked & (info["force"] == 0.0)))
+        assert np.all(obs[5:9][info["force"] > 0.0] <= 1.0)
         plain.qpos[:], plain.qvel[:], plain.time = qpos, qvel, time
         plain.mocap_pos[:] = env.data.mocap_pos  # the feet the step acted through
         plain.act[:] = start
@@ -359,7 +366,7 @@ def test_step_moves_the_trunk_as_mj_step_does():
             np.testing.assert_array_equal(getattr(env.data, name), getattr(plain, name))
         if terminated:
             env.reset()
-    assert touchdowns > 0
+    assert touchdowns > 0 and unloaded > 0
 
 
 def test_pickled_env_continues_mid_episode():

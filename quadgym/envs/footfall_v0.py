@@ -186,12 +186,12 @@ class FootfallEnv(gym.Env):
         a = self._sanitise(action)
         pattern = FootfallPattern.from_action(a)
         base, generator = self.base, self.generator
-        start_time, start_x = base._time, base.trunk_state()[0]
+        start_time, start_x = base.time, base.trunk_state()[0]
         generator.plan(pattern, start_time, None if self._first else self._speed)
         self._first = False
         cost, terminated, info = 0.0, False, {}
         for _ in range(self.steps_per_stride):
-            force, offset = generator.command(base._time, base.dt_normalised)
+            force, offset = generator.command(base.time, base.dt_normalised)
             obs, _, terminated, _, info = base.step(base.action_for(force, offset))
             cost += info["work"] + info["force_rate"]
             if terminated:

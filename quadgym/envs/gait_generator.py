@@ -259,7 +259,9 @@ class ForceProfileGenerator:
         lmax, d = self._max_length, env.condition.stride_length
         support = 1.0 + g.height * (p.heights() * lmax - height) / lmax - g.damping * climb / lmax
         amplitude = math.pi * self._pair_mass / (4.0 * self._duty)
-        lean = np.clip((env._attachment_x() - env._foot) / lmax, -1.0, 1.0) * env._contact
+        lean = (
+            np.clip((env._attachment_x() - env.foot_positions()) / lmax, -1.0, 1.0) * env.contacts()
+        )
         speed_error = (d - trunk[3]) / d
         force = amplitude * np.maximum(support, 0.0) * shape + g.speed * shape * lean * speed_error
         offset = trunk[3] * self._duty / 2 + p.offsets() + self.trim + g.placement * (trunk[3] - d)

@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 from scipy.interpolate import interp1d
 
+from quadgym.envs._leg_rules import LegRules
 from quadgym.envs.model import GRAVITY, make_xml
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
@@ -18,12 +19,6 @@ from quadgym.trajectory import HIND, Trajectory
 __all__ = ["QuadrupedEnv", "replay"]
 
 _OBS_SIZE = 32
-#: The attributes that :meth:`QuadrupedEnv._bind_data` sets: views of the env's MjData.
-_DATA_VIEWS = ("_qpos", "_qvel", "_act", "_ctrl", "_ten_length", "_ten_velocity")
-#: ``mj_forwardSkip``'s skip stage to recompute everything, or only actuation and acceleration
-#: (as ints: the binding converts an int faster than its enum).
-_FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
-_FROM_ACTUATION = int(mujoco.mjtStage.mjSTAGE_VEL)
 #: What NaN entries of an action are replaced by: no force, no touchdown offset.
 _NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
 
@@ -75,6 +70,10 @@ class QuadrupedEnv(gym.Env):
        penalty that grows as the step shrinks, so a policy learns to unload before full
        extension.
     4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
+
+    The rules, the cost quadratures and the observation run compiled
+    (:class:`quadgym.envs._leg_rules.LegRules`, Cython, on views of ``data``); each MuJoCo step
+    is ``mj_step``'s to the bit.
 
     ``min_swing`` is not part of the paper's model, whose massless legs swing in no time: it
     keeps a policy from re-planting a foot every step (PPO does exactly that without it,
@@ -237,7 +236,6 @@ class QuadrupedEnv(gym.Env):
             make_xml(self.morphology, self.condition, mass, max_force, substeps_per_stride)
         )
         self.data = mujoco.MjData(self.model)
-        self._bind_data()
         self._period = self.condition.period_seconds(self.morphology, GRAVITY)
         self._lb = self.morphology.body_length
         self._weight = self.mass * GRAVITY
@@ -246,39 +244,36 @@ class QuadrupedEnv(gym.Env):
         self._max_length = np.where(
             HIND, self.morphology.hind_leg_length, self.morphology.fore_leg_length
         )
-        self._max_tendon = self._max_length * self._lb  # [m]
         m = self.morphology
         self._standing_force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)  # [m g]
-        self._rate_scale = self._period / self._lb  # tendon velocity [m/s] -> l'dot [l_B/T]
-        self._inverse_dt = 1.0 / self.dt  # [1/s]
         self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
-        # The same per-limb constants as Python floats: step() works limb by limb in scalar
-        # arithmetic, several times faster on four numbers than NumPy calls are.
-        self._limb_offset = self._offset.tolist()
-        self._limb_max_length = self._max_length.tolist()
-        self._limb_max_tendon = self._max_tendon.tolist()
-        self._limb_standing_force = self._standing_force.tolist()
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
         self._obs_low, self._obs_high = self._observation_bounds()
         self.observation_space = spaces.Box(self._obs_low, self._obs_high, dtype=np.float64)
+        self._legs = LegRules(
+            self.model,
+            self.data,
+            body_length=self._lb,
+            period=self._period,
+            weight=self._weight,
+            dt=self.dt_normalised,
+            frame_skip=self.frame_skip,
+            force_rate_coefficient=self._c1,
+            stride_length=self.condition.stride_length,
+            max_force=self.max_force,
+            max_touchdown_offset=self.max_touchdown_offset,
+            max_pitch=self.max_pitch,
+            contact_threshold=self.contact_threshold,
+            min_swing=self.min_swing,
+            offset=self._offset,
+            max_length=self._max_length,
+            standing_force=self._standing_force,
+            obs_low=self._obs_low,
+            obs_high=self._obs_high,
+        )
         self._renderer = None
         self._reset_state(self._standing())
-
-    def _bind_data(self) -> None:
-        """Keep NumPy views of the MjData arrays that step() uses: each attribute access of
-        MjData makes a new view, which costs about as much as step()'s arithmetic on it."""
-        data = self.data
-        self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
-        self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
-
-    def __getstate__(self) -> dict:
-        # the views would unpickle as copies, detached from the unpickled data
-        return {k: v for k, v in self.__dict__.items() if k not in _DATA_VIEWS}
-
-    def __setstate__(self, state: dict) -> None:
-        self.__dict__.update(state)
-        self._bind_data()
 
     def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of the observation table in the class docstring."""
@@ -300,20 +295,27 @@ class QuadrupedEnv(gym.Env):
         """Duration of one env step [s]."""
         return self.model.opt.timestep * self.frame_skip
 
+    @property
+    def time(self) -> float:
+        """Time since reset [T]."""
+        return self._legs.time
+
     def trunk_state(self) -> np.ndarray:
         """(6,) normalised trunk state (x', y', theta, x'dot, y'dot, theta dot)."""
-        return np.array(self._trunk())
+        return self._legs.trunk_state()
+
+    def leg_forces(self) -> np.ndarray:
+        """(4,) axial leg forces F' [m g] of LH, RH, LF, RF."""
+        return self._legs.force
+
+    def contacts(self) -> np.ndarray:
+        """(4,) planted flags of LH, RH, LF, RF."""
+        return self._legs.contact
 
     def foot_positions(self) -> np.ndarray:
         """(4,) fore-aft foot anchor positions [l_B] of LH, RH, LF, RF (a foot in swing keeps
         its last stance's)."""
-        return self._foot.copy()
-
-    def _trunk(self) -> list[float]:
-        """:meth:`trunk_state` as a list of floats."""
-        (x, y, theta), (vx, vy, omega) = self._qpos.tolist(), self._qvel.tolist()
-        lb, s = self._lb, self._period / self._lb
-        return [x / lb, y / lb, theta, vx * s, vy * s, omega * self._period]
+        return self._legs.foot
 
     def _attachment_x(self) -> np.ndarray:
         """(4,) fore-aft shoulder/hip positions [l_B] (Eq 2-3)."""
@@ -341,29 +343,17 @@ class QuadrupedEnv(gym.Env):
     def _reset_state(self, options: dict):
         trunk = _option(options, "trunk", 6)
         force = _option(options, "force", 4)
-        self._foot = _option(options, "foot", 4).copy()
+        foot = _option(options, "foot", 4)
         contact = options.get("contact")
-        self._contact = force > 0 if contact is None else np.array(contact, dtype=bool)
-        if force.min() < 0 or force[~self._contact].any():
+        contact = force > 0 if contact is None else np.array(contact, dtype=bool).reshape(-1)
+        if contact.shape != (4,):
+            raise ValueError(f"options['contact'] must be 4 flags, got {options['contact']!r}")
+        if force.min() < 0 or force[~contact].any():
             raise ValueError("options['force'] must be >= 0, and 0 for feet in swing")
-        mujoco.mj_resetData(self.model, self.data)
-        s = self._lb / self._period
-        self.data.qpos[:] = [trunk[0] * self._lb, trunk[1] * self._lb, trunk[2]]
-        self.data.qvel[:] = [trunk[3] * s, trunk[4] * s, trunk[5] / self._period]
-        self.data.mocap_pos[:, 0] = self._foot * self._lb
-        self._force = force.copy()
-        self._lifted_at = [-math.inf] * 4  # [T] each limb's last liftoff
-        self.data.act[:] = self._force * self._weight
-        mujoco.mj_forward(self.model, self.data)
-        rates = self._ten_velocity.tolist()
-        self._power = [  # F' l'dot
-            f * v * self._rate_scale for f, v in zip(force.tolist(), rates, strict=True)
-        ]
-        self._time = 0.0
+        self._legs.reset(trunk, force, foot, contact)
         self._stride_index = 0
         self._stride_work = self._stride_rate = 0.0
         self._stride_start_x = float(trunk[0])
-        self._history = [(self._time, trunk, self._force, self._foot.copy())]
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -403,144 +393,33 @@ class QuadrupedEnv(gym.Env):
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def step(self, action):
-        a = self._sanitise(action)
-        f_max, dt, time = self.max_force, self.dt_normalised, self._time
-        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # the step's start
-        saved = (qpos, qvel, self.data.time)
-        contact, start_force = self._contact.tolist(), self._force.tolist()
-        threshold, swung = self.contact_threshold, self.min_swing - 1e-9
-        lifted_at = self._lifted_at
-        # limb by limb, the force targets of rule 2: the command of a planted foot that is on
-        # (> contact_threshold), else 0; and the swing feet that may touch down (rule 1)
-        target, ready = [0.0] * 4, {}
-        for i, standing in enumerate(self._limb_standing_force):
-            # the command clipped to F'_max; clipping it at 0 too would change nothing here, as
-            # only commands above contact_threshold > 0 count
-            command = min(standing + a[i] * f_max, f_max)
-            if command > threshold:
-                if contact[i]:
-                    target[i] = command
-                elif time - lifted_at[i] >= swung:
-                    ready[i] = command
-        planted = self._touch_down(list(ready), a[4:], qpos) if ready else []
-        for i in planted:
-            contact[i], target[i] = True, ready[i]
-        force, length = self._advance(start_force, target, saved, bool(planted))
-
-        # limb by limb: the step's limb work and force-rate integral (the quadratures of
-        # quadgym.cost.trapezoid_abs and linear_force_rate on the step's two ends), rule 4
-        time = self._time = time + dt
-        rate_scale, start_power = self._rate_scale, self._power
-        tendon_rate = self._ten_velocity.tolist()
-        power = [0.0] * 4
-        work = rate = 0.0
-        for i in range(4):
-            power[i] = force[i] * tendon_rate[i] * rate_scale  # F' l'dot
-            work += abs(start_power[i]) + abs(power[i])
-            rate += (force[i] - start_force[i]) ** 2
-            if contact[i] and force[i] <= 0.0:  # rule 4: liftoff
-                contact[i] = False
-                lifted_at[i] = time
-        work *= 0.5 * dt
-        rate *= self._c1 / dt
-        self._force, self._contact, self._power = np.array(force), np.array(contact), power
-        trunk = self._trunk()
-        self._history.append((time, trunk, self._force, self._foot))
-
-        d = self.condition.stride_length
-        terminated = self._terminated(trunk)
-        x_velocity = (trunk[0] - qpos[0] / self._lb) / dt
+        legs = self._legs
+        work, rate = legs.step(self._sanitise(action))  # rules 1-4, see the class docstring
+        d, dt, terminated = self.condition.stride_length, self.dt_normalised, legs.terminated
+        time, x = legs.time, legs.x_position
         reward_cost = -self.cost_weight * (work + rate) / d
-        reward_speed = -self.speed_weight * ((x_velocity - d) / d) ** 2 * dt
+        reward_speed = -self.speed_weight * ((legs.x_velocity - d) / d) ** 2 * dt
         reward_alive = 0.0 if terminated else self.healthy_reward * dt
-        reward_touchdown = -self.touchdown_cost * len(planted)
+        reward_touchdown = -self.touchdown_cost * legs.touchdowns
         info = {
             "reward_cost": reward_cost,
             "reward_speed": reward_speed,
             "reward_alive": reward_alive,
             "reward_touchdown": reward_touchdown,
-            "force": self._force.copy(),
-            "contact": self._contact.copy(),
-            "x_position": trunk[0],
+            "force": legs.force,
+            "contact": legs.contact,
+            "x_position": x,
             "time": time,
-            "x_velocity": x_velocity,
+            "x_velocity": legs.x_velocity,
             "work": work / d,
             "force_rate": rate / d,
         }
         self._stride_work += work
         self._stride_rate += rate
         if time + 1e-9 >= self._stride_index + 1:
-            info.update(self._close_stride(trunk[0]))
+            info.update(self._close_stride(x))
         reward = reward_cost + reward_speed + reward_alive + reward_touchdown
-        obs = self._observe(trunk, contact, force, self._foot.tolist(), length, tendon_rate)
-        return obs, reward, terminated, False, info
-
-    def _touch_down(self, limbs: list[int], action: list[float], qpos: list[float]) -> list[int]:
-        """Rule 1: plant the swing feet of ``limbs`` whose shoulder/hip is lower than l'_max,
-        at the touchdown offsets of ``action`` (its entries 4-7) within the leg's reach, the
-        trunk at ``qpos``; returns the limbs planted."""
-        x, y, theta = qpos[0] / self._lb, qpos[1] / self._lb, qpos[2]
-        cos, sin = math.cos(theta), math.sin(theta)
-        foot, planted = self._foot.tolist(), []
-        for i in limbs:
-            max_length, height = self._limb_max_length[i], y + self._limb_offset[i] * sin
-            if height < max_length:
-                reach = math.sqrt(max(max_length**2 - height**2, 0.0))
-                offset = action[i] * self.max_touchdown_offset
-                foot[i] = x + self._limb_offset[i] * cos + min(max(offset, -reach), reach)
-                planted.append(i)
-        if planted:
-            self._foot = np.array(foot)
-            pos = self.data.mocap_pos
-            pos[:, 0] = self._foot * self._lb
-            for i in planted:
-                pos[i, 2] = 0.0  # on the ground (see _pose_swing_legs)
-            # the step's start sample of trajectory() acts through the new feet
-            self._history[-1] = (*self._history[-1][:3], self._foot.copy())
-        return planted
-
-    def _advance(
-        self, start: list[float], target: list[float], saved: tuple, moved: bool
-    ) -> tuple[list[float], list[float]]:
-        """Rules 2-3: ramp each force [m g] from ``start`` to ``target`` over one env step
-        from the state ``saved`` (qpos, qvel, time lists) that ``data`` holds, the feet
-        ``moved`` since ``data`` was last computed or not. Returns the end forces and tendon
-        lengths [m]; ``data``'s position and velocity stages are then those of the end state.
-
-        Each MuJoCo step is mj_step's (forward dynamics, then RK4), the same to the bit, less
-        its checks for a diverged state (NaN or beyond 1e10), which bounded leg forces do not
-        produce. Of the forward dynamics at the env step's start only what changed is
-        recomputed: actuation and acceleration (act and ctrl are new), and the position and
-        velocity stages too when the feet moved or the step is re-run; every env step ends by
-        computing those two stages (for the tendon lengths and rates), as reset does. Code that
-        changes ``data`` by hand between steps must call ``mujoco.mj_forward`` (as
-        :meth:`render` does).
-        """
-        model, data, weight, inverse_dt = self.model, self.data, self._weight, self._inverse_dt
-        start = [f * weight for f in start]
-        stage = _FROM_POSITION if moved else _FROM_ACTUATION
-        while True:
-            self._act[:] = start
-            self._ctrl[:] = [
-                (t * weight - f) * inverse_dt for t, f in zip(target, start, strict=True)
-            ]
-            mujoco.mj_forwardSkip(model, data, stage, 0)  # skips the stages up to ``stage``
-            mujoco.mj_RungeKutta(model, data, 4)
-            if self.frame_skip > 1:
-                mujoco.mj_step(model, data, nstep=self.frame_skip - 1)
-            mujoco.mj_fwdPosition(model, data)  # tendon lengths ...
-            mujoco.mj_fwdVelocity(model, data)  # ... and rates at the new state
-            # rule 3: the loaded legs that end the step longer than l'_max
-            length = self._ten_length.tolist()
-            over = [
-                t > 0.0 and n > m
-                for t, n, m in zip(target, length, self._limb_max_tendon, strict=True)
-            ]
-            if True not in over:
-                return target, length
-            target = [0.0 if o else t for o, t in zip(over, target, strict=True)]
-            self._qpos[:], self._qvel[:], data.time = saved
-            stage = _FROM_POSITION
+        return legs.observe(), reward, terminated, False, info
 
     def _close_stride(self, x: float) -> dict:
         """Per-stride figures at the step that completes a stride; starts the next stride."""
@@ -556,60 +435,15 @@ class QuadrupedEnv(gym.Env):
         self._stride_start_x = x
         return figures
 
-    def _terminated(self, trunk: list[float]) -> bool:
-        y, theta = trunk[1], trunk[2]
-        if not (math.isfinite(sum(trunk)) and abs(theta) <= self.max_pitch):
-            return True
-        hip, shoulder, sin = self._limb_offset[0], self._limb_offset[2], math.sin(theta)
-        return y + min(hip * sin, shoulder * sin) <= 0.0  # Eq 9: hip or shoulder on the ground
-
     def _get_obs(self) -> np.ndarray:
-        return self._observe(
-            self._trunk(),
-            self._contact.tolist(),
-            self._force.tolist(),
-            self._foot.tolist(),
-            self._ten_length.tolist(),
-            self._ten_velocity.tolist(),
-        )
-
-    def _observe(
-        self,
-        trunk: list[float],
-        contact: list[bool],
-        force: list[float],
-        foot: list[float],
-        tendon: list[float],
-        tendon_rate: list[float],
-    ) -> np.ndarray:
-        """The observation (see the class docstring) at the current time, from the env's trunk
-        state, contact flags, forces and feet, and MuJoCo's tendon lengths and rates."""
-        time, min_swing, lifted_at = self._time, self.min_swing, self._lifted_at
-        max_tendon, offsets, rate_scale = self._limb_max_tendon, self._limb_offset, self._rate_scale
-        x, cos, phase = trunk[0], math.cos(trunk[2]), 2 * math.pi * time
-        obs = [0.0] * _OBS_SIZE  # its entries by the table's numbers
-        obs[0:5] = trunk[1:]
-        obs[17:21] = force
-        obs[25:28] = math.sin(phase), math.cos(phase), self.condition.stride_length
-        for i, planted in enumerate(contact):
-            if planted:  # leg length, rate and foot are observed in stance only
-                obs[5 + i] = tendon[i] / max_tendon[i]
-                obs[9 + i] = tendon_rate[i] * rate_scale
-                obs[13 + i] = foot[i] - (x + offsets[i] * cos)
-                obs[21 + i] = 1.0
-            elif min_swing == 0.0:
-                obs[28 + i] = 1.0
-            else:  # swing readiness: time in swing (>= 0) / min_swing, at most 1
-                obs[28 + i] = min((time - lifted_at[i]) / min_swing, 1.0)
-        array = np.array(obs)
-        return array.clip(self._obs_low, self._obs_high, out=array)
+        return self._legs.observe()
 
     def _get_info(self) -> dict:
         return {
-            "force": self._force.copy(),
-            "contact": self._contact.copy(),
-            "x_position": float(self.data.qpos[0] / self._lb),
-            "time": self._time,
+            "force": self._legs.force,
+            "contact": self._legs.contact,
+            "x_position": self._legs.x_position,
+            "time": self._legs.time,
         }
 
     # -- rollout as a shared trajectory --------------------------------------------------------
@@ -620,7 +454,8 @@ class QuadrupedEnv(gym.Env):
         one the limb acts through in the step that follows, so
         :func:`quadgym.cost.cost_of_transport` of it reproduces the env's cost terms.
         """
-        time, trunk, force, foot = (np.array(v) for v in zip(*self._history, strict=True))
+        h = self._legs.history()
+        time, trunk, force, foot = h[:, 0], h[:, 1:7], h[:, 7:11], h[:, 11:15]
         return Trajectory(time, trunk, force, foot, self.morphology, self.condition)
 
     # -- rendering -----------------------------------------------------------------------------
@@ -650,7 +485,7 @@ class QuadrupedEnv(gym.Env):
         A swing leg carries no force and its tendon is not observed, so moving its anchor does
         not change the motion; planted anchors stay where they are.
         """
-        swing = ~self._contact
+        swing = ~self._legs.contact
         if swing.any():
             hang = np.maximum(self._attachment_y() - 0.8 * self._max_length, 0.0)
             pos = self.data.mocap_pos

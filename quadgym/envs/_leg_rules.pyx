@@ -1,0 +1,406 @@
+# cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
+"""The leg rules of :class:`quadgym.envs.quadruped_v0.QuadrupedEnv`, compiled.
+
+:class:`LegRules` holds the legs' state (forces, contacts, feet, liftoff times, limb powers,
+the time and the recorded history) and advances it by one env step: rules 1-4 of the env's
+class docstring around the MuJoCo steps, and the step's work and force-rate integrals. It
+works on views of the env's MjData arrays, so one env step is one call with no NumPy calls on
+four-number arrays; the arithmetic is that of the scalar Python it replaces, operation for
+operation, so results are the same to the bit. Units are the paper's normalised ones (l_B, T,
+m g) except where MuJoCo's (m, s, N) are named.
+"""
+
+from libc.math cimport cos, sin, sqrt, fabs, isfinite, INFINITY, M_PI
+
+import mujoco
+import numpy as np
+
+#: mj_forwardSkip's skip stage to recompute everything, or only actuation and acceleration.
+cdef int _FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
+cdef int _FROM_ACTUATION = int(mujoco.mjtStage.mjSTAGE_VEL)
+#: Columns of a history row: time [T], trunk state (6), forces (4) [m g], feet (4) [l_B].
+cdef int _ROW = 15
+cdef int _OBS = 32
+
+
+cdef class LegRules:
+    """Rules 1-4 and the cost quadratures of one env step (see QuadrupedEnv's docstring).
+
+    Args (all per limb LH, RH, LF, RF where a sequence):
+        model, data: the env's MjModel and MjData.
+        body_length: l_B [m]; period: T [s]; weight: m g [N].
+        dt: env step dt' [T]; frame_skip: MuJoCo steps per env step.
+        force_rate_coefficient: c'_1; stride_length: D' [l_B / T].
+        max_force: F'_max [m g]; max_touchdown_offset [l_B]; max_pitch [rad];
+        contact_threshold [m g]; min_swing [T].
+        offset: shoulder/hip fore-aft offset from the COM [l_B] (hind negative).
+        max_length: l'_max [l_B]; standing_force: F'_stand [m g].
+        obs_low, obs_high: the observation bounds (32,).
+    """
+
+    cdef readonly object model, data
+    cdef object _forward_skip, _runge_kutta, _step, _fwd_position, _fwd_velocity
+    cdef double[::1] _qpos, _qvel, _act, _ctrl, _ten_length, _ten_velocity
+    cdef double[:, ::1] _mocap
+    cdef readonly double body_length, period, weight, dt, force_rate_coefficient
+    cdef readonly double stride_length, max_force, max_touchdown_offset, max_pitch
+    cdef readonly double contact_threshold, min_swing
+    cdef readonly int frame_skip
+    cdef double _inverse_dt, _rate_scale, _speed_scale
+    cdef double _offset[4]
+    cdef double _max_length[4]
+    cdef double _max_tendon[4]
+    cdef double _standing[4]
+    cdef double _low[32]
+    cdef double _high[32]
+    # state
+    cdef readonly double time
+    cdef double _force[4]
+    cdef bint _contact[4]
+    cdef double _foot[4]
+    cdef double _lifted_at[4]
+    cdef double _power[4]
+    cdef object _history_array
+    cdef double[:, ::1] _history
+    cdef Py_ssize_t _rows
+    cdef object _obs_array
+    cdef double[::1] _obs
+    cdef readonly double x_position, x_velocity
+    cdef readonly int touchdowns
+    cdef readonly bint terminated
+
+    def __init__(
+        self, model, data, double body_length, double period, double weight, double dt,
+        int frame_skip, double force_rate_coefficient, double stride_length, double max_force,
+        double max_touchdown_offset, double max_pitch, double contact_threshold,
+        double min_swing, offset, max_length, standing_force, obs_low, obs_high,
+    ):
+        self.model, self.data = model, data
+        self._forward_skip, self._runge_kutta = mujoco.mj_forwardSkip, mujoco.mj_RungeKutta
+        self._step = mujoco.mj_step
+        self._fwd_position, self._fwd_velocity = mujoco.mj_fwdPosition, mujoco.mj_fwdVelocity
+        self._bind(data)
+        self.body_length, self.period, self.weight, self.dt = body_length, period, weight, dt
+        self.frame_skip = frame_skip
+        self.force_rate_coefficient, self.stride_length = force_rate_coefficient, stride_length
+        self.max_force, self.max_touchdown_offset = max_force, max_touchdown_offset
+        self.max_pitch, self.contact_threshold, self.min_swing = (
+            max_pitch, contact_threshold, min_swing
+        )
+        self._inverse_dt = 1.0 / (model.opt.timestep * frame_skip)  # [1/s]
+        self._rate_scale = period / body_length  # tendon velocity [m/s] -> l'dot [l_B/T]
+        self._speed_scale = period / body_length
+        cdef int i
+        for i in range(4):
+            self._offset[i] = offset[i]
+            self._max_length[i] = max_length[i]
+            self._max_tendon[i] = max_length[i] * body_length
+            self._standing[i] = standing_force[i]
+        for i in range(_OBS):
+            self._low[i], self._high[i] = obs_low[i], obs_high[i]
+        self._obs_array = np.zeros(_OBS)
+        self._obs = self._obs_array
+        self._history_array = np.empty((64, _ROW))
+        self._history = self._history_array
+
+    cdef void _bind(self, data):
+        self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
+        self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
+        self._mocap = data.mocap_pos
+
+    def __reduce__(self):
+        args = (
+            self.model, self.data, self.body_length, self.period, self.weight, self.dt,
+            self.frame_skip, self.force_rate_coefficient, self.stride_length, self.max_force,
+            self.max_touchdown_offset, self.max_pitch, self.contact_threshold, self.min_swing,
+            [self._offset[i] for i in range(4)], [self._max_length[i] for i in range(4)],
+            [self._standing[i] for i in range(4)], [self._low[i] for i in range(_OBS)],
+            [self._high[i] for i in range(_OBS)],
+        )
+        state = (
+            self.time, self.force, self.contact, self.foot, self.lifted_at, self.power,
+            self.history(), self.x_position, self.x_velocity, self.touchdowns, self.terminated,
+        )
+        return LegRules, args, state
+
+    def __setstate__(self, state):
+        cdef int i
+        (self.time, force, contact, foot, lifted_at, power, history, self.x_position,
+         self.x_velocity, self.touchdowns, self.terminated) = state
+        for i in range(4):
+            self._force[i], self._contact[i], self._foot[i] = force[i], contact[i], foot[i]
+            self._lifted_at[i], self._power[i] = lifted_at[i], power[i]
+        self._rows = 0
+        for row in history:
+            self._append(row)
+
+    # -- state, as NumPy copies ----------------------------------------------------------------
+    @property
+    def force(self):
+        """(4,) axial forces F' [m g] at the current time."""
+        return np.array([self._force[i] for i in range(4)])
+
+    @property
+    def contact(self):
+        """(4,) planted flags."""
+        return np.array([self._contact[i] for i in range(4)], dtype=bool)
+
+    @property
+    def foot(self):
+        """(4,) fore-aft foot anchors [l_B] (a foot in swing keeps its last stance's)."""
+        return np.array([self._foot[i] for i in range(4)])
+
+    @property
+    def lifted_at(self):
+        """(4,) time of each limb's last liftoff [T] (-inf before the first)."""
+        return np.array([self._lifted_at[i] for i in range(4)])
+
+    @property
+    def power(self):
+        """(4,) limb powers F' l'dot [m g l_B / T] at the current time."""
+        return np.array([self._power[i] for i in range(4)])
+
+    def trunk_state(self):
+        """(6,) normalised trunk state (x', y', theta, x'dot, y'dot, theta dot) of ``data``."""
+        cdef double trunk[6]
+        self._trunk(trunk)
+        return np.array([trunk[i] for i in range(6)])
+
+    def history(self):
+        """(steps + 1, 15) samples so far: time, trunk state (6), forces (4), feet (4)."""
+        return np.array(self._history_array[: self._rows])
+
+    # -- episode -------------------------------------------------------------------------------
+    def reset(self, trunk, force, foot, contact):
+        """Start from the trunk state ``trunk`` (6, normalised), axial forces ``force`` [m g],
+        feet ``foot`` [l_B] and planted flags ``contact`` (each (4,)), at time 0."""
+        cdef int i
+        cdef double lb = self.body_length, s = self.body_length / self.period
+        data = self.data
+        mujoco.mj_resetData(self.model, data)
+        self._qpos[0], self._qpos[1], self._qpos[2] = trunk[0] * lb, trunk[1] * lb, trunk[2]
+        self._qvel[0], self._qvel[1] = trunk[3] * s, trunk[4] * s
+        self._qvel[2] = trunk[5] / self.period
+        for i in range(4):
+            self._foot[i], self._force[i], self._contact[i] = foot[i], force[i], contact[i]
+            self._lifted_at[i] = -INFINITY
+            self._mocap[i, 0] = self._foot[i] * lb
+            self._act[i] = self._force[i] * self.weight
+        mujoco.mj_forward(self.model, data)
+        for i in range(4):
+            self._power[i] = self._force[i] * self._ten_velocity[i] * self._rate_scale
+        self.time = 0.0
+        self.touchdowns, self.terminated = 0, False
+        self._rows = 0
+        self._append([0.0, *trunk, *force, *foot])
+        self.x_position = self._qpos[0] / lb
+        self.x_velocity = trunk[3]
+
+    cdef void _append(self, row):
+        """Append a history row given as a sequence of 15 numbers."""
+        cdef Py_ssize_t j
+        if self._rows == self._history.shape[0]:
+            self._grow()
+        for j in range(_ROW):
+            self._history[self._rows, j] = row[j]
+        self._rows += 1
+
+    cdef void _grow(self):
+        """Double the history's capacity."""
+        bigger = np.empty((2 * self._history.shape[0], _ROW))
+        bigger[: self._rows] = self._history_array[: self._rows]
+        self._history_array, self._history = bigger, bigger
+
+    cdef void _trunk(self, double* out):
+        """The normalised trunk state (x', y', theta, x'dot, y'dot, theta dot) of ``data``."""
+        cdef double lb = self.body_length, s = self._speed_scale
+        out[0], out[1], out[2] = self._qpos[0] / lb, self._qpos[1] / lb, self._qpos[2]
+        out[3], out[4], out[5] = self._qvel[0] * s, self._qvel[1] * s, self._qvel[2] * self.period
+
+    # -- one env step --------------------------------------------------------------------------
+    def step(self, list a):
+        """One env step under the sanitised action ``a`` (8 floats in [-1, 1]); returns the
+        step's limb work W_k and force-rate integral c'_1 R_k (Eq 17-18, not yet per D').
+        Afterwards ``time``, ``x_position``, ``x_velocity`` (the step's mean), ``touchdowns``
+        and ``terminated`` describe the step's end."""
+        cdef int i, n_ready = 0
+        cdef double f_max = self.max_force, dt = self.dt, t = self.time
+        cdef double threshold = self.contact_threshold, swung = self.min_swing - 1e-9
+        cdef double command, work = 0.0, rate = 0.0, x_start = self._qpos[0] / self.body_length
+        if len(a) != 8:
+            raise ValueError(f"a must hold 8 floats, got {len(a)}")
+        cdef double start_force[4]
+        cdef double target[4]
+        cdef double ready[4]
+        cdef bint is_ready[4]
+        # the force targets of rule 2: the command of a planted foot that is on
+        # (> contact_threshold), else 0; and the swing feet that may touch down (rule 1)
+        for i in range(4):
+            start_force[i], target[i], is_ready[i] = self._force[i], 0.0, False
+            # the command clipped to F'_max; clipping it at 0 too would change nothing here,
+            # as only commands above contact_threshold > 0 count
+            command = min(self._standing[i] + <double>a[i] * f_max, f_max)
+            if command > threshold:
+                if self._contact[i]:
+                    target[i] = command
+                elif t - self._lifted_at[i] >= swung:
+                    ready[i], is_ready[i] = command, True
+                    n_ready += 1
+        self.touchdowns = self._touch_down(is_ready, a) if n_ready else 0
+        for i in range(4):
+            if is_ready[i]:  # _touch_down left only the planted feet ready
+                self._contact[i], target[i] = True, ready[i]
+        self._advance(start_force, target, self.touchdowns > 0)
+
+        # the step's limb work and force-rate integral (the quadratures of
+        # quadgym.cost.trapezoid_abs and linear_force_rate on the step's two ends), rule 4
+        t = self.time = t + dt
+        cdef double power
+        for i in range(4):
+            self._force[i] = target[i]
+            power = target[i] * self._ten_velocity[i] * self._rate_scale  # F' l'dot
+            work += fabs(self._power[i]) + fabs(power)
+            self._power[i] = power
+            rate += (target[i] - start_force[i]) ** 2
+            if self._contact[i] and target[i] <= 0.0:  # rule 4: liftoff
+                self._contact[i] = False
+                self._lifted_at[i] = t
+        work *= 0.5 * dt
+        rate *= self.force_rate_coefficient / dt
+        cdef double trunk[6]
+        self._trunk(trunk)
+        self._record(trunk)
+        self.x_position = trunk[0]
+        self.x_velocity = (trunk[0] - x_start) / dt
+        self.terminated = self._is_terminated(trunk)
+        return work, rate
+
+    cdef int _touch_down(self, bint* ready, list a):
+        """Rule 1: plant the ``ready`` swing feet whose shoulder/hip is lower than l'_max, at
+        the touchdown offsets a[4:8] within the leg's reach; un-readies the others and returns
+        how many were planted."""
+        cdef int i, planted = 0
+        cdef double lb = self.body_length
+        cdef double x = self._qpos[0] / lb, y = self._qpos[1] / lb, theta = self._qpos[2]
+        cdef double c = cos(theta), s = sin(theta), height, reach, offset
+        for i in range(4):
+            if not ready[i]:
+                continue
+            height = y + self._offset[i] * s
+            if height < self._max_length[i]:
+                reach = sqrt(max(self._max_length[i] ** 2 - height ** 2, 0.0))
+                offset = <double>a[4 + i] * self.max_touchdown_offset
+                self._foot[i] = x + self._offset[i] * c + min(max(offset, -reach), reach)
+                planted += 1
+            else:
+                ready[i] = False
+        if planted:
+            for i in range(4):
+                self._mocap[i, 0] = self._foot[i] * lb
+                if ready[i]:
+                    self._mocap[i, 2] = 0.0  # on the ground (see QuadrupedEnv._pose_swing_legs)
+                # the step's start sample acts through the new feet
+                self._history[self._rows - 1, 11 + i] = self._foot[i]
+        return planted
+
+    cdef void _advance(self, double* start, double* target, bint moved):
+        """Rules 2-3: ramp each force [m g] from ``start`` to ``target`` over one env step,
+        the feet ``moved`` since ``data`` was last computed or not; zeroes the targets of the
+        legs that rule 3 unloads. ``data``'s position and velocity stages are then those of
+        the end state.
+
+        Each MuJoCo step is mj_step's (forward dynamics, then RK4), the same to the bit, less
+        its checks for a diverged state (NaN or beyond 1e10), which bounded leg forces do not
+        produce. Of the forward dynamics at the env step's start only what changed is
+        recomputed: actuation and acceleration (act and ctrl are new), and the position and
+        velocity stages too when the feet moved or the step is re-run; every env step ends by
+        computing those two stages (for the tendon lengths and rates), as reset does.
+        """
+        cdef int i
+        cdef bint over
+        cdef double weight = self.weight
+        cdef double qpos[3]
+        cdef double qvel[3]
+        for i in range(3):
+            qpos[i], qvel[i] = self._qpos[i], self._qvel[i]
+        model, data = self.model, self.data
+        saved_time = data.time
+        stage = _FROM_POSITION if moved else _FROM_ACTUATION
+        while True:
+            for i in range(4):
+                self._act[i] = start[i] * weight
+                self._ctrl[i] = (target[i] * weight - start[i] * weight) * self._inverse_dt
+            self._forward_skip(model, data, stage, 0)  # skips the stages up to ``stage``
+            self._runge_kutta(model, data, 4)
+            if self.frame_skip > 1:
+                self._step(model, data, nstep=self.frame_skip - 1)
+            self._fwd_position(model, data)  # tendon lengths ...
+            self._fwd_velocity(model, data)  # ... and rates at the new state
+            # rule 3: the loaded legs that end the step longer than l'_max
+            over = False
+            for i in range(4):
+                if target[i] > 0.0 and self._ten_length[i] > self._max_tendon[i]:
+                    target[i], over = 0.0, True
+            if not over:
+                return
+            for i in range(3):
+                self._qpos[i], self._qvel[i] = qpos[i], qvel[i]
+            data.time = saved_time
+            stage = _FROM_POSITION
+
+    cdef void _record(self, double* trunk):
+        """Append the step's end to the history: time, trunk state, forces and feet."""
+        cdef int i
+        if self._rows == self._history.shape[0]:
+            self._grow()
+        cdef double[:, ::1] h = self._history
+        cdef Py_ssize_t k = self._rows
+        h[k, 0] = self.time
+        for i in range(6):
+            h[k, 1 + i] = trunk[i]
+        for i in range(4):
+            h[k, 7 + i], h[k, 11 + i] = self._force[i], self._foot[i]
+        self._rows += 1
+
+    cdef bint _is_terminated(self, double* trunk):
+        """The shoulder or hip on the ground (Eq 9), |theta| > max_pitch or a non-finite state."""
+        cdef double total = 0.0, s
+        cdef int j
+        for j in range(6):
+            total += trunk[j]
+        if not (isfinite(total) and fabs(trunk[2]) <= self.max_pitch):
+            return True
+        s = sin(trunk[2])
+        return trunk[1] + min(self._offset[0] * s, self._offset[2] * s) <= 0.0
+
+    def observe(self):
+        """The observation (see QuadrupedEnv's docstring) at the current time."""
+        cdef int i
+        cdef double[::1] o = self._obs
+        cdef double trunk[6]
+        self._trunk(trunk)
+        cdef double t = self.time, min_swing = self.min_swing, x = trunk[0]
+        cdef double c = cos(trunk[2]), phase = 2 * M_PI * t, v
+        for i in range(5):
+            o[i] = trunk[1 + i]
+        for i in range(4):
+            o[17 + i] = self._force[i]
+            if self._contact[i]:  # leg length, rate and foot are observed in stance only
+                o[5 + i] = self._ten_length[i] / self._max_tendon[i]
+                o[9 + i] = self._ten_velocity[i] * self._rate_scale
+                o[13 + i] = self._foot[i] - (x + self._offset[i] * c)
+                o[21 + i], o[28 + i] = 1.0, 0.0
+            else:
+                o[5 + i] = o[9 + i] = o[13 + i] = o[21 + i] = 0.0
+                if min_swing == 0.0:
+                    o[28 + i] = 1.0
+                else:  # swing readiness: time in swing (>= 0) / min_swing, at most 1
+                    o[28 + i] = min((t - self._lifted_at[i]) / min_swing, 1.0)
+        o[25], o[26], o[27] = sin(phase), cos(phase), self.stride_length
+        for i in range(_OBS):  # clipped to the bounds as np.clip does (NaN stays NaN)
+            v = o[i]
+            if v < self._low[i]:
+                o[i] = self._low[i]
+            elif v > self._high[i]:
+                o[i] = self._high[i]
+        return self._obs_array.copy()
