@@ -46,7 +46,7 @@ cdef class LegRules:
     cdef readonly double stride_length, max_force, max_touchdown_offset, max_pitch
     cdef readonly double contact_threshold, min_swing
     cdef readonly int frame_skip
-    cdef double _inverse_dt, _rate_scale, _speed_scale
+    cdef double _inverse_dt, _rate_scale
     cdef double _offset[4]
     cdef double _max_length[4]
     cdef double _max_tendon[4]
@@ -88,8 +88,7 @@ cdef class LegRules:
             max_pitch, contact_threshold, min_swing
         )
         self._inverse_dt = 1.0 / (model.opt.timestep * frame_skip)  # [1/s]
-        self._rate_scale = period / body_length  # tendon velocity [m/s] -> l'dot [l_B/T]
-        self._speed_scale = period / body_length
+        self._rate_scale = period / body_length  # a speed [m/s] -> [l_B/T]
         cdef int i
         for i in range(4):
             self._offset[i] = offset[i]
@@ -213,7 +212,7 @@ cdef class LegRules:
 
     cdef void _trunk(self, double* out):
         """The normalised trunk state (x', y', theta, x'dot, y'dot, theta dot) of ``data``."""
-        cdef double lb = self.body_length, s = self._speed_scale
+        cdef double lb = self.body_length, s = self._rate_scale
         out[0], out[1], out[2] = self._qpos[0] / lb, self._qpos[1] / lb, self._qpos[2]
         out[3], out[4], out[5] = self._qvel[0] * s, self._qvel[1] * s, self._qvel[2] * self.period
 
