@@ -38,14 +38,14 @@ cdef class LegRules:
         obs_low, obs_high: the observation bounds (32,).
     """
 
-    cdef readonly object model, data
+    cdef object model, data, _args
     cdef object _forward_skip, _runge_kutta, _step, _fwd_position, _fwd_velocity
     cdef double[::1] _qpos, _qvel, _act, _ctrl, _ten_length, _ten_velocity
     cdef double[:, ::1] _mocap
-    cdef readonly double body_length, period, weight, dt, force_rate_coefficient
-    cdef readonly double stride_length, max_force, max_touchdown_offset, max_pitch
-    cdef readonly double contact_threshold, min_swing
-    cdef readonly int frame_skip
+    cdef double body_length, period, weight, dt, force_rate_coefficient
+    cdef double stride_length, max_force, max_touchdown_offset, max_pitch
+    cdef double contact_threshold, min_swing
+    cdef int frame_skip
     cdef double _inverse_dt, _rate_scale
     cdef double _offset[4]
     cdef double _max_length[4]
@@ -76,10 +76,17 @@ cdef class LegRules:
         double min_swing, offset, max_length, standing_force, obs_low, obs_high,
     ):
         self.model, self.data = model, data
+        self._args = (  # for pickling
+            body_length, period, weight, dt, frame_skip, force_rate_coefficient, stride_length,
+            max_force, max_touchdown_offset, max_pitch, contact_threshold, min_swing, offset,
+            max_length, standing_force, obs_low, obs_high,
+        )
         self._forward_skip, self._runge_kutta = mujoco.mj_forwardSkip, mujoco.mj_RungeKutta
         self._step = mujoco.mj_step
         self._fwd_position, self._fwd_velocity = mujoco.mj_fwdPosition, mujoco.mj_fwdVelocity
-        self._bind(data)
+        self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
+        self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
+        self._mocap = data.mocap_pos
         self.body_length, self.period, self.weight, self.dt = body_length, period, weight, dt
         self.frame_skip = frame_skip
         self.force_rate_coefficient, self.stride_length = force_rate_coefficient, stride_length
@@ -102,20 +109,9 @@ cdef class LegRules:
         self._history_array = np.empty((64, _ROW))
         self._history = self._history_array
 
-    cdef void _bind(self, data):
-        self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
-        self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
-        self._mocap = data.mocap_pos
-
     def __reduce__(self):
-        args = (
-            self.model, self.data, self.body_length, self.period, self.weight, self.dt,
-            self.frame_skip, self.force_rate_coefficient, self.stride_length, self.max_force,
-            self.max_touchdown_offset, self.max_pitch, self.contact_threshold, self.min_swing,
-            [self._offset[i] for i in range(4)], [self._max_length[i] for i in range(4)],
-            [self._standing[i] for i in range(4)], [self._low[i] for i in range(_OBS)],
-            [self._high[i] for i in range(_OBS)],
-        )
+        # the MjData pickles with the env's, so the unpickled rules view the unpickled data
+        args = (self.model, self.data, *self._args)
         state = (
             self.time, self.force, self.contact, self.foot, self.lifted_at, self.power,
             self.history(), self.x_position, self.x_velocity, self.touchdowns, self.terminated,
