@@ -396,7 +396,6 @@ class QuadrupedEnv(gym.Env):
         legs = self._legs
         work, rate = legs.step(self._sanitise(action))  # rules 1-4, see the class docstring
         d, dt, terminated = self.condition.stride_length, self.dt_normalised, legs.terminated
-        time, x = legs.time, legs.x_position
         reward_cost = -self.cost_weight * (work + rate) / d
         reward_speed = -self.speed_weight * ((legs.x_velocity - d) / d) ** 2 * dt
         reward_alive = 0.0 if terminated else self.healthy_reward * dt
@@ -406,18 +405,15 @@ class QuadrupedEnv(gym.Env):
             "reward_speed": reward_speed,
             "reward_alive": reward_alive,
             "reward_touchdown": reward_touchdown,
-            "force": legs.force,
-            "contact": legs.contact,
-            "x_position": x,
-            "time": time,
+            **self._get_info(),
             "x_velocity": legs.x_velocity,
             "work": work / d,
             "force_rate": rate / d,
         }
         self._stride_work += work
         self._stride_rate += rate
-        if time + 1e-9 >= self._stride_index + 1:
-            info.update(self._close_stride(x))
+        if legs.time + 1e-9 >= self._stride_index + 1:
+            info.update(self._close_stride(legs.x_position))
         reward = reward_cost + reward_speed + reward_alive + reward_touchdown
         return legs.observe(), reward, terminated, False, info
 
