@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from optim.guess import Guess, random_guess
-from optim.solution import to_trajectory
+from optim.solution import ContactOverlapError, to_trajectory
 from optim.solution_file import save_solution
 from optim.solve import SolverSettings, StrideSolution, solve_stride
 from optim.store import ResultStore
@@ -60,11 +60,23 @@ def run_job(job: Job) -> dict:
 def store_solution(
     job: Job, store: ResultStore, solution: StrideSolution, start: float, extra: dict
 ) -> dict:
-    """Validate and analyse ``solution``, write its record and solution file to ``store``."""
+    """Validate and analyse ``solution``, write its record and solution file to ``store``.
+
+    A stride that loads a limb through both footholds at once is no trajectory
+    (:class:`~optim.solution.ContactOverlapError`): it is stored invalid, with no gait and no
+    dense per-limb arrays.
+    """
     m, c = job.morphology, job.condition
-    trajectory = to_trajectory(solution.stride, m, c)
-    validity = validate(solution, m, c, job.tolerances, trajectory)
-    gait = analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
+    validity = validate(solution, m, c, job.tolerances)
+    try:
+        trajectory = to_trajectory(solution.stride, m, c, tolerance=job.tolerances.overlap)
+    except ContactOverlapError:
+        trajectory = None
+    gait = (
+        None
+        if trajectory is None
+        else analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
+    )
     nlp = solution.structure
     record = {
         "seed": job.seed,

@@ -18,7 +18,6 @@ from tqdm import tqdm
 
 from optim.job import Job, store_solution
 from optim.multistart import pool_map
-from optim.solution import to_trajectory
 from optim.solution_file import load_stride
 from optim.solve import refine
 from optim.store import ResultStore
@@ -92,8 +91,7 @@ def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[Polish
 
 
 def _fails_only_mesh_error(job: Job, solution) -> bool:
-    m, c = job.morphology, job.condition
-    validity = validate(solution, m, c, job.tolerances, to_trajectory(solution.stride, m, c))
+    validity = validate(solution, job.morphology, job.condition, job.tolerances)
     return not validity.valid and all(r.startswith("mesh_error") for r in validity.reasons)
 
 

@@ -1,9 +1,17 @@
 """From a collocated stride to the shared trajectory type.
 
-The seven contact forces become four limb forces: each non-reference limb acts through its
-trailing contact f_T until its leading contact f_L = f_T + D' takes over (Eq 8 allows no
-overlap), so the limb force is F_T + F_L and its foot is at f_T or f_L, whichever carries the
-larger force.
+Each non-reference limb acts through a trailing contact f_T and a leading contact
+f_L = f_T + D' (Eq 8: once the leading contact is loaded, the trailing one is not loaded again).
+A :class:`~quadgym.trajectory.Trajectory` holds one foot per limb at a time, so a stride is one
+only while no limb is loaded through both of its contacts at once (:func:`contact_overlap`):
+then each limb's force is that of its loaded contact and its foot is that contact's foothold
+(:func:`to_trajectory`). A stride that overlaps is not a trajectory of the model, whose legs
+are massless single struts; it is never merged into one force per limb
+(:class:`ContactOverlapError`), and validation rejects it.
+
+The cost of a stride is summed per contact, as Eq 17-18 state, on the two one-contact-per-limb
+trajectories of :func:`contact_trajectories`, so it is the same whether or not the contacts
+overlap.
 """
 
 from __future__ import annotations
@@ -11,18 +19,64 @@ from __future__ import annotations
 import numpy as np
 
 from optim.mesh import CollocatedStride
-from optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_TRUNK
+from optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_TRUNK, PAIRS
 from optim.transcription import control_rows
+from quadgym.cost import CostOfTransport, cost_of_transport
 from quadgym.morphology import Condition, Morphology
 from quadgym.trajectory import Trajectory
 
-__all__ = ["limb_forces", "to_trajectory"]
+__all__ = [
+    "OVERLAP_TOLERANCE",
+    "ContactOverlapError",
+    "contact_overlap",
+    "contact_trajectories",
+    "limb_forces",
+    "sample_contacts",
+    "stride_cost",
+    "to_trajectory",
+]
+
+#: Largest force [m g] that a limb's trailing and leading contacts may carry at the same time
+#: for the stride to count as one foot per limb: a tenth of the gait analysis' contact threshold.
+OVERLAP_TOLERANCE = 1e-3
+
+#: Samples per mesh interval of the dense sampling that costs and trajectories are built on.
+PER_INTERVAL = 16
+
+
+class ContactOverlapError(ValueError):
+    """A limb is loaded through its trailing and its leading foothold at the same time."""
+
+
+def contact_overlap(contact_forces: np.ndarray) -> float:
+    """Largest force carried by both contacts of one limb at once [m g]: the maximum over
+    samples and the three two-contact limbs of min(F'_T, F'_L), for (7, n) contact forces."""
+    forces = np.asarray(contact_forces, dtype=float)
+    both = [np.minimum(forces[trail], forces[lead]) for trail, lead in PAIRS]
+    return float(np.max(both, initial=0.0))
 
 
 def limb_forces(
-    contact_forces: np.ndarray, footfalls: np.ndarray, stride_length: float
+    contact_forces: np.ndarray,
+    footfalls: np.ndarray,
+    stride_length: float,
+    tolerance: float = OVERLAP_TOLERANCE,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(n, 4) limb forces and foot positions from (7, n) contact forces."""
+    """(n, 4) limb forces and foot positions from (7, n) contact forces.
+
+    Each limb's force is the sum of its contacts' forces, which is the force of the one that
+    is loaded; its foot is the foothold of the contact carrying the larger force.
+
+    Raises:
+        ContactOverlapError: if a limb carries more than ``tolerance`` [m g] on both contacts
+            at once (:func:`contact_overlap`); such a stride has no one-foot-per-limb form.
+    """
+    overlap = contact_overlap(contact_forces)
+    if overlap > tolerance:
+        raise ContactOverlapError(
+            f"a limb is loaded through its trailing and its leading foothold at once (up to "
+            f"{overlap:.3g} m g on both, tolerance {tolerance:g} m g): not one foot per limb"
+        )
     n = contact_forces.shape[1]
     force = np.zeros((n, 4))
     foot = np.repeat(np.asarray(footfalls, dtype=float)[None, :], n, axis=0)
@@ -36,23 +90,63 @@ def limb_forces(
     return force, foot
 
 
-def to_trajectory(
-    stride: CollocatedStride, morphology: Morphology, condition: Condition, per_interval: int = 16
-) -> Trajectory:
-    """Sample ``stride`` densely (``per_interval`` points per mesh interval) as a Trajectory."""
+def sample_contacts(stride: CollocatedStride, per_interval: int = PER_INTERVAL):
+    """Dense times, trunk states (n, 6), contact forces (7, n) >= 0 and their rates (7, n)."""
     t = stride.dense_times(per_interval)
     states = stride.sample_states(t)
     rates = stride.sample_controls(t)[control_rows(False)["force_rate"]]
     contact = np.clip(states[N_TRUNK : N_TRUNK + N_FORCES], 0.0, None)
-    force, foot = limb_forces(contact, stride.footfalls, condition.stride_length)
+    return t, states[:N_TRUNK].T, contact, rates
+
+
+def to_trajectory(
+    stride: CollocatedStride,
+    morphology: Morphology,
+    condition: Condition,
+    per_interval: int = PER_INTERVAL,
+    tolerance: float = OVERLAP_TOLERANCE,
+) -> Trajectory:
+    """Sample ``stride`` densely (``per_interval`` points per mesh interval) as a Trajectory.
+
+    Raises:
+        ContactOverlapError: if a limb is loaded through both its contacts at once.
+    """
+    t, trunk, contact, rates = sample_contacts(stride, per_interval)
+    force, foot = limb_forces(contact, stride.footfalls, condition.stride_length, tolerance)
     limb_rate = np.zeros_like(force)
     np.add.at(limb_rate.T, FORCE_LIMB, rates)
-    return Trajectory(
-        time=t,
-        trunk=states[:N_TRUNK].T,
-        force=force,
-        foot=foot,
-        morphology=morphology,
-        condition=condition,
-        force_rate=limb_rate,
-    )
+    return Trajectory(t, trunk, force, foot, morphology, condition, force_rate=limb_rate)
+
+
+def contact_trajectories(
+    stride: CollocatedStride,
+    morphology: Morphology,
+    condition: Condition,
+    per_interval: int = PER_INTERVAL,
+) -> tuple[Trajectory, Trajectory]:
+    """The stride as two trajectories with one contact per limb each: the trailing contacts
+    (the reference limb's one contact included) at f_T, and the leading contacts at f_T + D'
+    (the reference limb unloaded). Together they carry all seven contact forces."""
+    t, trunk, contact, rates = sample_contacts(stride, per_interval)
+    feet = np.asarray(stride.footfalls, dtype=float)
+    parts = []
+    for leading in (False, True):
+        force, rate = np.zeros((t.size, 4)), np.zeros((t.size, 4))
+        for k in np.flatnonzero(FORCE_IS_LEADING == leading):
+            force[:, FORCE_LIMB[k]], rate[:, FORCE_LIMB[k]] = contact[k], rates[k]
+        foot = np.repeat((feet + leading * condition.stride_length)[None, :], t.size, axis=0)
+        parts.append(Trajectory(t, trunk, force, foot, morphology, condition, force_rate=rate))
+    return parts[0], parts[1]
+
+
+def stride_cost(
+    stride: CollocatedStride,
+    morphology: Morphology,
+    condition: Condition,
+    per_interval: int = PER_INTERVAL,
+) -> CostOfTransport:
+    """J_tot of ``stride`` per contact (Eq 17-19): the shared cost function on each of its
+    :func:`contact_trajectories`, summed, over the distance D'."""
+    trailing, leading = contact_trajectories(stride, morphology, condition, per_interval)
+    d = condition.stride_length
+    return cost_of_transport(trailing, distance=d) + cost_of_transport(leading, distance=d)

@@ -26,6 +26,10 @@ key                     shape       meaning
 ``foot``                (n, 4)      fore-aft position of the foot each limb acts through [l_B]
 ======================  ==========  ==============================================================
 
+The dense per-limb arrays (``time`` to ``foot``) are absent from the file of a stride that loads
+a limb through both its footholds at once (:class:`optim.solution.ContactOverlapError`), which
+has no one-foot-per-limb form; such a solve is always invalid.
+
 Load it back as a :class:`~quadgym.trajectory.Trajectory` with :func:`load_trajectory`.
 """
 
@@ -46,9 +50,10 @@ __all__ = ["load_stride", "load_trajectory", "read_metadata", "save_solution"]
 
 
 def save_solution(
-    path: Path, stride: CollocatedStride, trajectory: Trajectory, metadata: dict
+    path: Path, stride: CollocatedStride, trajectory: Trajectory | None, metadata: dict
 ) -> None:
-    """Write ``stride`` and its dense ``trajectory`` with ``metadata`` to ``path`` atomically."""
+    """Write ``stride`` and its dense ``trajectory`` (if it has one) with ``metadata`` to
+    ``path`` atomically."""
     meta = {
         "limbs": list(LIMBS),
         "forces": list(FORCES),
@@ -64,12 +69,15 @@ def save_solution(
         "control_times": stride.control_times,
         "controls": stride.controls,
         "footfalls": stride.footfalls,
-        "time": trajectory.time,
-        "trunk": trajectory.trunk,
-        "force": trajectory.force,
-        "force_rate": trajectory.force_rate_or_gradient(),
-        "foot": trajectory.foot,
     }
+    if trajectory is not None:
+        arrays |= {
+            "time": trajectory.time,
+            "trunk": trajectory.trunk,
+            "force": trajectory.force,
+            "force_rate": trajectory.force_rate_or_gradient(),
+            "foot": trajectory.foot,
+        }
 
     def write(tmp: Path):
         with open(tmp, "wb") as fh:
@@ -85,9 +93,19 @@ def read_metadata(path: Path) -> dict:
 
 
 def load_trajectory(path: Path) -> Trajectory:
-    """The dense trajectory stored in a solution file."""
+    """The dense trajectory stored in a solution file.
+
+    Raises:
+        ValueError: if the file holds none (a stride that loads a limb through both its
+            footholds at once; :func:`load_stride` reads its collocated form).
+    """
     meta = read_metadata(path)
     with np.load(path) as data:
+        if "time" not in data:
+            raise ValueError(
+                f"{path} holds no trajectory: its stride loads a limb through both footholds "
+                "at once (an invalid solve); load_stride reads its collocated form"
+            )
         return Trajectory(
             time=data["time"],
             trunk=data["trunk"],

@@ -4,9 +4,14 @@ A solution is valid when the solver converged, its mesh error is below tolerance
 constraints hold on the grid points, and each complementarity condition of the unrelaxed model
 holds within tolerance: Eq 7 (legs push only while no longer than standing length), Eq 8 (the
 trailing contact ends before the leading one starts), Eq 10 (legs ventral) and Eq 21 (p q = 0).
-Each figure is reported separately, so that a user can see why a solution was rejected.
-J_tot (Eq 19, without penalty terms) is recomputed on a dense sampling with the shared cost
-function :func:`quadgym.cost.cost_of_transport`.
+Eq 8 bounds the product F'_T integral F'_L, which stays small while the leading contact has
+carried little, so a limb can push through both footholds at once and pass it; such a stride
+is not one of the model's (massless single-strut legs, one foot per limb; Fig 2F), so the
+largest force carried by both contacts of a limb at once is checked on its own
+(:func:`optim.solution.contact_overlap`). Each figure is reported separately, so that a user
+can see why a solution was rejected. J_tot (Eq 19, without penalty terms) is recomputed per
+contact on a dense sampling with the shared cost function (:func:`optim.solution.stride_cost`)
+and compared with the NLP's own quadrature of the same terms.
 """
 
 from __future__ import annotations
@@ -17,13 +22,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from optim.errors import discretisation_errors
-from optim.solution import to_trajectory
+from optim.solution import OVERLAP_TOLERANCE, contact_overlap, sample_contacts, stride_cost
 from optim.solve import StrideSolution
 from optim.transcription import build_nlp
 from quadgym.checks import check_range
-from quadgym.cost import CostOfTransport, cost_of_transport
+from quadgym.cost import CostOfTransport
 from quadgym.morphology import Condition, Morphology
-from quadgym.trajectory import Trajectory
 
 __all__ = ["Tolerances", "Validity", "validate"]
 
@@ -44,6 +48,8 @@ class Tolerances:
         order: Eq 8, max(F'_T integral F'_L) [(m g)^2 T].
         ventral: Eq 10, max(0, -r' x F') [m g l_B].
         pq: Eq 21, max(p q) [(m g l_B / T)^2].
+        overlap: max over time of min(F'_T, F'_L) of any limb [m g]: both footholds of one
+            limb loaded at once.
     """
 
     mesh_error: float = 1e-3
@@ -52,6 +58,7 @@ class Tolerances:
     order: float = 1e-3
     ventral: float = 1e-3
     pq: float = 1e-3
+    overlap: float = OVERLAP_TOLERANCE
 
     def __post_init__(self):
         for name, value in asdict(self).items():
@@ -69,6 +76,7 @@ class Validity:
     order: float
     ventral: float
     pq: float
+    overlap: float
     cost: CostOfTransport
     nlp_cost: float
     valid: bool
@@ -86,12 +94,11 @@ def validate(
     morphology: Morphology,
     condition: Condition,
     tolerances: Tolerances | None = None,
-    trajectory: Trajectory | None = None,
 ) -> Validity:
-    """Check ``solution`` against ``tolerances`` and recompute its J_tot.
+    """Check ``solution`` against ``tolerances`` and recompute its J_tot per contact.
 
-    ``trajectory``: the solution's dense sampling (:func:`optim.solution.to_trajectory`), if
-    the caller already has it.
+    ``nlp_cost`` is the NLP's own quadrature of the same work and force-rate terms (Eq 19 as
+    the objective holds it, without the penalties of Eq 25-27), for comparison with ``cost``.
     """
     tol = tolerances or Tolerances()
     transcription = build_nlp(solution.structure)
@@ -113,6 +120,7 @@ def validate(
         "order": float(np.max(order, initial=0.0)),
         "ventral": float(np.max(-ventral, initial=0.0)),
         "pq": float(np.max(pq, initial=0.0)),
+        "overlap": contact_overlap(sample_contacts(stride)[2]),
     }
     reasons = [] if solution.success else [f"solver: {solution.reports[-1].status}"]
     reasons += [
@@ -121,9 +129,7 @@ def validate(
         if not value <= getattr(tol, name)
     ]
     nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
-    if trajectory is None:
-        trajectory = to_trajectory(stride, morphology, condition)
-    cost = cost_of_transport(trajectory, distance=condition.stride_length)
+    cost = stride_cost(stride, morphology, condition)
     if not np.isfinite(cost.total):
         reasons.append("cost: J_tot is not finite")
     return Validity(

@@ -49,6 +49,16 @@ class CostOfTransport:
     def as_dict(self) -> dict[str, float]:
         return {**asdict(self), "total": self.total, "force_rate_share": self.force_rate_share}
 
+    def __add__(self, other: CostOfTransport) -> CostOfTransport:
+        """The cost of two sets of contacts that together make one motion over one distance
+        (Eq 17-18 sum over contacts)."""
+        return CostOfTransport(
+            self.work + other.work,
+            self.force_rate + other.force_rate,
+            self.positive_work + other.positive_work,
+            self.negative_work + other.negative_work,
+        )
+
 
 def trapezoid_abs(dt, power_start, power_end) -> float:
     """The trapezoid rule on sum_limbs |v| over intervals; with v = F' l'dot, the limb work.

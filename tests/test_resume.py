@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from optim.solution_file import load_trajectory
+from optim.solution_file import load_stride, load_trajectory
 
 GUESSES = 3
 
@@ -93,5 +93,8 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     for seed in range(GUESSES):
         record = json.loads((out / "solves" / f"guess_{seed:06d}.json").read_text())
         assert record["seed"] == seed
-        trajectory = load_trajectory(out / "solves" / f"guess_{seed:06d}.npz")
-        assert np.all(np.isfinite(trajectory.trunk))
+        path = out / "solves" / f"guess_{seed:06d}.npz"
+        if record["gait"] is None:  # both footholds of a limb loaded at once: no trajectory
+            assert not record["valid"] and np.all(np.isfinite(load_stride(path).states))
+            continue
+        assert np.all(np.isfinite(load_trajectory(path).trunk))
