@@ -50,6 +50,9 @@ class Tolerances:
         pq: Eq 21, max(p q) [(m g l_B / T)^2].
         overlap: max over time of min(F'_T, F'_L) of any limb [m g]: both footholds of one
             limb loaded at once.
+        cost_gap: |J_tot - J_nlp| / J_nlp, the dense per-contact J_tot against the NLP's own
+            Radau quadrature of the same terms (they differ by the quadrature's error where
+            |F' l'dot| has kinks: up to 1.3e-3 measured on 24 intervals).
     """
 
     mesh_error: float = 1e-3
@@ -59,6 +62,7 @@ class Tolerances:
     ventral: float = 1e-3
     pq: float = 1e-3
     overlap: float = OVERLAP_TOLERANCE
+    cost_gap: float = 5e-3
 
     def __post_init__(self):
         for name, value in asdict(self).items():
@@ -77,6 +81,7 @@ class Validity:
     ventral: float
     pq: float
     overlap: float
+    cost_gap: float
     cost: CostOfTransport
     nlp_cost: float
     valid: bool
@@ -122,21 +127,23 @@ def validate(
         "pq": float(np.max(pq, initial=0.0)),
         "overlap": contact_overlap(sample_contacts(stride)[2]),
     }
+    nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
+    cost = stride_cost(stride, morphology, condition)
+    nlp_total = nlp_work + nlp_rate
+    figures["cost_gap"] = abs(cost.total - nlp_total) / abs(nlp_total) if nlp_total else math.inf
     reasons = [] if solution.success else [f"solver: {solution.reports[-1].status}"]
     reasons += [
         f"{name} {value:.2e} > {getattr(tol, name):.0e}"
         for name, value in figures.items()
         if not value <= getattr(tol, name)
     ]
-    nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
-    cost = stride_cost(stride, morphology, condition)
     if not np.isfinite(cost.total):
         reasons.append("cost: J_tot is not finite")
     return Validity(
         solver_success=solution.success,
         **figures,
         cost=cost,
-        nlp_cost=nlp_work + nlp_rate,
+        nlp_cost=nlp_total,
         valid=not reasons,
         reasons=tuple(reasons),
     )
