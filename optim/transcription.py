@@ -16,12 +16,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
 
 import casadi as ca
 import numpy as np
 
 from optim.collocation import RadauScheme
+from optim.derivative_cache import derivative_functions
 from optim.model import (
     FORCE_IS_LEADING,
     N_FORCES,
@@ -134,13 +135,30 @@ class Transcription:
     functions: dict[str, ca.Function]
     _solvers: dict[tuple, ca.Function] = field(default_factory=dict, repr=False)
 
+    @cached_property
+    def derivatives(self) -> dict[str, ca.Function]:
+        """The NLP's derivative functions, cached on disk (:mod:`optim.derivative_cache`)."""
+        s = self.structure
+        name = (
+            f"N{s.intervals}-d{s.degree}-{s.complementarity}-{'relaxed' if s.relaxed else 'plain'}"
+        )
+        return derivative_functions(self.nlp, name)
+
     def solver(self, **ipopt_options) -> ca.Function:
         """IPOPT on this NLP with ``ipopt_options`` (cached per set of options)."""
         key = tuple(sorted(ipopt_options.items()))
         if key not in self._solvers:
             options = {"print_level": 0, "sb": "yes", **ipopt_options}
             self._solvers[key] = ca.nlpsol(
-                "stride", "ipopt", self.nlp, {"print_time": False, "ipopt": options}
+                "stride",
+                "ipopt",
+                self.nlp,
+                {
+                    "print_time": False,
+                    "calc_lam_p": False,
+                    "ipopt": options,
+                    "cache": self.derivatives,
+                },
             )
         return self._solvers[key]
 

@@ -1,0 +1,74 @@
+"""The on-disk cache of the NLP's derivative functions: same solver, built once per machine."""
+
+import numpy as np
+import pytest
+
+from optim.derivative_cache import cache_folder, derivative_functions
+from optim.guess import random_guess
+from optim.solve import SolverSettings, solve_stride
+from optim.transcription import Bounds, NLPStructure, build_nlp
+from quadgym import preset
+
+TINY = NLPStructure(3)
+
+
+def _entries(folder):
+    return sorted(p.name for p in folder.glob("*.bin"))
+
+
+def test_folder_follows_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
+    assert cache_folder() == tmp_path
+    monkeypatch.setenv("QUADGYM_CACHE", "off")
+    assert cache_folder() is None
+    monkeypatch.delenv("QUADGYM_CACHE")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert cache_folder() == tmp_path / "quadgym"
+
+
+def test_an_entry_is_written_once_and_read_back_equal(monkeypatch, tmp_path):
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
+    nlp = build_nlp(TINY).nlp
+    computed = derivative_functions(nlp, "tiny")
+    (entry,) = _entries(tmp_path)
+    assert entry.startswith("tiny-casadi")
+    read = derivative_functions(nlp, "tiny")
+    assert _entries(tmp_path) == [entry]
+    assert set(read) == set(computed) and "nlp_hess_l" in read
+    rng = np.random.default_rng(0)
+    x, p = rng.uniform(size=nlp["x"].numel()), rng.uniform(size=nlp["p"].numel())
+    lam = rng.normal(size=nlp["g"].numel())
+    np.testing.assert_array_equal(
+        read["nlp_hess_l"](x, p, 1.0, lam).full(), computed["nlp_hess_l"](x, p, 1.0, lam).full()
+    )
+
+
+def test_a_changed_nlp_gets_its_own_entry_and_a_broken_one_is_rebuilt(monkeypatch, tmp_path):
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
+    derivative_functions(build_nlp(TINY).nlp, "tiny")
+    derivative_functions(build_nlp(NLPStructure(4)).nlp, "tiny")
+    first, second = _entries(tmp_path)
+    assert first != second  # same name, different NLP: keyed by the NLP itself
+    (tmp_path / first).write_bytes(b"cut short")
+    assert "nlp_jac_g" in derivative_functions(build_nlp(TINY).nlp, "tiny")
+    assert (tmp_path / first).stat().st_size > 100
+
+
+@pytest.mark.parametrize("setting", ["cache", "off"])
+def test_solves_are_the_same_with_and_without_the_cache(monkeypatch, tmp_path, setting):
+    """A solver made from cached derivatives follows the same iterates as a fresh one."""
+    p = preset("labrador")
+    m, c = p.morphology, p.condition()
+    settings = SolverSettings().with_mesh((4, 4, 4, 6))
+    rng = np.random.default_rng(1)
+    guess = random_guess(rng, c.stride_length, (m.hind_leg_length, m.fore_leg_length), Bounds())
+    monkeypatch.setenv("QUADGYM_CACHE", "off")
+    build_nlp.cache_clear()
+    reference = solve_stride(m, c, guess, settings)
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path) if setting == "cache" else "off")
+    for _ in range(2):  # the second time from the entries the first wrote
+        build_nlp.cache_clear()
+        again = solve_stride(m, c, guess, settings)
+        assert [r.iterations for r in again.reports] == [r.iterations for r in reference.reports]
+        np.testing.assert_array_equal(again.stride.states, reference.stride.states)
+    build_nlp.cache_clear()
