@@ -2,7 +2,7 @@
 
 Run from the repository root: ``python benchmarks/bench_env.py [--steps 5000]``. Both envs run
 single-process with seeded random actions in the same run, alternating in rounds so that
-machine noise hits both; the ratio quadgym / HalfCheetah is printed (issue 3 aims at >= 1.5).
+machine noise hits both; the ratio quadgym / HalfCheetah is printed (the aim is >= 1.5).
 """
 
 from __future__ import annotations

@@ -10,12 +10,18 @@ process on one core, once as a multistart on all cores, and prints the median wa
 guess (all stages, validation included), IPOPT iterations, the fraction of valid solutions, the
 NLP size of each stage and the ratio of multistart throughput on all cores to one core. The
 one-core pass pays the NLP build once, as every multistart worker does.
+
+It also times, side by side, what a fresh worker process pays to build the solvers of every
+stage: with the on-disk derivative cache (``optim.derivative_cache``, warm after the first
+build) and without it (``QUADGYM_CACHE=off``, as before the cache existed).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import replace
@@ -37,13 +43,34 @@ def nlp_sizes(settings: SolverSettings) -> list[str]:
     return sizes
 
 
+_BUILD = """
+import time
+t = time.perf_counter()
+from optim.solve import SolverSettings
+from optim.transcription import build_nlp
+s = SolverSettings()
+for stage in s.stages:
+    build_nlp(stage.structure(s.degree)).solver()
+print(time.perf_counter() - t)
+"""
+
+
+def worker_build_seconds(cache: bool) -> float:
+    """Seconds a fresh process takes to build every stage's solver (imports included)."""
+    env = dict(os.environ)
+    if not cache:
+        env["QUADGYM_CACHE"] = "off"
+    out = subprocess.run(
+        [sys.executable, "-c", _BUILD], env=env, check=True, capture_output=True, text=True
+    )
+    return float(out.stdout.split()[-1])
+
+
 def bench(name: str, guesses: int, jobs: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
-    start = time.perf_counter()
     for stage in template.settings.stages:  # build every structure once, as a worker does
         build_nlp(stage.structure(template.settings.degree)).solver()
-    build = time.perf_counter() - start
     with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
         records = [run_job(replace(template, seed=s, store=one)) for s in range(guesses)]
         one_core = sum(r["seconds"] for r in records)
@@ -53,7 +80,6 @@ def bench(name: str, guesses: int, jobs: int) -> dict:
     return {
         "preset": name,
         "guesses": guesses,
-        "build_s": build,
         "median_s": float(np.median([r["seconds"] for r in records])),
         "max_s": float(np.max([r["seconds"] for r in records])),
         "median_iterations": float(np.median([r["iterations"] for r in records])),
@@ -71,6 +97,8 @@ def main() -> None:
     parser.add_argument("--guesses", type=int, default=8)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
+    worker_build_seconds(cache=True)  # fills the cache if it is cold
+    builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     rows = [
         bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian", "labrador"]
     ]
@@ -80,16 +108,21 @@ def main() -> None:
     )
     print(
         "| preset | median s/guess | max s | median IPOPT iterations | valid | best J_tot | "
-        f"throughput {args.jobs} cores / 1 core | NLP build s |"
+        f"throughput {args.jobs} cores / 1 core |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print(
             f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
             f"{r['median_iterations']:.0f} | {100 * r['valid']:.0f} % | {r['best']:.4f} | "
-            f"{r['throughput_ratio']:.2f} | {r['build_s']:.1f} |"
+            f"{r['throughput_ratio']:.2f} |"
         )
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
+    print(
+        f"Solvers of every stage built in a fresh worker process: {builds['cache']:.2f} s with "
+        f"the derivative cache, {builds['no cache']:.2f} s without "
+        f"({builds['no cache'] / builds['cache']:.1f}x)"
+    )
 
 
 if __name__ == "__main__":

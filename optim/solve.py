@@ -65,7 +65,7 @@ class Stage:
 #: on meshes that grow between stages, with mesh refinement in the later stages.
 #: Departures, measured (README, "How the optimiser works"): stage 1 imposes Eq 21 through the
 #: cost (minimising p + q with p - q fixed by Eq 20 puts one of them at zero) instead of as
-#: p q = 0, which is degenerate for an interior-point solver (NOTES 5; on Dalmatian guesses
+#: p q = 0, which is degenerate for an interior-point solver (deviation 5; on Dalmatian guesses
 #: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and often failed); and the mesh schedule,
 #: 8, 8, 16 (redistributed once) and 24 intervals of 3 Radau points, is the fastest of those
 #: measured that keeps the final discretisation error below 1e-3.
@@ -97,6 +97,9 @@ class SolverSettings:
             (measured: 31 ms against 54 ms per iteration at 40 intervals).
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
+        continued: IPOPT options added when a stage starts from the previous stage's stride
+            on another NLP (no multipliers to start from), e.g. a smaller initial barrier
+            parameter that keeps IPOPT near that stride.
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
@@ -110,6 +113,7 @@ class SolverSettings:
         ("warm_start_bound_push", 1e-6),
         ("warm_start_mult_bound_push", 1e-6),
     )
+    continued: tuple[tuple[str, object], ...] = ()
 
     def warm(self) -> SolverSettings:
         """These settings for a warm start: every stage but the first (see WARM_STAGES)."""
@@ -229,13 +233,15 @@ def _solve_on_mesh(
     settings: SolverSettings,
     warm: _Iterate | None = None,
     fix_footfalls: bool = False,
+    from_solution: bool = False,
 ) -> tuple[_Iterate, StageReport]:
     """One IPOPT solve of ``stage`` from ``stride``.
 
     With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
     previous optimum (warm_start_init_point), which saves most iterations after a small mesh
-    change or a change of penalty weights. ``fix_footfalls`` holds the footfall positions at
-    the starting stride's.
+    change or a change of penalty weights. Without them, a start from a solved stride (``warm``
+    from another NLP, or ``from_solution``) adds ``settings.continued``. ``fix_footfalls``
+    holds the footfall positions at the starting stride's.
     """
     structure = stage.structure(settings.degree)
     transcription = build_nlp(structure)
@@ -257,6 +263,8 @@ def _solve_on_mesh(
     if warm is not None and warm.structure == structure and warm.lam_x is not None:
         options |= dict(settings.warm_start)
         kwargs = {"lam_x0": warm.lam_x, "lam_g0": warm.lam_g}
+    elif warm is not None or from_solution:
+        options |= dict(settings.continued)
     solver = transcription.solver(**options)
     w0 = np.clip(transcription.pack(stride.states, stride.controls, stride.footfalls), lbw, ubw)
     start = time.perf_counter()
@@ -332,20 +340,39 @@ def refine(
     condition: Condition,
     intervals: int,
     settings: SolverSettings | None = None,
+    mesh: str = "uniform",
 ) -> StrideSolution:
-    """Solve the last stage again from a solved ``stride`` on a uniform mesh of ``intervals``.
+    """Solve the last stage again from a solved ``stride`` on a mesh of ``intervals``.
 
     A mesh-convergence check of the same local optimum: an interior-point solve from a
     resampled optimum first pushes every variable off its bounds and can wander to another
     optimum, so the first solve holds the footfall positions (the gait's geometry) fixed, and
     the second frees them, warm-started from the first's multipliers.
+
+    ``mesh``: ``"uniform"`` intervals, or ``"error"``: intervals that spread ``stride``'s own
+    discretisation error evenly (:func:`optim.mesh.equidistribute`), fine where it is large.
     """
+    if mesh not in ("uniform", "error"):
+        raise ValueError(f"mesh must be 'uniform' or 'error', got {mesh!r}")
     settings = settings or SolverSettings()
     stage = replace(settings.stages[-1], intervals=intervals, redistributions=0)
-    stride = _resample(stride, np.full(intervals, 1.0 / intervals))
+    widths = np.full(intervals, 1.0 / intervals)
+    if mesh == "error":
+        coarse = replace(stage.structure(stride.degree), intervals=len(stride.widths))
+        parameters = parameter_vector(morphology, condition, stage, stride.widths)
+        errors = discretisation_errors(stride, coarse, parameters)
+        widths = equidistribute(stride.widths, errors, stride.degree, intervals)
+    stride = _resample(stride, widths)
     index = len(settings.stages) + 1
     locked, first = _solve_on_mesh(
-        index, stage, stride, morphology, condition, settings, fix_footfalls=True
+        index,
+        stage,
+        stride,
+        morphology,
+        condition,
+        settings,
+        fix_footfalls=True,
+        from_solution=True,
     )
     current, second = _solve_on_mesh(
         index, stage, locked.stride, morphology, condition, settings, warm=locked

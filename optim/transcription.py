@@ -211,7 +211,7 @@ class Transcription:
         leading = np.flatnonzero(FORCE_IS_LEADING)
         trailing = np.flatnonzero(~FORCE_IS_LEADING)
         # Eq 15: F_ijL(0) = F_ijT(1) = 0; the reference limb (index 0, "trailing") is in swing
-        # at both ends (NOTES erratum 3), and the Eq 8 integrals start at zero.
+        # at both ends (deviation 3), and the Eq 8 integrals start at zero.
         ubx[N_TRUNK + leading, 0] = 0.0
         ubx[N_TRUNK + trailing, -1] = 0.0
         ubx[N_TRUNK, 0] = 0.0
@@ -254,7 +254,7 @@ def _point_function(relaxed: bool) -> ca.Function:
         s_a, s_b, s_c = u[rows["s_a"]], u[rows["s_b"]], u[rows["s_c"]]
         penalty += c3a * ca.sum1(s_a) + c3b * ca.sum1(s_b) + c3c * ca.sum1(s_c)  # Eq 25
         reach = terms["reach"] + s_a  # Eq 22
-        order = terms["order"] - s_b  # Eq 23 (sign corrected, NOTES erratum 1)
+        order = terms["order"] - s_b  # Eq 23 (sign corrected, deviation 1)
         ventral = terms["ventral"] + s_c  # Eq 24
     else:
         reach, order, ventral = terms["reach"], terms["order"], terms["ventral"]

@@ -10,14 +10,14 @@ terminology" section:
 * phase lags relative to left-hind touchdown (LHTD at phase 0): Hind Lag HL = RH - LH, Pair Lag
   PL = LF - LH, Fore Lag FL = RF - LF, all mod 1 (Table 1, Fig 5B, Fig 9);
 * the left/right transformation that makes two-beat gaits trots and four-beat symmetrical gaits
-  lateral sequence, chosen by phase distance (NOTES.md, "Gait readout"; see :func:`phase_lags`);
+  lateral sequence, chosen by phase distance (docs/deviations.md, entry 7; see :func:`phase_lags`);
 * Hildebrand's symmetrical classes on the transformed PL (Methods, "Gait terminology");
 * GRF hump count, double in walking and single in trotting (Fig 3A, Fig 5);
 * apparent stiffness k' = -dF'/d(l'/l'_max) near resting leg length (Table 1, Fig 3B, Fig 7).
 
 Sample densely (a few hundred samples a stride, as the optimiser's collocation grid gives): the
 crossings, hump counts and stiffness fits all read individual samples. Duty factors depend on the
-threshold itself, by about 0.03 between 0.01 and 0.05 m g on optimised gaits (NOTES.md), so
+threshold itself, by about 0.03 between 0.01 and 0.05 m g on optimised gaits (deviation 9), so
 report the threshold with the numbers; :class:`GaitSummary` carries it.
 """
 
@@ -206,7 +206,7 @@ def phase_lags(
 
     With ``transform`` the paper's left/right transformation is applied ("Gait terminology"),
     chosen by phase distance rather than by the literal "later forelimb" rule, which misreads a
-    forelimb touchdown just before LH touchdown (NOTES.md): the planar model cannot tell left
+    forelimb touchdown just before LH touchdown (deviation 7): the planar model cannot tell left
     from right, so PL is taken with the forelimbs as labelled or swapped. If either candidate is
     within 1/16 of 0.5 the gait is two-beat and the candidate nearer 0.5 is taken (a trot, not a
     pace); otherwise the candidate in (0, 0.5] (lateral sequence), or, if both or neither are

@@ -79,7 +79,7 @@ class Morphology:
 
 
 def _t_hat(speed: float, stride_length: float, hind_leg_length: float) -> float:
-    """T_hat = T sqrt(g / l_B) = D' / (U'_H sqrt(l'_Hmax)) (Eq 1 with Eq 28; NOTES erratum 2)."""
+    """T_hat = T sqrt(g / l_B) = D' / (U'_H sqrt(l'_Hmax)) (Eq 1 with Eq 28; deviation 2)."""
     return stride_length / (speed * math.sqrt(hind_leg_length))
 
 

@@ -1,4 +1,4 @@
-"""Model inputs: Table 2 presets, T_hat (Eq 1, NOTES erratum 2), the c'_1 scaling rule and the
+"""Model inputs: Table 2 presets, T_hat (Eq 1, deviation 2), the c'_1 scaling rule and the
 validation of every parameter (errors name the parameter and its allowed range)."""
 
 import math

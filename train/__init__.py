@@ -1,1 +1,1 @@
-"""PPO training and warm starts for the optimiser (issue 4): not built yet."""
+"""PPO policies of the footfall-pattern env, their warm starts of the optimiser, comparisons."""
