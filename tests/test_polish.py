@@ -35,3 +35,39 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
     meshes.clear()
     assert polish.run_polish(polish.PolishJob(job, 48, max_intervals=48)) == 48
     assert meshes == [48]
+
+
+def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
+    """Refining the stored Dalmatian optimum onto 24 error-driven intervals: finer where its
+    own discretisation error is large, the same gait and J_tot within 1 %."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from optim.errors import discretisation_errors
+    from optim.solution_file import load_stride, read_metadata
+    from optim.solve import PAPER_STAGES, parameter_vector, refine
+    from optim.transcription import NLPStructure
+    from optim.validate import validate
+    from quadgym import Condition, Morphology
+
+    path = Path(__file__).parent / "data" / "dalmatian_singlefoot.npz"
+    meta = read_metadata(path)
+    m, c = Morphology(**meta["morphology"]), Condition(**meta["condition"])
+    stride = load_stride(path)
+    errors = discretisation_errors(
+        stride,
+        NLPStructure(len(stride.widths)),
+        parameter_vector(m, c, PAPER_STAGES[-1], stride.widths),
+    )
+    solution = refine(stride, m, c, 24, mesh="error")
+    widths = solution.stride.widths
+    assert abs(widths.sum() - 1) < 1e-12
+    assert widths.max() > 2 * widths.min()
+    # The interval holding the largest coarse error is narrower than the mean.
+    worst = stride.interval_starts[np.argmax(errors)] + stride.widths[np.argmax(errors)] / 2
+    k = np.searchsorted(solution.stride.interval_starts, worst) - 1
+    assert widths[k] < 1 / 24
+    validity = validate(solution, m, c)
+    assert validity.valid, validity.reasons
+    assert abs(validity.cost.total / meta["cost_of_transport"] - 1) < 0.01
