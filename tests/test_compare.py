@@ -61,7 +61,7 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
         seed=0,
         store=str(tmp_path / "x"),
         settings=SolverSettings().with_mesh((6, 6, 8, 10)),
-        tolerances=Tolerances(mesh_error=1e-2),
+        tolerances=Tolerances(mesh_error=1e-2, cost_gap=5e-2),  # a coarse mesh
     )
     results = compare(
         job,
@@ -136,3 +136,21 @@ def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
     assert fixed.reset(seed=0)[0].shape == (41,) and fixed.unwrapped.condition.speed == 0.6
     with pytest.raises(ValueError, match=r"outside the policy's trained speed_range \[0.4, 1.2\]"):
         env_at("quadgym/Footfall-Malinois-v0", kwargs, case.morphology, case.condition(1.5))
+
+
+def test_compare_writes_its_outputs_when_no_solve_is_valid(tmp_path):
+    trot = load_trajectory(TROT)
+    summary = PolicyRollout(100, False, 2, 0.9, 1.0, "trot", (0.5,) * 4, (0.5, 0.5, 0.5))
+    proposal = Proposal(guess_from_trajectory(trot), trot, summary, seed=0, start=0.0)
+    job = Job(
+        trot.morphology,
+        trot.condition,
+        seed=0,
+        store=str(tmp_path / "x"),
+        settings=SolverSettings().with_mesh((4, 4, 4, 4)),
+        tolerances=Tolerances(constraint=1e-300),  # nothing passes
+    )
+    results = compare(job, [proposal], random=1, out=tmp_path, progress=False, policy_cot=0.9)
+    assert [r.valid for r in results] == [0, 0]
+    assert (tmp_path / "anytime.png").stat().st_size > 1_000
+    assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()

@@ -185,11 +185,14 @@ def _write(out: Path, results: list[MethodResult], random_records, warm_records)
     fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for records, r in zip((random_records, warm_records), results, strict=True):
         best, seconds = anytime(records)
+        found = np.isfinite(best)  # from the first valid solve on
         n = np.arange(1, best.size + 1)
-        by_solve.step(n, best, where="post", label=r.method)
-        by_time.step(seconds, best, where="post", label=r.method)
+        by_solve.step(n[found], best[found], where="post", label=r.method)
+        by_time.step(seconds[found], best[found], where="post", label=r.method)
     best = min((r.best_cost for r in results if r.valid), default=math.nan)
     for ax in (by_solve, by_time):
+        if not math.isfinite(best):  # no valid solve: empty axes, nothing to scale
+            continue
         ax.axhline(best * (1 + WITHIN), color="grey", ls=":", lw=1, label="within 1 % of the best")
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())  # major ticks only: no overlapping labels
