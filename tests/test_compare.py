@@ -51,7 +51,8 @@ def test_stride_windows_start_at_left_hind_touchdowns():
     assert stride_windows(rollout, skip=0.5) == []
 
 
-def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
+def _trot_proposal_and_job(store, mesh, tolerances):
+    """A proposal of the stored Labrador trot and a job at its condition on a small mesh."""
     trot = load_trajectory(TROT)
     summary = PolicyRollout(100, False, 2, 0.9, 1.0, "trot", (0.5,) * 4, (0.5, 0.5, 0.5))
     proposal = Proposal(guess_from_trajectory(trot), trot, summary, seed=0, start=0.0)
@@ -59,9 +60,18 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
         trot.morphology,
         trot.condition,
         seed=0,
-        store=str(tmp_path / "x"),
-        settings=SolverSettings().with_mesh((6, 6, 8, 10)),
-        tolerances=Tolerances(mesh_error=1e-2, cost_gap=5e-2),  # a coarse mesh
+        store=str(store),
+        settings=SolverSettings().with_mesh(mesh),
+        tolerances=tolerances,
+    )
+    return proposal, job
+
+
+def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
+    proposal, job = _trot_proposal_and_job(
+        tmp_path / "x",
+        (6, 6, 8, 10),
+        Tolerances(mesh_error=1e-2, cost_gap=5e-2),  # coarse mesh
     )
     results = compare(
         job,
@@ -139,16 +149,10 @@ def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
 
 
 def test_compare_writes_its_outputs_when_no_solve_is_valid(tmp_path):
-    trot = load_trajectory(TROT)
-    summary = PolicyRollout(100, False, 2, 0.9, 1.0, "trot", (0.5,) * 4, (0.5, 0.5, 0.5))
-    proposal = Proposal(guess_from_trajectory(trot), trot, summary, seed=0, start=0.0)
-    job = Job(
-        trot.morphology,
-        trot.condition,
-        seed=0,
-        store=str(tmp_path / "x"),
-        settings=SolverSettings().with_mesh((4, 4, 4, 4)),
-        tolerances=Tolerances(constraint=1e-300),  # nothing passes
+    proposal, job = _trot_proposal_and_job(
+        tmp_path / "x",
+        (4, 4, 4, 4),
+        Tolerances(constraint=1e-300),  # nothing passes
     )
     results = compare(job, [proposal], random=1, out=tmp_path, progress=False, policy_cot=0.9)
     assert [r.valid for r in results] == [0, 0]
