@@ -52,7 +52,7 @@ class Tolerances:
             limb loaded at once.
         cost_gap: |J_tot - J_nlp| / J_nlp, the dense per-contact J_tot against the NLP's own
             Radau quadrature of the same terms (they differ by the quadrature's error where
-            |F' l'dot| has kinks: up to 1.3e-3 measured on 24 intervals).
+            |F' l'dot| has kinks: up to 2e-3 measured on 24 intervals, 6e-4 on 48).
     """
 
     mesh_error: float = 1e-3
