@@ -97,9 +97,6 @@ class SolverSettings:
             (measured: 31 ms against 54 ms per iteration at 40 intervals).
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
-        continued: IPOPT options added when a stage starts from the previous stage's stride
-            on another NLP (no multipliers to start from), e.g. a smaller initial barrier
-            parameter that keeps IPOPT near that stride.
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
@@ -113,7 +110,6 @@ class SolverSettings:
         ("warm_start_bound_push", 1e-6),
         ("warm_start_mult_bound_push", 1e-6),
     )
-    continued: tuple[tuple[str, object], ...] = ()
 
     def warm(self) -> SolverSettings:
         """These settings for a warm start: every stage but the first (see WARM_STAGES)."""
@@ -233,15 +229,13 @@ def _solve_on_mesh(
     settings: SolverSettings,
     warm: _Iterate | None = None,
     fix_footfalls: bool = False,
-    from_solution: bool = False,
 ) -> tuple[_Iterate, StageReport]:
     """One IPOPT solve of ``stage`` from ``stride``.
 
     With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
     previous optimum (warm_start_init_point), which saves most iterations after a small mesh
-    change or a change of penalty weights. Without them, a start from a solved stride (``warm``
-    from another NLP, or ``from_solution``) adds ``settings.continued``. ``fix_footfalls``
-    holds the footfall positions at the starting stride's.
+    change or a change of penalty weights. ``fix_footfalls`` holds the footfall positions at
+    the starting stride's.
     """
     structure = stage.structure(settings.degree)
     transcription = build_nlp(structure)
@@ -263,8 +257,6 @@ def _solve_on_mesh(
     if warm is not None and warm.structure == structure and warm.lam_x is not None:
         options |= dict(settings.warm_start)
         kwargs = {"lam_x0": warm.lam_x, "lam_g0": warm.lam_g}
-    elif warm is not None or from_solution:
-        options |= dict(settings.continued)
     solver = transcription.solver(**options)
     w0 = np.clip(transcription.pack(stride.states, stride.controls, stride.footfalls), lbw, ubw)
     start = time.perf_counter()
@@ -365,14 +357,7 @@ def refine(
     stride = _resample(stride, widths)
     index = len(settings.stages) + 1
     locked, first = _solve_on_mesh(
-        index,
-        stage,
-        stride,
-        morphology,
-        condition,
-        settings,
-        fix_footfalls=True,
-        from_solution=True,
+        index, stage, stride, morphology, condition, settings, fix_footfalls=True
     )
     current, second = _solve_on_mesh(
         index, stage, locked.stride, morphology, condition, settings, warm=locked
