@@ -12,7 +12,7 @@ NLP size of each stage and the ratio of multistart throughput on all cores to on
 one-core pass pays the NLP build once, as every multistart worker does.
 
 It also times, side by side, what a fresh worker process pays to build the solvers of every
-stage: with the on-disk derivative cache (``optim.derivative_cache``, warm after the first
+stage: with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
 build) and without it (``QUADGYM_CACHE=off``, as before the cache existed).
 """
 
@@ -27,11 +27,11 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from quadgym.optim.job import Job, run_job
+from quadgym.optim.multistart import multistart
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.transcription import build_nlp
 
-from optim.job import Job, run_job
-from optim.multistart import multistart
-from optim.solve import SolverSettings
-from optim.transcription import build_nlp
 from quadgym.morphology import preset
 
 
@@ -46,8 +46,8 @@ def nlp_sizes(settings: SolverSettings) -> list[str]:
 _BUILD = """
 import time
 t = time.perf_counter()
-from optim.solve import SolverSettings
-from optim.transcription import build_nlp
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.transcription import build_nlp
 s = SolverSettings()
 for stage in s.stages:
     build_nlp(stage.structure(s.degree)).solver()

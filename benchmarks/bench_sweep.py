@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
 
 
 def costs(root: Path) -> dict[str, float]:

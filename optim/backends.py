@@ -2,10 +2,10 @@
 
 A backend calls ``function(task)`` for every task and hands each result to ``on_result`` in
 this process as it completes (completion order). The functions run this way
-(:func:`optim.job.run_job`, :func:`optim.polish.run_polish`) write their results to the results
-store themselves, so a finished solve survives the process that asked for it.
+(:func:`quadgym.optim.job.run_job`, :func:`quadgym.optim.polish.run_polish`) write their results to
+the results store themselves, so a finished solve survives the process that asked for it.
 
-- ``local`` (default): :func:`optim.multistart.pool_map`, ``jobs`` spawned worker processes
+- ``local`` (default): :func:`quadgym.optim.multistart.pool_map`, ``jobs`` spawned worker processes
   that die with their parent.
 - ``ray``: one Ray task per solve (1 CPU each), results taken as they complete
   (``ray.wait``). With ``address`` it connects to a running cluster (``ray start --head`` on
@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TypeVar
 
-from optim.multistart import pool_map
+from quadgym.optim.multistart import pool_map
 
 __all__ = ["BACKENDS", "Backend", "Mapper"]
 

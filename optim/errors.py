@@ -12,9 +12,8 @@ points. A mesh is converged when every e_k is below the mesh tolerance (paper: 1
 from __future__ import annotations
 
 import numpy as np
-
-from optim.mesh import CollocatedStride
-from optim.transcription import NLPStructure, build_nlp
+from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.transcription import NLPStructure, build_nlp
 
 __all__ = ["discretisation_errors"]
 

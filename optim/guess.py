@@ -11,10 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_STATES, PAIRS
+from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 
-from optim.mesh import CollocatedStride
-from optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_STATES, PAIRS
-from optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.gait import contact_intervals, longest_stance
 from quadgym.trajectory import Trajectory
 

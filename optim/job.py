@@ -6,13 +6,13 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from quadgym.optim.guess import Guess, random_guess
+from quadgym.optim.solution import ContactOverlapError, to_trajectory
+from quadgym.optim.solution_file import save_solution
+from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
+from quadgym.optim.store import ResultStore
+from quadgym.optim.validate import Tolerances, validate
 
-from optim.guess import Guess, random_guess
-from optim.solution import ContactOverlapError, to_trajectory
-from optim.solution_file import save_solution
-from optim.solve import SolverSettings, StrideSolution, solve_stride
-from optim.store import ResultStore
-from optim.validate import Tolerances, validate
 from quadgym.gait import analyse_gait
 from quadgym.morphology import Condition, Morphology
 
@@ -63,8 +63,8 @@ def store_solution(
     """Validate and analyse ``solution``, write its record and solution file to ``store``.
 
     A stride that loads a limb through both footholds at once is no trajectory
-    (:class:`~optim.solution.ContactOverlapError`): it is stored invalid, with no gait and no
-    dense per-limb arrays.
+    (:class:`~quadgym.optim.solution.ContactOverlapError`): it is stored invalid, with no gait and
+    no dense per-limb arrays.
     """
     m, c = job.morphology, job.condition
     validity = validate(solution, m, c, job.tolerances)

@@ -6,8 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
-
-from optim.collocation import RadauScheme
+from quadgym.optim.collocation import RadauScheme
 
 __all__ = ["CollocatedStride", "equidistribute"]
 

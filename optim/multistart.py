@@ -20,11 +20,10 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, replace
 from typing import TypeVar
 
+from quadgym.optim.job import Job, run_job
+from quadgym.optim.store import ResultStore
+from quadgym.optim.summary import summarise
 from tqdm import tqdm
-
-from optim.job import Job, run_job
-from optim.store import ResultStore
-from optim.summary import summarise
 
 __all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 

@@ -3,7 +3,7 @@
 The multistart explores on a mesh chosen for speed (24 intervals); there J_tot is converged to
 about 2 % (measured: a Dalmatian singlefoot walk gave 0.1961, 0.1948, 0.1925, 0.1922 at 24,
 32, 48, 64 intervals), comparable to the cost gaps between competing gaits. So the ``top``
-valid solutions are re-solved on ``intervals`` (default 48) with :func:`optim.solve.refine`
+valid solutions are re-solved on ``intervals`` (default 48) with :func:`quadgym.optim.solve.refine`
 and the pseudo-global optimum is chosen among those. Solves that fail only the mesh-error check
 are polished too (:func:`polishable`). Results go to ``refined/`` in the store,
 one record per seed, written as each completes, skipped when present (resumable).
@@ -14,14 +14,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
+from quadgym.optim.job import Job, store_solution
+from quadgym.optim.multistart import pool_map
+from quadgym.optim.solution_file import load_stride
+from quadgym.optim.solve import refine
+from quadgym.optim.store import ResultStore
+from quadgym.optim.validate import validate
 from tqdm import tqdm
-
-from optim.job import Job, store_solution
-from optim.multistart import pool_map
-from optim.solution_file import load_stride
-from optim.solve import refine
-from optim.store import ResultStore
-from optim.validate import validate
 
 __all__ = ["PolishJob", "polish", "polish_jobs", "run_polish"]
 

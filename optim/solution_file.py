@@ -27,8 +27,8 @@ key                     shape       meaning
 ======================  ==========  ==============================================================
 
 The dense per-limb arrays (``time`` to ``foot``) are absent from the file of a stride that loads
-a limb through both its footholds at once (:class:`optim.solution.ContactOverlapError`), which
-has no one-foot-per-limb form; such a solve is always invalid.
+a limb through both its footholds at once (:class:`quadgym.optim.solution.ContactOverlapError`),
+which has no one-foot-per-limb form; such a solve is always invalid.
 
 Load it back as a :class:`~quadgym.trajectory.Trajectory` with :func:`load_trajectory`.
 """
@@ -39,10 +39,10 @@ import json
 from pathlib import Path
 
 import numpy as np
+from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.model import FORCES
+from quadgym.optim.store import atomic_write
 
-from optim.mesh import CollocatedStride
-from optim.model import FORCES
-from optim.store import atomic_write
 from quadgym.morphology import Condition, Morphology
 from quadgym.trajectory import LIMBS, Trajectory
 

@@ -12,11 +12,11 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from quadgym.optim.errors import discretisation_errors
+from quadgym.optim.guess import Guess
+from quadgym.optim.mesh import CollocatedStride, equidistribute
+from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 
-from optim.errors import discretisation_errors
-from optim.guess import Guess
-from optim.mesh import CollocatedStride, equidistribute
-from optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.morphology import Condition, Morphology
 
 __all__ = [
@@ -293,7 +293,7 @@ def solve_stride(
 
     Between stages the stride is resampled onto the next stage's uniform mesh; a stage with
     ``redistributions`` then moves its mesh points to equalise the discretisation error
-    (:func:`optim.mesh.equidistribute`) and solves again, warm-started.
+    (:func:`quadgym.optim.mesh.equidistribute`) and solves again, warm-started.
     """
     settings = settings or SolverSettings()
     reports: list[StageReport] = []
@@ -342,7 +342,7 @@ def refine(
     the second frees them, warm-started from the first's multipliers.
 
     ``mesh``: ``"uniform"`` intervals, or ``"error"``: intervals that spread ``stride``'s own
-    discretisation error evenly (:func:`optim.mesh.equidistribute`), fine where it is large.
+    discretisation error evenly (:func:`quadgym.optim.mesh.equidistribute`), fine where it is large.
     """
     if mesh not in ("uniform", "error"):
         raise ValueError(f"mesh must be 'uniform' or 'error', got {mesh!r}")

@@ -7,8 +7,8 @@ Layout of a store directory::
       summary.json                guesses, valid, best (rewritten after every solve)
       solves/guess_000042.json    one record per solve: seed, solver status per stage,
                                   validity figures, J_tot and its parts, gait summary
-      solves/guess_000042.npz     the full solution (format: :mod:`optim.solution_file`)
-      refined/guess_000042.*      the same solve re-solved on a finer mesh (``optim.polish``)
+      solves/guess_000042.npz     the full solution (format: :mod:`quadgym.optim.solution_file`)
+      refined/guess_000042.*      the same solve re-solved on a finer mesh (polishing)
 
 Every file is written to a temporary name in the same folder and renamed into place
 (``os.replace`` is atomic on POSIX), the .npz before the .json: a record's .json exists only

@@ -14,7 +14,7 @@ def summarise(records: list[dict], refined: list[dict] | None = None) -> dict:
 
     The pseudo-global optimum ("best") is the valid solution of lowest J_tot (Eq 19, without
     penalty terms), as in the paper (Methods): among the valid refined solves when there are
-    any (``optim.polish``), otherwise among the multistart's own. ``best_multistart`` is the
+    any (``quadgym.optim.polish``), otherwise among the multistart's own. ``best_multistart`` is the
     latter in either case.
     """
     valid = [r for r in records if r["valid"]]

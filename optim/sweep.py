@@ -9,7 +9,7 @@ from the same seeded random guesses, then its best valid solves polished on a fi
                               tolerances, and for each condition its key, preset, morphology,
                               condition, c'_1 and T_hat
       sweep_summary.csv       one row per condition (columns: CSV_COLUMNS, below)
-      conditions/<key>/       an ordinary results store (optim.store), exactly what
+      conditions/<key>/       an ordinary results store (quadgym.optim.store), exactly what
                               ``quadgym solve --out`` writes: run.json, summary.json,
                               solves/, refined/
 
@@ -21,8 +21,8 @@ other than the preset's D'(U'_H) adds ``_D<D'>``.
 All (condition, seed) solves of the sweep go into one task pool, seed by seed across the
 conditions (so a partial sweep covers every condition evenly), then all polishing re-solves
 into another: the cores stay busy to the end. Each result is written by the worker that solved
-it (:mod:`optim.backends`), atomically. Resuming: rerunning the same sweep skips every stored
-solve and re-solve, so a kill loses nothing finished and repeats nothing. A sweep of other
+it (:mod:`quadgym.optim.backends`), atomically. Resuming: rerunning the same sweep skips every
+stored solve and re-solve, so a kill loses nothing finished and repeats nothing. A sweep of other
 conditions, settings, tolerances or polishing mesh in the same ROOT is refused; a larger
 ``guesses``, another ``first_seed`` or ``polish`` count extends the sweep (sweep.json is
 updated).
@@ -45,15 +45,15 @@ from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
+from quadgym.optim.backends import Backend
+from quadgym.optim.job import Job, run_job
+from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.polish import PolishJob, polish_jobs, run_polish
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.store import ResultStore, atomic_write
+from quadgym.optim.validate import Tolerances
 from tqdm import tqdm
 
-from optim.backends import Backend
-from optim.job import Job, run_job
-from optim.multistart import run_description, write_summary
-from optim.polish import PolishJob, polish_jobs, run_polish
-from optim.solve import SolverSettings
-from optim.store import ResultStore, atomic_write
-from optim.validate import Tolerances
 from quadgym.checks import check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 
@@ -343,7 +343,7 @@ def run_sweep(
         spec: the sweep.
         root: the sweep folder (layout: module docstring). With the ray backend on a
             cluster it must be on a filesystem shared by every node.
-        backend: ``"local"`` or ``"ray"`` (:class:`optim.backends.Backend`).
+        backend: ``"local"`` or ``"ray"`` (:class:`quadgym.optim.backends.Backend`).
         jobs: local worker processes, or CPUs of a local Ray instance, >= 1.
         progress: show progress bars.
         address: Ray cluster address (``"HOST:6379"``); ``None``: a local Ray instance.

@@ -20,10 +20,9 @@ from functools import cache, cached_property
 
 import casadi as ca
 import numpy as np
-
-from optim.collocation import RadauScheme
-from optim.derivative_cache import derivative_functions
-from optim.model import (
+from quadgym.optim.collocation import RadauScheme
+from quadgym.optim.derivative_cache import derivative_functions
+from quadgym.optim.model import (
     FORCE_IS_LEADING,
     N_FORCES,
     N_STATES,
@@ -137,7 +136,7 @@ class Transcription:
 
     @cached_property
     def derivatives(self) -> dict[str, ca.Function]:
-        """The NLP's derivative functions, cached on disk (:mod:`optim.derivative_cache`)."""
+        """The NLP's derivative functions, cached on disk (:mod:`~quadgym.optim.derivative_cache`)."""
         s = self.structure
         name = (
             f"N{s.intervals}-d{s.degree}-{s.complementarity}-{'relaxed' if s.relaxed else 'plain'}"

@@ -1,6 +1,6 @@
 """Eq 6 in NumPy, and forward integration of a trajectory's trunk under its own leg forces.
 
-This is an implementation independent of the optimiser's CasADi model (``optim.model``): the
+This is an implementation independent of the optimiser's CasADi model (``quadgym.optim.model``): the
 optimiser's solutions are checked by integrating these equations with SciPy from the solution's
 initial state, with its force and footfall history, and comparing trunk trajectories.
 """

@@ -4,10 +4,10 @@ parameter, before any solve starts; ``solve --help`` states the options in the p
 import re
 
 import pytest
+import quadgym.optim.job
+import quadgym.optim.multistart
 
-import optim.job
-import optim.multistart
-from quadgym.cli import main
+from quadgym.app.cli import main
 
 
 @pytest.fixture
@@ -17,8 +17,8 @@ def no_solve(monkeypatch):
     def forbidden(job):
         raise AssertionError("a solve started")
 
-    monkeypatch.setattr(optim.job, "run_job", forbidden)
-    monkeypatch.setattr(optim.multistart, "run_job", forbidden)
+    monkeypatch.setattr(quadgym.optim.job, "run_job", forbidden)
+    monkeypatch.setattr(quadgym.optim.multistart, "run_job", forbidden)
 
 
 BAD_INPUT = [

@@ -6,15 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from optim.guess import guess_from_trajectory
-from optim.job import Job
-from optim.solution_file import load_trajectory
-from optim.solve import SolverSettings
-from optim.validate import Tolerances
-from train.compare import anytime, compare
-from train.evaluate import PolicyRollout
-from train.propose import Proposal, stride_windows
+from quadgym.optim.guess import guess_from_trajectory
+from quadgym.optim.job import Job
+from quadgym.optim.solution_file import load_trajectory
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.validate import Tolerances
+from quadgym.train.compare import anytime, compare
+from quadgym.train.evaluate import PolicyRollout
+from quadgym.train.propose import Proposal, stride_windows
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
 
@@ -114,7 +113,7 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
 
 
 def test_compare_command_names_a_missing_policy(capsys):
-    from quadgym.cli import main
+    from quadgym.app.cli import main
 
     with pytest.raises(SystemExit):
         main(["compare", "--preset", "ridgeback_mix", "--random", "2", "--warm", "1"])
@@ -128,8 +127,9 @@ def test_compare_command_names_a_missing_policy(capsys):
 
 def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
     pytest.importorskip("mujoco")
+    from quadgym.train.evaluate import env_at
+
     from quadgym.morphology import preset
-    from train.evaluate import env_at
 
     case = preset("malinois")
     kwargs = {"speed_range": [0.4, 1.2], "healthy_reward": 3.0}

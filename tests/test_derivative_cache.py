@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from quadgym.optim.derivative_cache import cache_folder, derivative_functions
+from quadgym.optim.guess import random_guess
+from quadgym.optim.solve import SolverSettings, solve_stride
+from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp
 
-from optim.derivative_cache import cache_folder, derivative_functions
-from optim.guess import random_guess
-from optim.solve import SolverSettings, solve_stride
-from optim.transcription import Bounds, NLPStructure, build_nlp
 from quadgym import preset
 
 TINY = NLPStructure(3)

@@ -1,4 +1,4 @@
-"""The optimiser's model equations (optim.model, CasADi) on hand-made states.
+"""The optimiser's model equations (quadgym.optim.model, CasADi) on hand-made states.
 
 Each expected value is worked out by hand from the paper's Eq 2-10, or from the independent
 NumPy implementation of Eq 6 in quadgym.dynamics.
@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 import pytest
+from quadgym.optim.model import FORCES, N_STATES
+from quadgym.optim.transcription import PARAMETER_NAMES, _point_function
 
-from optim.model import FORCES, N_STATES
-from optim.transcription import PARAMETER_NAMES, _point_function
 from quadgym.dynamics import trunk_derivative
 
 M_F, L_H, L_F, T_HAT, D = 0.6, 0.9, 0.8, 3.0, 1.2
@@ -127,7 +127,7 @@ def test_casadi_dynamics_agree_with_independent_numpy_eq6(seed):
 
 @pytest.mark.parametrize("mode", ["equality", "inequality", "penalty"])
 def test_eq21_modes_build_with_the_right_constraint_blocks(mode):
-    from optim.transcription import NLPStructure, build_nlp
+    from quadgym.optim.transcription import NLPStructure, build_nlp
 
     blocks = build_nlp(NLPStructure(2, 2, mode, relaxed=True)).constraint_blocks
     assert ("pq" in blocks) == (mode != "penalty")

@@ -5,20 +5,20 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from optim.job import Job, store_solution
-from optim.model import N_TRUNK, PAIRS
-from optim.solution import (
+from quadgym.optim.job import Job, store_solution
+from quadgym.optim.model import N_TRUNK, PAIRS
+from quadgym.optim.solution import (
     ContactOverlapError,
     contact_overlap,
     stride_cost,
     to_trajectory,
 )
-from optim.solution_file import load_stride, load_trajectory, read_metadata
-from optim.solve import PAPER_STAGES, StageReport, StrideSolution, parameter_vector
-from optim.store import ResultStore
-from optim.transcription import NLPStructure
-from optim.validate import Tolerances, validate
+from quadgym.optim.solution_file import load_stride, load_trajectory, read_metadata
+from quadgym.optim.solve import PAPER_STAGES, StageReport, StrideSolution, parameter_vector
+from quadgym.optim.store import ResultStore
+from quadgym.optim.transcription import NLPStructure
+from quadgym.optim.validate import Tolerances, validate
+
 from quadgym import Condition, Morphology, cost_of_transport
 
 DATA = Path(__file__).parent / "data"

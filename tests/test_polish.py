@@ -1,6 +1,6 @@
 """Which solves polishing re-solves."""
 
-from optim.polish import polishable
+from quadgym.optim.polish import polishable
 
 
 def _record(valid, reasons):
@@ -17,8 +17,9 @@ def test_valid_solves_and_those_failing_only_the_mesh_error_are_polished():
 
 
 def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_intervals(monkeypatch):
-    import optim.polish as polish
-    from optim.job import Job
+    import quadgym.optim.polish as polish
+    from quadgym.optim.job import Job
+
     from quadgym import preset
 
     p = preset("dalmatian")
@@ -43,12 +44,12 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     from pathlib import Path
 
     import numpy as np
+    from quadgym.optim.errors import discretisation_errors
+    from quadgym.optim.solution_file import load_stride, read_metadata
+    from quadgym.optim.solve import PAPER_STAGES, parameter_vector, refine
+    from quadgym.optim.transcription import NLPStructure
+    from quadgym.optim.validate import validate
 
-    from optim.errors import discretisation_errors
-    from optim.solution_file import load_stride, read_metadata
-    from optim.solve import PAPER_STAGES, parameter_vector, refine
-    from optim.transcription import NLPStructure
-    from optim.validate import validate
     from quadgym import Condition, Morphology
 
     path = Path(__file__).parent / "data" / "dalmatian_singlefoot.npz"

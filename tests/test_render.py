@@ -8,7 +8,7 @@ import pytest
 pytest.importorskip("mujoco")
 iio = pytest.importorskip("imageio.v3")
 
-from quadgym.cli import main  # noqa: E402
+from quadgym.app.cli import main  # noqa: E402
 from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"

@@ -9,8 +9,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from optim.solution_file import load_stride, load_trajectory
+from quadgym.optim.solution_file import load_stride, load_trajectory
 
 GUESSES = 3
 
@@ -19,7 +18,7 @@ def command(out: Path) -> list[str]:
     return [
         sys.executable,
         "-m",
-        "quadgym.cli",
+        "quadgym.app.cli",
         "solve",
         "--preset",
         "dalmatian",

@@ -8,15 +8,15 @@ import os
 
 import numpy as np
 import pytest
+from quadgym.optim.guess import random_guess
+from quadgym.optim.job import Job
+from quadgym.optim.multistart import multistart, write_summary
+from quadgym.optim.polish import polish
+from quadgym.optim.solve import refine, solve_stride
+from quadgym.optim.store import ResultStore
+from quadgym.optim.transcription import Bounds
+from quadgym.optim.validate import validate
 
-from optim.guess import random_guess
-from optim.job import Job
-from optim.multistart import multistart, write_summary
-from optim.polish import polish
-from optim.solve import refine, solve_stride
-from optim.store import ResultStore
-from optim.transcription import Bounds
-from optim.validate import validate
 from quadgym import preset
 
 pytestmark = pytest.mark.slow

@@ -4,9 +4,8 @@ import json
 import math
 
 import pytest
-
-from optim.store import ResultStore, atomic_write
-from optim.summary import gait_table, summarise
+from quadgym.optim.store import ResultStore, atomic_write
+from quadgym.optim.summary import gait_table, summarise
 
 
 def files_in(folder):

@@ -9,16 +9,16 @@ import shutil
 from pathlib import Path
 
 import pytest
+import quadgym.optim.backends
+import quadgym.optim.sweep
+from quadgym.optim.backends import Backend
+from quadgym.optim.job import Job
+from quadgym.optim.multistart import run_description
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.sweep import SweepPoint, SweepSpec, grid, parse_speeds
+from quadgym.optim.validate import Tolerances
 
-import optim.backends
-import optim.sweep
-from optim.backends import Backend
-from optim.job import Job
-from optim.multistart import run_description
-from optim.solve import SolverSettings
-from optim.sweep import SweepPoint, SweepSpec, grid, parse_speeds
-from optim.validate import Tolerances
-from quadgym.cli import main
+from quadgym.app.cli import main
 from quadgym.morphology import Condition, preset
 
 SPEEDS = (0.5, 1.0)
@@ -121,8 +121,8 @@ def no_solve(monkeypatch):
     def forbidden(task):
         raise AssertionError("a solve started")
 
-    monkeypatch.setattr(optim.sweep, "run_job", forbidden)
-    monkeypatch.setattr(optim.sweep, "run_polish", forbidden)
+    monkeypatch.setattr(quadgym.optim.sweep, "run_job", forbidden)
+    monkeypatch.setattr(quadgym.optim.sweep, "run_polish", forbidden)
 
 
 @pytest.mark.usefixtures("no_solve")
@@ -151,7 +151,7 @@ def test_more_guesses_extend_a_sweep_solving_only_the_new_seeds(local, tmp_path,
         asked.append((Path(job.store).relative_to(out / "conditions").as_posix(), job.seed))
         return {"store": job.store, "record": {}}
 
-    monkeypatch.setattr(optim.sweep, "_solve", fake_solve)
+    monkeypatch.setattr(quadgym.optim.sweep, "_solve", fake_solve)
     main(["sweep", *ARGS, "--guesses", "3", "--jobs", "1", "--out", str(out)])
     assert sorted(asked) == [(key, 2) for key in KEYS]
     assert json.loads((out / "sweep.json").read_text())["guesses"] == 3
@@ -206,7 +206,7 @@ def test_unknown_backend_is_refused_by_name(tmp_path, capsys):
 
 
 def test_ray_backend_without_ray_says_how_to_install_it(monkeypatch):
-    monkeypatch.setattr(optim.backends.importlib.util, "find_spec", lambda name: None)
+    monkeypatch.setattr(quadgym.optim.backends.importlib.util, "find_spec", lambda name: None)
     with pytest.raises(ValueError, match=r'pip install "quadgym\[cluster\]"'):
         Backend("ray")
 

@@ -5,13 +5,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from quadgym.optim.guess import guess_from_trajectory
+from quadgym.optim.model import FORCE_IS_LEADING, N_FORCES, N_TRUNK
+from quadgym.optim.solution import limb_forces, to_trajectory
+from quadgym.optim.solution_file import load_trajectory
+from quadgym.optim.solve import WARM_STAGES, SolverSettings, solve_stride
+from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp
 
-from optim.guess import guess_from_trajectory
-from optim.model import FORCE_IS_LEADING, N_FORCES, N_TRUNK
-from optim.solution import limb_forces, to_trajectory
-from optim.solution_file import load_trajectory
-from optim.solve import WARM_STAGES, SolverSettings, solve_stride
-from optim.transcription import Bounds, NLPStructure, build_nlp
 from quadgym.cost import cost_of_transport
 from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
@@ -83,7 +83,7 @@ class _WalkPolicy:
 def test_warm_starts_are_the_mean_stride_then_sampled_strides_within_bounds():
     gym = pytest.importorskip("gymnasium")
     pytest.importorskip("mujoco")
-    from train.propose import warm_starts
+    from quadgym.train.propose import warm_starts
 
     env = gym.make("quadgym/Footfall-Dalmatian-v0", max_episode_steps=4)
     proposals = warm_starts(_WalkPolicy(), env, 3)

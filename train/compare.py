@@ -2,15 +2,15 @@
 
 ``compare(...)`` solves N seeded random guesses (``DIR/random/``, the paper's method) and K
 proposals of a trained policy (``DIR/warm/``, solved without the first continuation stage:
-:meth:`optim.solve.SolverSettings.warm`), each a resumable results store, then writes
+:meth:`quadgym.optim.solve.SolverSettings.warm`), each a resumable results store, then writes
 ``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/anytime.png``: the best valid J_tot
 of each method (on the multistart mesh), its gait and lags, the policy's own cost of
 transport in simulation, and the solves and solver seconds each method needed to come within
 1 % of the best found by either (solves counted in seed order, as a sequential run would meet
 them; seconds are summed per-solve times, so independent of how many workers ran them).
 Because J_tot on the multistart mesh is converged to about 2 % only (see
-:mod:`optim.polish`), the best ``polish`` solves of each method are then re-solved on a finer mesh
-(48 intervals) and the best of those is reported too.
+:mod:`quadgym.optim.polish`), the best ``polish`` solves of each method are then re-solved on a
+finer mesh (48 intervals) and the best of those is reported too.
 """
 
 from __future__ import annotations
@@ -21,11 +21,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-
-from optim.job import Job, run_job
-from optim.multistart import multistart, pool_map
-from optim.polish import polish as polish_best
-from optim.store import ResultStore
+from quadgym.optim.job import Job, run_job
+from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.polish import polish as polish_best
+from quadgym.optim.store import ResultStore
 
 __all__ = ["MethodResult", "anytime", "compare"]
 
@@ -113,8 +112,8 @@ def compare(
 
     Args:
         template: the problem and solver settings (its ``store`` and ``seed`` are replaced).
-        proposals: :class:`train.propose.Proposal` objects (their guesses are solved in order).
-        random: number of random guesses, >= 1.
+        proposals: :class:`quadgym.train.propose.Proposal` objects (their guesses are solved in
+        order). random: number of random guesses, >= 1.
         out: output folder.
         jobs: worker processes.
         progress: progress bar for the random multistart.

@@ -133,7 +133,7 @@ def speed_table(
     """The policy's mean-action episodes at each condition, one row per (condition, seed).
 
     Args:
-        policy, normalize, config: as :func:`train.ppo.load_policy` returns them.
+        policy, normalize, config: as :func:`quadgym.train.ppo.load_policy` returns them.
         morphology: the body the episodes run with.
         conditions: :class:`quadgym.morphology.Condition` objects (e.g. a preset's speeds).
         seeds: reset seeds 0 .. seeds - 1 per condition.

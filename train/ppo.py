@@ -20,6 +20,8 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from quadgym.train.config import TrainConfig, git_revision
+from quadgym.train.evaluate import rollout
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
@@ -27,8 +29,6 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 import quadgym  # noqa: F401  (registers the env ids)
 from quadgym.trajectory import LIMBS
-from train.config import TrainConfig, git_revision
-from train.evaluate import rollout
 
 __all__ = ["GaitEvaluation", "load_policy", "train"]
 
@@ -177,7 +177,7 @@ def load_policy(folder: str | Path):
 
     Returns:
         (model, normalize, config): use ``normalize.normalize_obs`` on observations, or pass it
-        to :func:`train.evaluate.rollout`.
+        to :func:`quadgym.train.evaluate.rollout`.
     """
     folder = Path(folder)
     config = TrainConfig.read(folder / "config.yml")

@@ -3,10 +3,10 @@
 A policy's deterministic rollout at a condition is cut into strides (the env's stride clock);
 the proposer takes the completed strides after the first (the first starts from the standing
 reset state), starting each at a left-hind touchdown so that the window is one stride in the
-optimiser's convention, and turns each into a :class:`optim.guess.Guess` with
-:func:`optim.guess.guess_from_trajectory` (trailing/leading split, footfalls, force profiles).
-Several proposals per condition come from rollout seeds, from the different strides of each
-rollout and, as perturbations, from rollouts that sample the policy's action distribution
+optimiser's convention, and turns each into a :class:`quadgym.optim.guess.Guess` with
+:func:`quadgym.optim.guess.guess_from_trajectory` (trailing/leading split, footfalls, force
+profiles). Several proposals per condition come from rollout seeds, from the different strides of
+each rollout and, as perturbations, from rollouts that sample the policy's action distribution
 (its exploration noise) instead of taking its mean action.
 """
 
@@ -15,11 +15,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from quadgym.optim.guess import Guess, guess_from_trajectory
+from quadgym.train.evaluate import PolicyRollout, rollout
 
-from optim.guess import Guess, guess_from_trajectory
 from quadgym.gait import contact_intervals
 from quadgym.trajectory import Trajectory
-from train.evaluate import PolicyRollout, rollout
 
 __all__ = ["Proposal", "propose", "stride_windows", "warm_starts"]
 

@@ -168,8 +168,8 @@ def _morphology_overrides(args) -> dict[str, float]:
 
 def _solver_options(args) -> dict:
     """Solver settings, tolerances and contact threshold from the multistart flags."""
-    from optim.solve import SolverSettings
-    from optim.validate import Tolerances
+    from quadgym.optim.solve import SolverSettings
+    from quadgym.optim.validate import Tolerances
 
     try:
         mesh = tuple(int(n) for n in args.mesh.split(","))
@@ -219,12 +219,12 @@ def _check_solve_arguments(args) -> None:
 
 def _solve(args) -> int:
     _check_solve_arguments(args)
-    from optim.job import Job
-    from optim.multistart import multistart, write_summary
-    from optim.polish import polish
-    from optim.solution_file import load_trajectory
-    from optim.store import ResultStore
-    from optim.summary import gait_table
+    from quadgym.optim.job import Job
+    from quadgym.optim.multistart import multistart, write_summary
+    from quadgym.optim.polish import polish
+    from quadgym.optim.solution_file import load_trajectory
+    from quadgym.optim.store import ResultStore
+    from quadgym.optim.summary import gait_table
     from quadgym.plots import save_gait_figures
 
     morph, cond = _problem(args)
@@ -314,7 +314,7 @@ def _sweep_parser(sub) -> None:
 
 def _sweep(args) -> int:
     _check_solve_arguments(args)
-    from optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+    from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
 
     if args.address is not None and args.backend != "ray":
         raise ValueError("--address needs --backend ray")
@@ -369,7 +369,7 @@ def _report_parser(sub) -> None:
 
 
 def _report(args) -> int:
-    from quadgym.report import load_store, write_report
+    from quadgym.app.report import load_store, write_report
 
     table = load_store(args.store)
     path = write_report(table, args.store / "report" if args.out is None else args.out)
@@ -418,10 +418,10 @@ def _render(args) -> int:
     check_range("--height", args.height, 16, 4096, open_low=False)
     if not args.solution.is_file():
         raise ValueError(f"solution file {args.solution} does not exist")
-    from optim.solution_file import load_trajectory
     from quadgym.envs.open_loop import OpenLoop
     from quadgym.envs.quadruped_v0 import QuadrupedEnv
     from quadgym.envs.video import record_rollout
+    from quadgym.optim.solution_file import load_trajectory
 
     stride = load_trajectory(args.solution)
     env = QuadrupedEnv(
@@ -473,7 +473,7 @@ def _train_parser(sub) -> None:
 
 
 def _train(args) -> int:
-    from train.config import DEFAULT_HYPERPARAMS, load_config
+    from quadgym.train.config import DEFAULT_HYPERPARAMS, load_config
 
     config = load_config(
         args.env,
@@ -482,7 +482,7 @@ def _train(args) -> int:
         total_timesteps=args.timesteps,
         n_envs=args.n_envs,
     )
-    from train.ppo import train
+    from quadgym.train.ppo import train
 
     train(config, args.out, resume=args.resume, progress=not args.no_progress)
     print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
@@ -496,7 +496,7 @@ def _compare_parser(sub) -> None:
         help="warm starts from a trained policy against random multistart",
         description=(
             "Solve N seeded random guesses and K guesses proposed by a trained policy's "
-            "rollouts (train.propose) at one condition; write DIR/comparison.csv, "
+            "rollouts (quadgym.train.propose) at one condition; write DIR/comparison.csv, "
             "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
             "lags, the policy's own cost of transport in simulation, and the solves and solver "
             "time each needed to come within 1 % of the best found by either."
@@ -530,12 +530,12 @@ def _compare(args) -> int:
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--polish", args.polish, 0, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
-    from optim.job import Job
-    from train.compare import compare
-    from train.evaluate import env_at
-    from train.policies import shipped_policy
-    from train.ppo import load_policy
-    from train.propose import warm_starts
+    from quadgym.optim.job import Job
+    from quadgym.train.compare import compare
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.policies import shipped_policy
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import warm_starts
 
     morph, cond = _problem(args)
     folder = args.policy or shipped_policy(args.preset)
@@ -601,12 +601,12 @@ def _evaluate(args) -> int:
     from quadgym.checks import check_range
 
     check_range("--seeds", args.seeds, 1, 1000, open_low=False)
-    from optim.sweep import parse_speeds
+    from quadgym.app.report import markdown_table, write_csv
     from quadgym.morphology import preset
-    from quadgym.report import markdown_table, write_csv
-    from train.evaluate import speed_figure, speed_table
-    from train.policies import shipped_policy
-    from train.ppo import load_policy
+    from quadgym.optim.sweep import parse_speeds
+    from quadgym.train.evaluate import speed_figure, speed_table
+    from quadgym.train.policies import shipped_policy
+    from quadgym.train.ppo import load_policy
 
     case = preset(args.preset)
     folder = args.policy or shipped_policy(args.preset)

@@ -1,8 +1,8 @@
 """``quadgym report``: a store's optima as tables and figures, next to the paper's values.
 
 :func:`write_report` writes ``report.md`` (one Markdown page), the figures of
-:mod:`quadgym.report_figures` (PNG) and every table as CSV: the conditions, every valid local
-optimum (:mod:`quadgym.store_table`), and one table per paper figure with each measured value
+:mod:`quadgym.app.report_figures` (PNG) and every table as CSV: the conditions, every valid local
+optimum (:mod:`quadgym.app.store_table`), and one table per paper figure with each measured value
 beside the value the paper states (:mod:`quadgym.paper_values`), paper values only where the
 store holds the paper's case. A figure the store has no data for is skipped, with the reason in
 the report.
@@ -22,8 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from quadgym import paper_values as paper
-from quadgym.paper_values import Stated
-from quadgym.report_figures import (
+from quadgym.app.report_figures import (
     MissingData,
     cost_spread,
     fig3_grf,
@@ -34,7 +33,7 @@ from quadgym.report_figures import (
     fig9_lag_space,
     fig10_cost,
 )
-from quadgym.store_table import (
+from quadgym.app.store_table import (
     OPTIMUM_COLUMNS,
     RUNS,
     Optimum,
@@ -43,6 +42,7 @@ from quadgym.store_table import (
     paper_dalmatian,
     paper_malinois,
 )
+from quadgym.paper_values import Stated
 
 __all__ = [
     "Section",
@@ -442,8 +442,8 @@ def write_report(table: StoreTable, out_dir) -> Path:
         "",
         f"A {table.kind} of {len(table.conditions)} condition(s) with {len(table.optima)} valid "
         "local optima. Each condition's best is its lowest-J_tot valid solve, refined solves "
-        "first (as `optim.summary`); relative cost is J_tot / best J_tot. Contact threshold of "
-        f"the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} m g. Paper: "
+        "first (as the optimiser's summary); relative cost is J_tot / best J_tot. Contact "
+        f"threshold of the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} m g. Paper: "
         "Polet & Bertram (2019), PLoS Comput Biol 15(11): e1007444; where it states each value "
         "is listed at the end.",
         "",

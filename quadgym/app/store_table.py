@@ -5,8 +5,8 @@ per condition at ``ROOT/conditions/<key>/``) or the folder of one ``quadgym solv
 one-condition sweep. Of each condition every valid local optimum is a row of the table
 (:class:`Optimum`), taken from ``refined/`` where that seed was re-solved validly on the finer
 mesh and from ``solves/`` otherwise. The best of a condition (its pseudo-global optimum) is chosen
-as ``optim.summary.summarise`` chooses it: the refined row of lowest J_tot (Eq 19) if there is
-one, else the row of lowest J_tot; each row's relative cost is J_tot / J_tot of that best (an
+as ``quadgym.optim.summary.summarise`` chooses it: the refined row of lowest J_tot (Eq 19) if there
+is one, else the row of lowest J_tot; each row's relative cost is J_tot / J_tot of that best (an
 unrefined row can read below 1 where the coarse mesh under-estimates J_tot).
 
 Stores written by older versions are read as far as they go: a missing ``refined/``, run.json or

@@ -1,6 +1,6 @@
 """The report's figures (paper Fig 3-5, 8-10), drawn from a store's table of optima.
 
-Each ``fig*`` function takes a :class:`~quadgym.store_table.StoreTable`, writes its PNG(s) into
+Each ``fig*`` function takes a :class:`~quadgym.app.store_table.StoreTable`, writes its PNG(s) into
 ``out_dir`` and returns their paths, or raises :class:`MissingData` saying what the store lacks.
 Figures are built without ``pyplot`` (as in :mod:`quadgym.plots`), so they render through Agg
 and need no closing. The paper's stated values (:mod:`quadgym.paper_values`) are drawn in red:
@@ -24,15 +24,15 @@ from matplotlib.figure import Figure
 from matplotlib.image import imsave
 
 from quadgym import paper_values as paper
-from quadgym.gait import contact_intervals, longest_stance, stance_samples
-from quadgym.plots import gait_diagram, grf_figure
-from quadgym.store_table import (
+from quadgym.app.store_table import (
     ConditionRun,
     Optimum,
     StoreTable,
     paper_dalmatian,
     paper_malinois,
 )
+from quadgym.gait import contact_intervals, longest_stance, stance_samples
+from quadgym.plots import gait_diagram, grf_figure
 from quadgym.trajectory import LIMBS, Trajectory
 
 __all__ = [
@@ -85,7 +85,7 @@ def load_optimum(optimum: Optimum) -> Trajectory | None:
     """
     if optimum.solution is None or not Path(optimum.solution).is_file():
         return None
-    from optim.solution_file import load_trajectory  # optim depends on quadgym, not back
+    from quadgym.optim.solution_file import load_trajectory  # optim depends on quadgym, not back
 
     try:
         trajectory = load_trajectory(Path(optimum.solution))
@@ -139,8 +139,8 @@ def _stance_grf(trajectory: Trajectory, limb: str, threshold: float):
 def fig3_grf(table: StoreTable, out_dir: Path) -> list[Path]:
     """Fig 3A: vertical GRF over stance of the best optimum at each c'_1D, fore and hind.
 
-    One curve per c'_1D of :meth:`~quadgym.store_table.StoreTable.force_rate_sweep`, from the stored
-    trajectory of its best optimum, limbs transformed (LF, LH), coloured by log c'_1D.
+    One curve per c'_1D of :meth:`~quadgym.app.store_table.StoreTable.force_rate_sweep`, from
+    the stored trajectory of its best optimum, limbs transformed (LF, LH), coloured by log c'_1D.
     """
     runs = table.force_rate_sweep()
     if not runs:
@@ -253,7 +253,7 @@ def fig5_cases(table: StoreTable, out_dir: Path) -> list[Path]:
 
     The panels are :func:`quadgym.plots.gait_diagram` and :func:`quadgym.plots.grf_figure` of the
     stored trajectory (limbs transformed), stacked; the title gives the paper's gait and Table 2's
-    PL, DFh, DFf. Cases: :meth:`~quadgym.store_table.StoreTable.table2_cases`.
+    PL, DFh, DFf. Cases: :meth:`~quadgym.app.store_table.StoreTable.table2_cases`.
     """
     runs = table.table2_cases()
     if not runs:
