@@ -136,7 +136,7 @@ class Transcription:
 
     @cached_property
     def derivatives(self) -> dict[str, ca.Function]:
-        """The NLP's derivative functions, cached on disk (:mod:`~quadgym.optim.derivative_cache`)."""
+        """The NLP's derivative functions, cached on disk (see ``derivative_cache``)."""
         s = self.structure
         name = (
             f"N{s.intervals}-d{s.degree}-{s.complementarity}-{'relaxed' if s.relaxed else 'plain'}"

@@ -443,7 +443,8 @@ def write_report(table: StoreTable, out_dir) -> Path:
         f"A {table.kind} of {len(table.conditions)} condition(s) with {len(table.optima)} valid "
         "local optima. Each condition's best is its lowest-J_tot valid solve, refined solves "
         "first (as the optimiser's summary); relative cost is J_tot / best J_tot. Contact "
-        f"threshold of the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} m g. Paper: "
+        f"threshold of the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} "
+        "m g. Paper: "
         "Polet & Bertram (2019), PLoS Comput Biol 15(11): e1007444; where it states each value "
         "is listed at the end.",
         "",
