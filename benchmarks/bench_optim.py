@@ -27,12 +27,12 @@ import time
 from dataclasses import replace
 
 import numpy as np
+
+from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.transcription import build_nlp
-
-from quadgym.morphology import preset
 
 
 def nlp_sizes(settings: SolverSettings) -> list[str]:

@@ -12,6 +12,7 @@ points. A mesh is converged when every e_k is below the mesh tolerance (paper: 1
 from __future__ import annotations
 
 import numpy as np
+
 from quadgym.optim.mesh import CollocatedStride
 from quadgym.optim.transcription import NLPStructure, build_nlp
 

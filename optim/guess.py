@@ -11,11 +11,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from quadgym.gait import contact_intervals, longest_stance
 from quadgym.optim.mesh import CollocatedStride
 from quadgym.optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_STATES, PAIRS
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
-
-from quadgym.gait import contact_intervals, longest_stance
 from quadgym.trajectory import Trajectory
 
 __all__ = ["Guess", "N_CONTROLS_FULL", "guess_from_trajectory", "random_guess"]

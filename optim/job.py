@@ -6,15 +6,15 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+
+from quadgym.gait import analyse_gait
+from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, random_guess
 from quadgym.optim.solution import ContactOverlapError, to_trajectory
 from quadgym.optim.solution_file import save_solution
 from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances, validate
-
-from quadgym.gait import analyse_gait
-from quadgym.morphology import Condition, Morphology
 
 __all__ = ["Job", "run_job", "store_solution"]
 

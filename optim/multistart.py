@@ -20,10 +20,11 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, replace
 from typing import TypeVar
 
+from tqdm import tqdm
+
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
-from tqdm import tqdm
 
 __all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 

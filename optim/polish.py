@@ -14,13 +14,14 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
+from tqdm import tqdm
+
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
 from quadgym.optim.solution_file import load_stride
 from quadgym.optim.solve import refine
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import validate
-from tqdm import tqdm
 
 __all__ = ["PolishJob", "polish", "polish_jobs", "run_polish"]
 

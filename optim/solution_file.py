@@ -39,11 +39,11 @@ import json
 from pathlib import Path
 
 import numpy as np
+
+from quadgym.morphology import Condition, Morphology
 from quadgym.optim.mesh import CollocatedStride
 from quadgym.optim.model import FORCES
 from quadgym.optim.store import atomic_write
-
-from quadgym.morphology import Condition, Morphology
 from quadgym.trajectory import LIMBS, Trajectory
 
 __all__ = ["load_stride", "load_trajectory", "read_metadata", "save_solution"]

@@ -12,12 +12,12 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+
+from quadgym.morphology import Condition, Morphology
 from quadgym.optim.errors import discretisation_errors
 from quadgym.optim.guess import Guess
 from quadgym.optim.mesh import CollocatedStride, equidistribute
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
-
-from quadgym.morphology import Condition, Morphology
 
 __all__ = [
     "PAPER_STAGES",

@@ -45,6 +45,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
+from tqdm import tqdm
+
+from quadgym.checks import check_range
+from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import run_description, write_summary
@@ -52,10 +56,6 @@ from quadgym.optim.polish import PolishJob, polish_jobs, run_polish
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore, atomic_write
 from quadgym.optim.validate import Tolerances
-from tqdm import tqdm
-
-from quadgym.checks import check_range
-from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 
 __all__ = [
     "CSV_COLUMNS",

@@ -20,6 +20,7 @@ from functools import cache, cached_property
 
 import casadi as ca
 import numpy as np
+
 from quadgym.optim.collocation import RadauScheme
 from quadgym.optim.derivative_cache import derivative_functions
 from quadgym.optim.model import (

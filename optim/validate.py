@@ -20,14 +20,14 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from quadgym.optim.errors import discretisation_errors
-from quadgym.optim.solution import OVERLAP_TOLERANCE, contact_overlap, sample_contacts, stride_cost
-from quadgym.optim.solve import StrideSolution
-from quadgym.optim.transcription import build_nlp
 
 from quadgym.checks import check_range
 from quadgym.cost import CostOfTransport
 from quadgym.morphology import Condition, Morphology
+from quadgym.optim.errors import discretisation_errors
+from quadgym.optim.solution import OVERLAP_TOLERANCE, contact_overlap, sample_contacts, stride_cost
+from quadgym.optim.solve import StrideSolution
+from quadgym.optim.transcription import build_nlp
 
 __all__ = ["Tolerances", "Validity", "validate"]
 

@@ -4,9 +4,9 @@ parameter, before any solve starts; ``solve --help`` states the options in the p
 import re
 
 import pytest
+
 import quadgym.optim.job
 import quadgym.optim.multistart
-
 from quadgym.app.cli import main
 
 

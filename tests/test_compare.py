@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
 from quadgym.optim.solution_file import load_trajectory
@@ -127,9 +128,8 @@ def test_compare_command_names_a_missing_policy(capsys):
 
 def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
     pytest.importorskip("mujoco")
-    from quadgym.train.evaluate import env_at
-
     from quadgym.morphology import preset
+    from quadgym.train.evaluate import env_at
 
     case = preset("malinois")
     kwargs = {"speed_range": [0.4, 1.2], "healthy_reward": 3.0}

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
+
+from quadgym import preset
 from quadgym.optim.derivative_cache import cache_folder, derivative_functions
 from quadgym.optim.guess import random_guess
 from quadgym.optim.solve import SolverSettings, solve_stride
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp
-
-from quadgym import preset
 
 TINY = NLPStructure(3)
 

@@ -142,11 +142,10 @@ def test_replay_matches_optimiser_solution(path):
 def test_optimum_through_the_env_rules_for_one_stride():
     """The Labrador trot, driven open loop through the env's own leg rules, costs what it
     cost in the optimiser (within the rules' step quantisation) and reads as a trot."""
-    from quadgym.optim.solution_file import load_trajectory
-
     from quadgym.cost import cost_of_transport
     from quadgym.envs.open_loop import OpenLoop
     from quadgym.gait import analyse_gait
+    from quadgym.optim.solution_file import load_trajectory
 
     optimum = load_trajectory(DATA / "labrador_trot.npz")
     env = QuadrupedEnv(preset="labrador")
@@ -158,10 +157,9 @@ def test_optimum_through_the_env_rules_for_one_stride():
 
 
 def test_stride_cost_is_the_shared_cost_function_of_the_rollout():
-    from quadgym.optim.solution_file import load_trajectory
-
     from quadgym.cost import cost_of_transport
     from quadgym.envs.open_loop import OpenLoop
+    from quadgym.optim.solution_file import load_trajectory
 
     env = QuadrupedEnv(preset="labrador")
     loop = OpenLoop(env, load_trajectory(DATA / "labrador_trot.npz"))
@@ -186,12 +184,11 @@ def test_open_loop_trot_from_its_periodic_orbit_runs_ten_strides_as_a_trot():
     """The Labrador optimum's forces and footfalls as fixed functions of time (no feedback),
     started on the env's own periodic orbit of that replay: >= 10 strides, each a trot, each
     stride's cost in the env equal to the shared cost function on the recorded rollout."""
-    from quadgym.optim.solution_file import load_trajectory
-
     from quadgym.cost import cost_of_transport
     from quadgym.envs.open_loop import OpenLoop
     from quadgym.envs.periodic import periodic_orbit
     from quadgym.gait import analyse_gait
+    from quadgym.optim.solution_file import load_trajectory
 
     optimum = load_trajectory(DATA / "labrador_trot.npz")
     env = QuadrupedEnv(preset="labrador")

@@ -8,10 +8,10 @@ import math
 
 import numpy as np
 import pytest
-from quadgym.optim.model import FORCES, N_STATES
-from quadgym.optim.transcription import PARAMETER_NAMES, _point_function
 
 from quadgym.dynamics import trunk_derivative
+from quadgym.optim.model import FORCES, N_STATES
+from quadgym.optim.transcription import PARAMETER_NAMES, _point_function
 
 M_F, L_H, L_F, T_HAT, D = 0.6, 0.9, 0.8, 3.0, 1.2
 POINT = _point_function(relaxed=False)

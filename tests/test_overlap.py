@@ -5,6 +5,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from quadgym import Condition, Morphology, cost_of_transport
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.model import N_TRUNK, PAIRS
 from quadgym.optim.solution import (
@@ -18,8 +20,6 @@ from quadgym.optim.solve import PAPER_STAGES, StageReport, StrideSolution, param
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import Tolerances, validate
-
-from quadgym import Condition, Morphology, cost_of_transport
 
 DATA = Path(__file__).parent / "data"
 

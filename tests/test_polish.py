@@ -18,9 +18,8 @@ def test_valid_solves_and_those_failing_only_the_mesh_error_are_polished():
 
 def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_intervals(monkeypatch):
     import quadgym.optim.polish as polish
-    from quadgym.optim.job import Job
-
     from quadgym import preset
+    from quadgym.optim.job import Job
 
     p = preset("dalmatian")
     job = Job(p.morphology, p.condition(), seed=3, store="unused")
@@ -44,13 +43,13 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     from pathlib import Path
 
     import numpy as np
+
+    from quadgym import Condition, Morphology
     from quadgym.optim.errors import discretisation_errors
     from quadgym.optim.solution_file import load_stride, read_metadata
     from quadgym.optim.solve import PAPER_STAGES, parameter_vector, refine
     from quadgym.optim.transcription import NLPStructure
     from quadgym.optim.validate import validate
-
-    from quadgym import Condition, Morphology
 
     path = Path(__file__).parent / "data" / "dalmatian_singlefoot.npz"
     meta = read_metadata(path)

@@ -10,14 +10,14 @@ from dataclasses import asdict
 
 import numpy as np
 import pytest
-from quadgym.optim.mesh import CollocatedStride
-from quadgym.optim.solution_file import save_solution
 
 from quadgym import paper_values
 from quadgym.app.cli import main
 from quadgym.app.report import load_store, write_report
 from quadgym.gait import analyse_gait
 from quadgym.morphology import PRESETS
+from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.solution_file import save_solution
 from quadgym.trajectory import HIND, Trajectory
 
 SINGLEFOOT = (0.0, 0.5, 0.25, 0.75)

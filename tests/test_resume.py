@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from quadgym.optim.solution_file import load_stride, load_trajectory
 
 GUESSES = 3

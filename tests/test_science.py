@@ -8,6 +8,8 @@ import os
 
 import numpy as np
 import pytest
+
+from quadgym import preset
 from quadgym.optim.guess import random_guess
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
@@ -16,8 +18,6 @@ from quadgym.optim.solve import refine, solve_stride
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import validate
-
-from quadgym import preset
 
 pytestmark = pytest.mark.slow
 JOBS = os.cpu_count() or 1

@@ -4,6 +4,7 @@ import json
 import math
 
 import pytest
+
 from quadgym.optim.store import ResultStore, atomic_write
 from quadgym.optim.summary import gait_table, summarise
 

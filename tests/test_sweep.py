@@ -9,17 +9,17 @@ import shutil
 from pathlib import Path
 
 import pytest
+
 import quadgym.optim.backends
 import quadgym.optim.sweep
+from quadgym.app.cli import main
+from quadgym.morphology import Condition, preset
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import run_description
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid, parse_speeds
 from quadgym.optim.validate import Tolerances
-
-from quadgym.app.cli import main
-from quadgym.morphology import Condition, preset
 
 SPEEDS = (0.5, 1.0)
 KEYS = ["malinois/U0.500_c1D3.0e-03", "malinois/U1.000_c1D3.0e-03"]

@@ -9,12 +9,12 @@ pytest.importorskip("stable_baselines3")
 
 import gymnasium as gym  # noqa: E402
 import yaml  # noqa: E402
+
+from quadgym.app.cli import main  # noqa: E402
 from quadgym.train.config import TrainConfig, load_config  # noqa: E402
 from quadgym.train.evaluate import rollout  # noqa: E402
 from quadgym.train.policies import shipped_policy  # noqa: E402
 from quadgym.train.ppo import load_policy, train  # noqa: E402
-
-from quadgym.app.cli import main  # noqa: E402
 
 TINY = {
     "n_envs": 2,
@@ -141,9 +141,8 @@ def test_shipped_policies_walk_at_the_dalmatian_and_trot_at_the_labrador(preset,
 
 @pytest.mark.parametrize(("speed", "gaits"), [(0.4, WALKS), (1.0, {"trot"})])
 def test_shipped_malinois_policy_walks_slow_and_trots_fast(speed, gaits):
-    from quadgym.train.evaluate import env_at
-
     from quadgym.morphology import preset
+    from quadgym.train.evaluate import env_at
 
     model, normalize, config = load_policy(shipped_policy("malinois"))
     assert config.env_kwargs["speed_range"] == [0.4, 1.2]

@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best

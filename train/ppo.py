@@ -20,14 +20,14 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from quadgym.train.config import TrainConfig, git_revision
-from quadgym.train.evaluate import rollout
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 import quadgym  # noqa: F401  (registers the env ids)
+from quadgym.train.config import TrainConfig, git_revision
+from quadgym.train.evaluate import rollout
 from quadgym.trajectory import LIMBS
 
 __all__ = ["GaitEvaluation", "load_policy", "train"]

@@ -15,10 +15,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from quadgym.optim.guess import Guess, guess_from_trajectory
-from quadgym.train.evaluate import PolicyRollout, rollout
 
 from quadgym.gait import contact_intervals
+from quadgym.optim.guess import Guess, guess_from_trajectory
+from quadgym.train.evaluate import PolicyRollout, rollout
 from quadgym.trajectory import Trajectory
 
 __all__ = ["Proposal", "propose", "stride_windows", "warm_starts"]
