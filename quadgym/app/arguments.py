@@ -1,0 +1,204 @@
+"""Argument groups shared by the ``quadgym`` subcommands: the problem (preset, speed, stride,
+custom morphology, force-rate coefficient), the multistart, the solver and the output folder, and
+their conversion into the library's types."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+__all__ = [
+    "check_solve_arguments",
+    "command",
+    "morphology_arguments",
+    "morphology_overrides",
+    "multistart_arguments",
+    "output_arguments",
+    "problem",
+    "problem_arguments",
+    "solver_arguments",
+    "solver_options",
+]
+
+
+def command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand whose --help shows every default."""
+    return sub.add_parser(
+        name,
+        help=help,
+        description=description,
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+
+
+def problem_arguments(p, default_preset: str) -> None:
+    """The problem: preset, speed, stride, custom morphology, force-rate coefficient."""
+    p.add_argument(
+        "--preset",
+        default=default_preset,
+        help="Table 2 case supplying the morphology, speed and stride length: "
+        "ridgeback_mix, dalmatian, labrador or malinois",
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        help="U'_H = U / sqrt(g l_Hmax), speed as the square root of the hind-leg "
+        "Froude number (Eq 28); default: the preset's measured speed",
+    )
+    p.add_argument(
+        "--stride",
+        type=float,
+        default=None,
+        help="stride length D' = D / l_B; default: the preset's D'(U'_H) (fixed for "
+        "the single-speed presets, 1.04 + 1.36 U'_H for malinois)",
+    )
+    morphology_arguments(p)
+    p.add_argument(
+        "--c1d",
+        type=float,
+        default=3e-3,
+        help="c'_1D, force-rate coefficient at the Dalmatian's time constant; the "
+        "coefficient used is c'_1 = c'_1D T_hat_D / T_hat (Methods)",
+    )
+    p.add_argument(
+        "--c1",
+        type=float,
+        default=None,
+        help="c'_1 used as is, without the T_hat scaling (overrides --c1d)",
+    )
+
+
+def morphology_arguments(p) -> None:
+    """The custom-morphology flags (solve, sweep)."""
+    p.add_argument(
+        "--fore-mass",
+        type=float,
+        default=None,
+        help="m'_F, fraction of body mass at the shoulders (custom morphology)",
+    )
+    p.add_argument(
+        "--hind-leg",
+        type=float,
+        default=None,
+        help="l'_Hmax, standing hip-to-pes length per body length l_B",
+    )
+    p.add_argument(
+        "--fore-leg",
+        type=float,
+        default=None,
+        help="l'_Fmax, standing shoulder-to-manus length per body length l_B",
+    )
+
+
+def multistart_arguments(p) -> None:
+    """Guesses, seeds, polishing, and the solver flags (solve, sweep)."""
+    p.add_argument("--guesses", type=int, default=8, help="number of random initial guesses")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
+    )
+    p.add_argument(
+        "--polish",
+        type=int,
+        default=5,
+        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
+        "the optimum among them (0: report the multistart's own)",
+    )
+    p.add_argument(
+        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+    )
+    solver_arguments(p)
+
+
+def solver_arguments(p) -> None:
+    """Workers, continuation meshes and validity flags (solve, sweep, compare)."""
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=os.cpu_count() or 1,
+        help="worker processes (each builds its own CasADi problem)",
+    )
+    p.add_argument(
+        "--mesh",
+        default="8,8,16,24",
+        help="mesh intervals of the four continuation stages (no complementarity "
+        "penalties; c_3 = [100, 10, 10]; c_3 = [1000, 100, 100] with one mesh "
+        "redistribution; c_3 = [1000, 100, 100]), each with 3 Radau points",
+    )
+    p.add_argument(
+        "--mesh-tolerance",
+        type=float,
+        default=1e-3,
+        help="largest relative discretisation error of a valid solution",
+    )
+    p.add_argument(
+        "--threshold", type=float, default=0.01, help="contact threshold for gait analysis [m g]"
+    )
+
+
+def output_arguments(p, out: str, what: str) -> None:
+    """The results folder ``--out`` (default ``out``, holding ``what``) and ``--no-progress``."""
+    p.add_argument("--out", type=Path, default=Path(out), help=what)
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+
+
+def morphology_overrides(args) -> dict[str, float]:
+    """The Morphology fields given by the custom-morphology flags."""
+    given = {
+        "fore_mass": args.fore_mass,
+        "hind_leg_length": args.hind_leg,
+        "fore_leg_length": args.fore_leg,
+    }
+    return {name: value for name, value in given.items() if value is not None}
+
+
+def solver_options(args) -> dict:
+    """Solver settings, tolerances and contact threshold from the multistart flags."""
+    from quadgym.optim.solve import SolverSettings
+    from quadgym.optim.validate import Tolerances
+
+    try:
+        mesh = tuple(int(n) for n in args.mesh.split(","))
+    except ValueError:
+        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+    return {
+        "settings": SolverSettings().with_mesh(mesh),
+        "contact_threshold": args.threshold,
+        "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
+    }
+
+
+def problem(args):
+    from dataclasses import replace
+
+    from quadgym.morphology import Condition, preset
+
+    base = preset(args.preset)
+    morph = replace(base.morphology, **morphology_overrides(args))
+    speed = base.speed if args.speed is None else args.speed
+    stride = base.stride(speed) if args.stride is None else args.stride
+    cond = Condition(
+        speed=speed,
+        stride_length=stride,
+        force_rate_coefficient_dalmatian=args.c1d,
+        force_rate_coefficient_override=args.c1,
+    )
+    return morph, cond
+
+
+def check_solve_arguments(args) -> None:
+    """Reject bad counts and thresholds before anything is imported or solved."""
+    from quadgym.checks import check_range
+
+    for flag, value, low in (
+        ("--polish", args.polish, 0),
+        ("--polish-mesh", args.polish_mesh, 2),
+        ("--guesses", args.guesses, 1),
+        ("--jobs", args.jobs, 1),
+        ("--seed", args.seed, 0),
+    ):
+        if value < low:
+            raise ValueError(f"{flag} must be an integer >= {low}, got {value}")
+    check_range("--threshold (contact force, m g)", args.threshold, 0.0, 10.0)
+    check_range("--mesh-tolerance", args.mesh_tolerance, 0.0, 1.0)

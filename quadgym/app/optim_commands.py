@@ -1,0 +1,274 @@
+"""The optimiser's subcommands: ``quadgym solve`` finds the optimal gait of a quadruped,
+``quadgym sweep`` the optimal gaits over a grid of conditions, ``quadgym report`` tabulates and
+plots a results store against the paper, ``quadgym render`` films a stored stride in the env."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from quadgym.app import arguments
+
+__all__ = ["add_commands"]
+
+
+def _solve_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "solve",
+        help="find the energetically optimal gait by random multistart trajectory optimisation",
+        description=(
+            "Optimise one periodic stride of the Polet & Bertram (2019) quadruped for limb work "
+            "plus a force-rate penalty per weight and distance (J_tot, Eq 19) from N seeded "
+            "random initial guesses, validate every local optimum, and report the valid one of "
+            "lowest cost (the pseudo-global optimum) with its gait. Every solve is stored in "
+            "--out as it completes; rerunning the same command resumes where it stopped."
+        ),
+    )
+    arguments.problem_arguments(p, "dalmatian")
+    arguments.multistart_arguments(p)
+    arguments.output_arguments(
+        p, "runs/dalmatian", "results folder: summary.json, solves/, figures/"
+    )
+    p.set_defaults(func=_solve)
+
+
+def _solve(args) -> int:
+    arguments.check_solve_arguments(args)
+    from quadgym.optim.job import Job
+    from quadgym.optim.multistart import multistart, write_summary
+    from quadgym.optim.polish import polish
+    from quadgym.optim.solution_file import load_trajectory
+    from quadgym.optim.store import ResultStore
+    from quadgym.optim.summary import gait_table
+    from quadgym.plots import save_gait_figures
+
+    morph, cond = arguments.problem(args)
+    print(
+        f"{args.preset}: m'_F={morph.fore_mass}, l'_H={morph.hind_leg_length}, "
+        f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
+        f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}"
+    )
+    job = Job(morph, cond, seed=args.seed, store=str(args.out), **arguments.solver_options(args))
+    multistart(
+        job, args.guesses, first_seed=args.seed, jobs=args.jobs, progress=not args.no_progress
+    )
+    polish(
+        job,
+        top=args.polish,
+        intervals=args.polish_mesh,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+    )
+    summary = write_summary(ResultStore(args.out))
+    print(gait_table(summary))
+    best = summary["best"]
+    if best is not None:
+        store = ResultStore(args.out, best["folder"])
+        trajectory = load_trajectory(store.solution_path(best["seed"]))
+        title = (
+            f"{args.preset}, U'_H = {cond.speed}: {best['gait']}, "
+            f"J_tot = {best['cost_of_transport']:.4f}"
+        )
+        paths = save_gait_figures(
+            trajectory, args.out / "figures", threshold=args.threshold, title=title
+        )
+        print("figures:", ", ".join(str(p) for p in paths))
+    print(f"results: {args.out / 'summary.json'}")
+    return 0 if best is not None else 1
+
+
+def _sweep_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "sweep",
+        help="optimal gaits over a grid of presets, speeds and force-rate coefficients",
+        description=(
+            "Solve every condition of presets x speeds x c'_1D values from the same N seeded "
+            "random guesses, polish each condition's best valid solves, and tabulate the "
+            "optimal gait per condition in OUT/sweep_summary.csv. All solves of the sweep share "
+            "one pool of workers, on this machine or on a Ray cluster. Each condition is stored "
+            "in OUT/conditions/<preset>/U<U'_H>_c1D<c'_1D>/ as `quadgym solve --out` would "
+            "store it; rerunning the same command resumes where it stopped."
+        ),
+    )
+    p.add_argument(
+        "--preset",
+        action="append",
+        help="Table 2 case(s) supplying the morphology and D'(U'_H), repeatable or a comma "
+        "list: ridgeback_mix, dalmatian, labrador, malinois; default: malinois",
+    )
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="U'_H values (Eq 28): a comma list, or start:stop:step with stop included "
+        "(0.3:2.8:0.125 gives 21 speeds); default: each preset's measured speed",
+    )
+    p.add_argument(
+        "--c1d",
+        default="3e-3",
+        help="c'_1D values, comma list; the coefficient used is c'_1 = c'_1D T_hat_D / T_hat",
+    )
+    arguments.morphology_arguments(p)
+    arguments.multistart_arguments(p)
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
+        "--address, else a local Ray instance with --jobs CPUs)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
+        "filesystem shared by every node",
+    )
+    arguments.output_arguments(
+        p, "runs/sweep", "sweep folder: sweep.json, sweep_summary.csv, conditions/"
+    )
+    p.set_defaults(func=_sweep)
+
+
+def _sweep(args) -> int:
+    arguments.check_solve_arguments(args)
+    from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+
+    if args.address is not None and args.backend != "ray":
+        raise ValueError("--address needs --backend ray")
+    names = parse_list("--preset", ",".join(args.preset or ["malinois"]), str)
+    speeds = None if args.speeds is None else parse_speeds(args.speeds, "--speeds")
+    c1d = parse_list("--c1d", args.c1d)
+    spec = SweepSpec(
+        grid(names, speeds, c1d, arguments.morphology_overrides(args)),
+        guesses=args.guesses,
+        first_seed=args.seed,
+        polish=args.polish,
+        polish_intervals=args.polish_mesh,
+        **arguments.solver_options(args),
+    )
+    print(
+        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses on the {args.backend} "
+        f"backend into {args.out}"
+    )
+    rows = run_sweep(
+        spec,
+        args.out,
+        backend=args.backend,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+        address=args.address,
+    )
+    for row in rows:
+        found = "no valid solution"
+        if row["J_tot"] is not None:
+            found = f"{row['gait']}, J_tot = {row['J_tot']:.4f}"
+        print(f"{row['key']}: {found} ({row['valid']} of {row['guesses']} valid)")
+    print(f"results: {args.out / 'sweep_summary.csv'}")
+    return 0 if all(row["J_tot"] is not None for row in rows) else 1
+
+
+def _report_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "report",
+        help="tabulate and plot a results store against the paper's reported values",
+        description=(
+            "Read a results store (a quadgym sweep folder with sweep.json, or one quadgym solve "
+            "--out folder) and write OUT/report.md: every valid local optimum as a table "
+            "(optima.csv), the paper's Fig 3-5 and 8-10 where the store has the data for them "
+            "(PNG, each table also as CSV), each measured value beside the value Polet & "
+            "Bertram (2019) state, and why any figure was skipped."
+        ),
+    )
+    p.add_argument("store", type=Path, help="results store: a sweep or a solve folder")
+    p.add_argument("--out", type=Path, default=None, help="report folder; default: STORE/report")
+    p.set_defaults(func=_report)
+
+
+def _report(args) -> int:
+    from quadgym.app.report import load_store, write_report
+
+    table = load_store(args.store)
+    path = write_report(table, args.store / "report" if args.out is None else args.out)
+    print(f"{len(table.optima)} valid optima in {len(table.conditions)} condition(s)")
+    print(f"report: {path}")
+    return 0
+
+
+def _render_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "render",
+        help="write a video of a stored stride driven open loop through the MuJoCo env",
+        description=(
+            "Start the MuJoCo env at a stored solution's first state and drive it open loop "
+            "with the solution's forces and footfalls (quadgym.envs.open_loop), rendering "
+            "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
+            "after a few strides: the video shows that too; --periodic starts on the env's "
+            "own periodic orbit of the replay instead (quadgym.envs.periodic), where it holds "
+            "until its instability has grown from round-off."
+        ),
+    )
+    p.add_argument("solution", type=Path, help="a solution .npz from a results store")
+    p.add_argument("--strides", type=float, default=3.0, help="strides to simulate")
+    p.add_argument("--every", type=int, default=1, help="render every n-th env step")
+    p.add_argument(
+        "--periodic",
+        action="store_true",
+        help="start on the env's periodic orbit of the replay, not the solution's first state",
+    )
+    p.add_argument("--width", type=int, default=640, help="frame width [pixels]")
+    p.add_argument("--height", type=int, default=400, help="frame height [pixels]")
+    p.add_argument(
+        "--out", type=Path, default=Path("runs/render/rollout.mp4"), help=".mp4 or .gif file"
+    )
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    p.set_defaults(func=_render)
+
+
+def _render(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--strides", args.strides, 0.02, 100.0)
+    check_range("--every", args.every, 1, 1000, open_low=False)
+    check_range("--width", args.width, 16, 4096, open_low=False)
+    check_range("--height", args.height, 16, 4096, open_low=False)
+    if not args.solution.is_file():
+        raise ValueError(f"solution file {args.solution} does not exist")
+    from quadgym.envs.open_loop import OpenLoop
+    from quadgym.envs.quadruped_v0 import QuadrupedEnv
+    from quadgym.envs.video import record_rollout
+    from quadgym.optim.solution_file import load_trajectory
+
+    stride = load_trajectory(args.solution)
+    env = QuadrupedEnv(
+        morphology=stride.morphology,
+        speed=stride.condition.speed,
+        stride_length=stride.condition.stride_length,
+        render_mode="rgb_array",
+        width=args.width,
+        height=args.height,
+    )
+    loop = OpenLoop(env, stride)
+    start = loop.reset_options()
+    if args.periodic:
+        from quadgym.envs.periodic import periodic_orbit
+
+        orbit = periodic_orbit(loop)
+        moduli = ", ".join(f"{m:.2f}" for m in orbit.moduli)
+        print(f"periodic orbit: {orbit.distance:.3f} l_B per stride; multiplier moduli {moduli}")
+        start = orbit.options
+    steps = round(args.strides / env.dt_normalised)
+    frames = record_rollout(
+        env, loop.action, steps, args.out, args.every, start, not args.no_progress
+    )
+    print(f"{args.out}: {frames} frames, {env.trajectory().time[-1]:.2f} strides simulated")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add solve, sweep, report and render to the subparsers ``sub``."""
+    _solve_parser(sub)
+    _sweep_parser(sub)
+    _report_parser(sub)
+    _render_parser(sub)

@@ -1,0 +1,199 @@
+"""The training subcommands: ``quadgym train`` trains a PPO policy, ``quadgym compare`` compares
+a policy's warm starts with random multistart, ``quadgym evaluate`` runs a policy over speeds."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from quadgym.app import arguments
+
+__all__ = ["add_commands"]
+
+
+def _train_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "train",
+        help="train a PPO policy on a quadgym env (stable-baselines3)",
+        description=(
+            "PPO with VecNormalize on a registered quadgym env, hyperparameters from a YAML "
+            "file keyed by env id. Writes the resolved config with the git revision, "
+            "checkpoints, TensorBoard logs and evaluations.csv (cost of transport, speed, gait "
+            "class) to --out; --resume continues from the latest checkpoint."
+        ),
+    )
+    p.add_argument("--env", default="quadgym/Quadruped-Labrador-v0", help="env id")
+    p.add_argument("--timesteps", type=int, default=None, help="total env steps (YAML default)")
+    p.add_argument("--n-envs", type=int, default=None, help="training envs (YAML default)")
+    p.add_argument("--seed", type=int, default=0, help="seed of PPO and the envs")
+    p.add_argument("--hyperparams", type=Path, default=None, help="YAML file (default: shipped)")
+    p.add_argument("--out", type=Path, default=Path("runs/train/labrador"), help="run folder")
+    p.add_argument("--resume", action="store_true", help="continue from the latest checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    p.set_defaults(func=_train)
+
+
+def _train(args) -> int:
+    from quadgym.train.config import DEFAULT_HYPERPARAMS, load_config
+
+    config = load_config(
+        args.env,
+        args.hyperparams or DEFAULT_HYPERPARAMS,
+        seed=args.seed,
+        total_timesteps=args.timesteps,
+        n_envs=args.n_envs,
+    )
+    from quadgym.train.ppo import train
+
+    train(config, args.out, resume=args.resume, progress=not args.no_progress)
+    print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
+    return 0
+
+
+def _compare_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "compare",
+        help="warm starts from a trained policy against random multistart",
+        description=(
+            "Solve N seeded random guesses and K guesses proposed by a trained policy's "
+            "rollouts (quadgym.train.propose) at one condition; write DIR/comparison.csv, "
+            "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
+            "lags, the policy's own cost of transport in simulation, and the solves and solver "
+            "time each needed to come within 1 % of the best found by either."
+        ),
+    )
+    arguments.problem_arguments(p, "labrador")
+    p.add_argument("--random", type=int, default=50, help="random guesses N")
+    p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
+    p.add_argument(
+        "--polish",
+        type=int,
+        default=3,
+        help="re-solve this many of each method's best solves on 48 intervals (0: none)",
+    )
+    p.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default: the "
+        "shipped policy of the preset, train/policies/<preset>",
+    )
+    arguments.solver_arguments(p)
+    arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
+    p.set_defaults(func=_compare)
+
+
+def _compare(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--random", args.random, 1, 100000, open_low=False)
+    check_range("--warm", args.warm, 1, 1000, open_low=False)
+    check_range("--polish", args.polish, 0, 1000, open_low=False)
+    check_range("--jobs", args.jobs, 1, 1024, open_low=False)
+    from quadgym.optim.job import Job
+    from quadgym.train.compare import compare
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.policies import shipped_policy
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import warm_starts
+
+    morph, cond = arguments.problem(args)
+    folder = args.policy or shipped_policy(args.preset)
+    model, normalize, config = load_policy(folder)
+    env = env_at(config.env_id, config.env_kwargs, morph, cond)
+    proposals = warm_starts(model, env, args.warm, normalize=normalize)
+    if not proposals:
+        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
+    mean_actions = [p.rollout for p in proposals if p.deterministic]
+    policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
+    print(
+        f"{len(proposals)} proposals from {folder}; the policy's mean actions in simulation: "
+        f"CoT {policy_cot:.3f}, gait {mean_actions[0].gait if mean_actions else 'none'}; "
+        f"gaits of all proposals' rollouts: {sorted({p.rollout.gait for p in proposals})}"
+    )
+    job = Job(morph, cond, seed=0, store=str(args.out / "random"), **arguments.solver_options(args))
+    results = compare(
+        job,
+        proposals,
+        args.random,
+        args.out,
+        args.jobs,
+        not args.no_progress,
+        policy_cot,
+        polish=args.polish,
+    )
+    print((args.out / "comparison.md").read_text())
+    return 0 if all(r.valid for r in results) else 1
+
+
+def _evaluate_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "evaluate",
+        help="a trained policy's gait, cost of transport and speed at a range of speeds",
+        description=(
+            "Run a trained policy's mean actions for one episode per seed at each speed "
+            "(a speed-conditioned policy is pinned to each speed in turn) and write "
+            "DIR/evaluation.csv and DIR/evaluation.md (strides completed, whether it fell, "
+            "cost of transport and speed ratio in simulation, gait class, duty factors, lags) "
+            "and DIR/evaluation.png (cost, mean duty factor and Pair Lag against U'_H)."
+        ),
+    )
+    p.add_argument("--preset", default="malinois", help="Table 2 case (morphology, D'(U'_H))")
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="U'_H values, a comma list or start:stop:step; default: the policy's "
+        "speed_range in steps of 0.1, or the preset's measured speed",
+    )
+    p.add_argument("--seeds", type=int, default=2, help="episodes (reset seeds 0..) per speed")
+    p.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="trained policy folder; default: the preset's shipped policy",
+    )
+    arguments.output_arguments(p, "runs/evaluate/malinois", "evaluation folder")
+    p.set_defaults(func=_evaluate)
+
+
+def _evaluate(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--seeds", args.seeds, 1, 1000, open_low=False)
+    from quadgym.app.report import markdown_table, write_csv
+    from quadgym.morphology import preset
+    from quadgym.optim.sweep import parse_speeds
+    from quadgym.train.evaluate import speed_figure, speed_table
+    from quadgym.train.policies import shipped_policy
+    from quadgym.train.ppo import load_policy
+
+    case = preset(args.preset)
+    folder = args.policy or shipped_policy(args.preset)
+    model, normalize, config = load_policy(folder)
+    if args.speeds is not None:
+        speeds = parse_speeds(args.speeds)
+    elif config.env_kwargs.get("speed_range") is not None:
+        low, high = config.env_kwargs["speed_range"]
+        speeds = parse_speeds(f"{low}:{high}:0.1")
+    else:
+        speeds = [case.speed]
+    conditions = [case.condition(u) for u in speeds]
+    rows = speed_table(model, normalize, config, case.morphology, conditions, args.seeds)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_csv(args.out / "evaluation.csv", rows)
+    table = markdown_table(rows)
+    (args.out / "evaluation.md").write_text(f"Policy {folder}, preset {args.preset}\n\n{table}\n")
+    speed_figure(rows).savefig(args.out / "evaluation.png", dpi=120)
+    print(table)
+    print(f"table and plot: {args.out}/evaluation.csv, .md, .png")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add train, compare and evaluate to the subparsers ``sub``."""
+    _train_parser(sub)
+    _compare_parser(sub)
+    _evaluate_parser(sub)
