@@ -13,8 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadgym.gait import contact_intervals, longest_stance
-from quadgym.optim.mesh import CollocatedStride
-from quadgym.optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_STATES, PAIRS
+from quadgym.optim.collocated_stride import CollocatedStride
+from quadgym.optim.equations import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_STATES, PAIRS
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 from quadgym.trajectory import Trajectory
 

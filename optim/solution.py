@@ -20,8 +20,8 @@ import numpy as np
 
 from quadgym.cost import CostOfTransport, cost_of_transport
 from quadgym.morphology import Condition, Morphology
-from quadgym.optim.mesh import CollocatedStride
-from quadgym.optim.model import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_TRUNK, PAIRS
+from quadgym.optim.collocated_stride import CollocatedStride
+from quadgym.optim.equations import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_TRUNK, PAIRS
 from quadgym.optim.transcription import control_rows
 from quadgym.trajectory import Trajectory
 

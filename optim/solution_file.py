@@ -41,8 +41,8 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.morphology import Condition, Morphology
-from quadgym.optim.mesh import CollocatedStride
-from quadgym.optim.model import FORCES
+from quadgym.optim.collocated_stride import CollocatedStride
+from quadgym.optim.equations import FORCES
 from quadgym.optim.store import atomic_write
 from quadgym.trajectory import LIMBS, Trajectory
 

@@ -14,9 +14,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from quadgym.morphology import Condition, Morphology
-from quadgym.optim.errors import discretisation_errors
+from quadgym.optim.collocated_stride import CollocatedStride
+from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.mesh import CollocatedStride, equidistribute
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
 
 __all__ = [
@@ -293,7 +293,7 @@ def solve_stride(
 
     Between stages the stride is resampled onto the next stage's uniform mesh; a stage with
     ``redistributions`` then moves its mesh points to equalise the discretisation error
-    (:func:`quadgym.optim.mesh.equidistribute`) and solves again, warm-started.
+    (:func:`quadgym.optim.discretisation_error.equidistribute`) and solves again, warm-started.
     """
     settings = settings or SolverSettings()
     reports: list[StageReport] = []
@@ -342,7 +342,8 @@ def refine(
     the second frees them, warm-started from the first's multipliers.
 
     ``mesh``: ``"uniform"`` intervals, or ``"error"``: intervals that spread ``stride``'s own
-    discretisation error evenly (:func:`quadgym.optim.mesh.equidistribute`), fine where it is large.
+    discretisation error evenly, fine where it is large
+    (:func:`quadgym.optim.discretisation_error.equidistribute`).
     """
     if mesh not in ("uniform", "error"):
         raise ValueError(f"mesh must be 'uniform' or 'error', got {mesh!r}")

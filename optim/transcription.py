@@ -23,7 +23,7 @@ import numpy as np
 
 from quadgym.optim.collocation import RadauScheme
 from quadgym.optim.derivative_cache import derivative_functions
-from quadgym.optim.model import (
+from quadgym.optim.equations import (
     FORCE_IS_LEADING,
     N_FORCES,
     N_STATES,

@@ -24,7 +24,7 @@ import numpy as np
 from quadgym.checks import check_range
 from quadgym.cost import CostOfTransport
 from quadgym.morphology import Condition, Morphology
-from quadgym.optim.errors import discretisation_errors
+from quadgym.optim.discretisation_error import discretisation_errors
 from quadgym.optim.solution import OVERLAP_TOLERANCE, contact_overlap, sample_contacts, stride_cost
 from quadgym.optim.solve import StrideSolution
 from quadgym.optim.transcription import build_nlp

@@ -1,8 +1,9 @@
 """Eq 6 in NumPy, and forward integration of a trajectory's trunk under its own leg forces.
 
-This is an implementation independent of the optimiser's CasADi model (``quadgym.optim.model``): the
-optimiser's solutions are checked by integrating these equations with SciPy from the solution's
-initial state, with its force and footfall history, and comparing trunk trajectories.
+This is an implementation independent of the optimiser's CasADi model equations
+(``quadgym.optim.equations``): the optimiser's solutions are checked by integrating these
+equations with SciPy from the solution's initial state, with its force and footfall history,
+and comparing trunk trajectories.
 """
 
 from __future__ import annotations

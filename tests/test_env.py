@@ -336,7 +336,7 @@ def test_step_moves_the_trunk_as_mj_step_does():
 
     import mujoco
 
-    from quadgym.envs.model import GRAVITY
+    from quadgym.envs.mjcf import GRAVITY
 
     env = QuadrupedEnv(preset="labrador")
     env.reset(seed=0)

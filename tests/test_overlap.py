@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from quadgym import Condition, Morphology, cost_of_transport
+from quadgym.optim.equations import N_TRUNK, PAIRS
 from quadgym.optim.job import Job, store_solution
-from quadgym.optim.model import N_TRUNK, PAIRS
 from quadgym.optim.solution import (
     ContactOverlapError,
     contact_overlap,

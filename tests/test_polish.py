@@ -45,7 +45,7 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     import numpy as np
 
     from quadgym import Condition, Morphology
-    from quadgym.optim.errors import discretisation_errors
+    from quadgym.optim.discretisation_error import discretisation_errors
     from quadgym.optim.solution_file import load_stride, read_metadata
     from quadgym.optim.solve import PAPER_STAGES, parameter_vector, refine
     from quadgym.optim.transcription import NLPStructure

@@ -16,7 +16,7 @@ from quadgym.app.cli import main
 from quadgym.app.report import load_store, write_report
 from quadgym.gait import analyse_gait
 from quadgym.morphology import PRESETS
-from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.solution_file import save_solution
 from quadgym.trajectory import HIND, Trajectory
 

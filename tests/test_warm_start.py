@@ -9,8 +9,8 @@ import pytest
 from quadgym.cost import cost_of_transport
 from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
+from quadgym.optim.equations import FORCE_IS_LEADING, N_FORCES, N_TRUNK
 from quadgym.optim.guess import guess_from_trajectory
-from quadgym.optim.model import FORCE_IS_LEADING, N_FORCES, N_TRUNK
 from quadgym.optim.solution import limb_forces, to_trajectory
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import WARM_STAGES, SolverSettings, solve_stride

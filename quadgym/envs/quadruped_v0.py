@@ -11,7 +11,7 @@ from gymnasium import spaces
 from scipy.interpolate import interp1d
 
 from quadgym.envs._leg_rules import LegRules
-from quadgym.envs.model import GRAVITY, make_xml
+from quadgym.envs.mjcf import GRAVITY, make_xml
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
 from quadgym.trajectory import HIND, Trajectory
@@ -32,7 +32,7 @@ class QuadrupedEnv(gym.Env):
     axial, push-only legs: left/right hind at the hip, left/right fore at the shoulder (paper,
     Fig 1, Eq 2-7). The task is the paper's: travel at mean speed U'_H (Eq 28) with stride
     length D', i.e. stride period T = D / U, at the lowest work + force-rate cost of transport
-    (Eq 17-19). The MuJoCo model (see :mod:`quadgym.envs.model`) is in physical units; everything
+    (Eq 17-19). The MuJoCo model (see :mod:`quadgym.envs.mjcf`) is in physical units; everything
     the agent sees is in the paper's normalised units: lengths [l_B], time [T], forces [m g].
 
     Each leg is a spatial tendon from its shoulder/hip to a foot anchor (a mocap body) that the

@@ -1,4 +1,5 @@
-"""Discretisation error of a collocated stride (in the manner of GPOPS-II's mesh error).
+"""Discretisation error of a collocated stride (in the manner of GPOPS-II's mesh error), and the
+mesh that spreads it evenly.
 
 On each mesh interval the dynamics are integrated accurately along the solution's own state
 and control polynomials, and compared with the state polynomial itself:
@@ -7,16 +8,17 @@ and control polynomials, and compared with the state polynomial itself:
 
 at test points t_m between the collocation points, with Gauss-Legendre quadrature of many
 points. A mesh is converged when every e_k is below the mesh tolerance (paper: 1e-4).
+:func:`equidistribute` turns the e_k into new mesh widths that equalise them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from quadgym.optim.mesh import CollocatedStride
+from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.transcription import NLPStructure, build_nlp
 
-__all__ = ["discretisation_errors"]
+__all__ = ["discretisation_errors", "equidistribute"]
 
 _QUADRATURE = np.polynomial.legendre.leggauss(12)
 
@@ -58,3 +60,23 @@ def discretisation_errors(
     scale = 1.0 + np.max(np.abs(stride.states), axis=1)
     error = np.abs(x_start[:, :, None] + integral - x_test) / scale[:, None, None]
     return error.max(axis=(0, 2))
+
+
+def equidistribute(
+    widths: np.ndarray, errors: np.ndarray, order: int, n_new: int, floor: float = 0.2
+) -> np.ndarray:
+    """New mesh widths that spread the discretisation error evenly over ``n_new`` intervals.
+
+    The error density of interval k is taken as (e_k)^(1/(order+1)) / h_k (the error of a
+    method of this order scales as h^(order+1)); it is floored at ``floor`` times its mean so
+    that smooth stretches keep some resolution, and its cumulative integral is split evenly.
+    """
+    widths = np.asarray(widths, dtype=float)
+    density = np.maximum(np.asarray(errors, dtype=float), 1e-16) ** (1.0 / (order + 1)) / widths
+    density = np.maximum(density, floor * np.average(density, weights=widths))
+    cumulative = np.concatenate([[0.0], np.cumsum(density * widths)])
+    edges = np.concatenate([[0.0], np.cumsum(widths)])
+    targets = np.linspace(0.0, cumulative[-1], n_new + 1)
+    new_edges = np.interp(targets, cumulative, edges)
+    new_edges[0], new_edges[-1] = 0.0, 1.0
+    return np.diff(new_edges)

@@ -1,4 +1,4 @@
-"""The optimiser's model equations (quadgym.optim.model, CasADi) on hand-made states.
+"""The optimiser's model equations (quadgym.optim.equations, CasADi) on hand-made states.
 
 Each expected value is worked out by hand from the paper's Eq 2-10, or from the independent
 NumPy implementation of Eq 6 in quadgym.dynamics.
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from quadgym.dynamics import trunk_derivative
-from quadgym.optim.model import FORCES, N_STATES
+from quadgym.optim.equations import FORCES, N_STATES
 from quadgym.optim.transcription import PARAMETER_NAMES, _point_function
 
 M_F, L_H, L_F, T_HAT, D = 0.6, 0.9, 0.8, 3.0, 1.2

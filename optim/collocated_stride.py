@@ -1,4 +1,4 @@
-"""A collocated stride on its mesh: times, polynomial interpolation and mesh redistribution."""
+"""A collocated stride on its mesh: the mesh's times and the interpolation of its polynomials."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 
 from quadgym.optim.collocation import RadauScheme
 
-__all__ = ["CollocatedStride", "equidistribute"]
+__all__ = ["CollocatedStride"]
 
 
 @dataclass
@@ -100,23 +100,3 @@ class CollocatedStride:
         tau = np.arange(per_interval) / per_interval
         starts = self.interval_starts[:-1]
         return np.append((starts[:, None] + self.widths[:, None] * tau).ravel(), 1.0)
-
-
-def equidistribute(
-    widths: np.ndarray, errors: np.ndarray, order: int, n_new: int, floor: float = 0.2
-) -> np.ndarray:
-    """New mesh widths that spread the discretisation error evenly over ``n_new`` intervals.
-
-    The error density of interval k is taken as (e_k)^(1/(order+1)) / h_k (the error of a
-    method of this order scales as h^(order+1)); it is floored at ``floor`` times its mean so
-    that smooth stretches keep some resolution, and its cumulative integral is split evenly.
-    """
-    widths = np.asarray(widths, dtype=float)
-    density = np.maximum(np.asarray(errors, dtype=float), 1e-16) ** (1.0 / (order + 1)) / widths
-    density = np.maximum(density, floor * np.average(density, weights=widths))
-    cumulative = np.concatenate([[0.0], np.cumsum(density * widths)])
-    edges = np.concatenate([[0.0], np.cumsum(widths)])
-    targets = np.linspace(0.0, cumulative[-1], n_new + 1)
-    new_edges = np.interp(targets, cumulative, edges)
-    new_edges[0], new_edges[-1] = 0.0, 1.0
-    return np.diff(new_edges)
