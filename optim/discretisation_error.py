@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from quadgym.optim.collocated_stride import CollocatedStride
-from quadgym.optim.transcription import NLPStructure, build_nlp
+from quadgym.optim.transcription import N_PARAMETERS, NLPStructure, build_nlp
 
 __all__ = ["discretisation_errors", "equidistribute"]
 
@@ -44,7 +44,7 @@ def discretisation_errors(
     x = stride.sample_states(flat)
     u = stride.sample_controls(flat)
     point = transcription.functions["dynamics"].map(flat.size)
-    scalars = parameters[:10]
+    scalars = parameters[:N_PARAMETERS]
     out = point(
         x,
         u,

@@ -17,7 +17,13 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp, control_rows
+from quadgym.optim.transcription import (
+    Bounds,
+    NLPStructure,
+    StrideParameters,
+    build_nlp,
+    control_rows,
+)
 
 __all__ = [
     "PAPER_STAGES",
@@ -172,21 +178,20 @@ def parameter_vector(
     morphology: Morphology, condition: Condition, stage: Stage, widths: np.ndarray
 ) -> np.ndarray:
     """NLP parameters: the model inputs, the cost weights of ``stage`` and the mesh widths."""
-    return np.concatenate(
-        [
-            [
-                morphology.fore_mass,
-                morphology.hind_leg_length,
-                morphology.fore_leg_length,
-                condition.t_hat(morphology),
-                condition.stride_length,
-                condition.force_rate_coefficient(morphology),
-                stage.c2,
-                *stage.c3,
-            ],
-            widths,
-        ]
+    c3a, c3b, c3c = stage.c3
+    scalars = StrideParameters(
+        fore_mass=morphology.fore_mass,
+        hind_leg_length=morphology.hind_leg_length,
+        fore_leg_length=morphology.fore_leg_length,
+        t_hat=condition.t_hat(morphology),
+        stride_length=condition.stride_length,
+        c1=condition.force_rate_coefficient(morphology),
+        c2=stage.c2,
+        c3a=c3a,
+        c3b=c3b,
+        c3c=c3c,
     )
+    return np.concatenate([scalars, widths])
 
 
 def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> CollocatedStride:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cache, cached_property
+from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -34,21 +35,66 @@ from quadgym.optim.equations import (
     path_terms,
 )
 
-__all__ = ["Bounds", "NLPStructure", "Transcription", "build_nlp", "PARAMETER_NAMES"]
+__all__ = [
+    "Bounds",
+    "N_PARAMETERS",
+    "NLPStructure",
+    "PARAMETER_NAMES",
+    "StrideParameters",
+    "Transcription",
+    "build_nlp",
+]
 
-#: Scalar NLP parameters, in order; the N mesh interval widths (fractions of T) follow.
-PARAMETER_NAMES = (
-    "fore_mass",
-    "hind_leg_length",
-    "fore_leg_length",
-    "t_hat",
-    "stride_length",
-    "c1",
-    "c2",
-    "c3a",
-    "c3b",
-    "c3c",
-)
+
+class StrideParameters(NamedTuple):
+    """The rows of the NLP parameter vector P, by name; the N mesh interval widths follow them.
+
+    The same names view the symbolic rows (``StrideParameters.rows(P)``, as CasADi's examples
+    name the rows of a state matrix) and build the numeric vector (``parameter_vector`` in
+    :mod:`quadgym.optim.solve`).
+
+    Attributes:
+        fore_mass: m'_F, the shoulder's share of the body mass (Table 1).
+        hind_leg_length, fore_leg_length: l'_Hmax, l'_Fmax, standing leg lengths [l_B].
+        t_hat: T_hat = T sqrt(g / l_B), the dimensionless stride period (Eq 1).
+        stride_length: D', distance per stride [l_B].
+        c1: c'_1, the force-rate cost coefficient (Eq 18).
+        c2: c_2, the weight of the p q penalty (Eq 26).
+        c3a, c3b, c3c: c_3, the weights of the relaxation parameters s_a, s_b, s_c (Eq 25).
+    """
+
+    fore_mass: Any
+    hind_leg_length: Any
+    fore_leg_length: Any
+    t_hat: Any
+    stride_length: Any
+    c1: Any
+    c2: Any
+    c3a: Any
+    c3b: Any
+    c3c: Any
+
+    @classmethod
+    def rows(cls, vector) -> StrideParameters:
+        """The first rows of ``vector`` (CasADi or NumPy; the mesh widths after them are left
+        out), each under its name."""
+        return cls(*(vector[row] for row in range(len(cls._fields))))
+
+    def model(self) -> ModelParameters:
+        """The model equations' inputs among them: m'_F, l'_Hmax, l'_Fmax, T_hat, D'."""
+        return ModelParameters(
+            self.fore_mass,
+            self.hind_leg_length,
+            self.fore_leg_length,
+            self.t_hat,
+            self.stride_length,
+        )
+
+
+#: Names of the scalar NLP parameters, in row order.
+PARAMETER_NAMES = StrideParameters._fields
+#: Number of scalar NLP parameters; P holds them, then the N mesh interval widths.
+N_PARAMETERS = len(PARAMETER_NAMES)
 
 
 @dataclass(frozen=True)
@@ -242,24 +288,24 @@ def _point_function(relaxed: bool) -> ca.Function:
     rows = control_rows(relaxed)
     u = ca.SX.sym("u", NLPStructure(2, relaxed=relaxed).n_controls)
     f = ca.SX.sym("f", 4)
-    p = ca.SX.sym("p", len(PARAMETER_NAMES))
-    par = ModelParameters(p[0], p[1], p[2], p[3], p[4])
-    c1, c2, c3a, c3b, c3c = (p[i] for i in range(5, 10))
+    p = ca.SX.sym("p", N_PARAMETERS)
+    par = StrideParameters.rows(p)
+    model = par.model()
     rate, pos, neg = u[rows["force_rate"]], u[rows["p"]], u[rows["q"]]
-    terms = path_terms(x, f, par)
+    terms = path_terms(x, f, model)
     work = ca.sum1(pos + neg)
-    force_rate = c1 * ca.sumsqr(rate)
-    penalty = c2 * ca.dot(pos, neg)  # Eq 26
+    force_rate = par.c1 * ca.sumsqr(rate)
+    penalty = par.c2 * ca.dot(pos, neg)  # Eq 26
     if relaxed:
         s_a, s_b, s_c = u[rows["s_a"]], u[rows["s_b"]], u[rows["s_c"]]
-        penalty += c3a * ca.sum1(s_a) + c3b * ca.sum1(s_b) + c3c * ca.sum1(s_c)  # Eq 25
+        penalty += par.c3a * ca.sum1(s_a) + par.c3b * ca.sum1(s_b) + par.c3c * ca.sum1(s_c)  # Eq 25
         reach = terms["reach"] + s_a  # Eq 22
         order = terms["order"] - s_b  # Eq 23 (sign corrected, deviation 1)
         ventral = terms["ventral"] + s_c  # Eq 24
     else:
         reach, order, ventral = terms["reach"], terms["order"], terms["ventral"]
     outputs = {
-        "dynamics": dynamics(x, rate, f, par),
+        "dynamics": dynamics(x, rate, f, model),
         "power": terms["power"] - pos + neg,  # Eq 20
         "pq": pos * neg,  # Eq 21
         "reach": reach,
@@ -289,8 +335,8 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     X = ca.SX.sym("X", N_STATES, m + 1)
     U = ca.SX.sym("U", structure.n_controls, m)
     f = ca.SX.sym("f", 4)
-    P = ca.SX.sym("P", len(PARAMETER_NAMES) + n)
-    scalars, widths = P[: len(PARAMETER_NAMES)], P[len(PARAMETER_NAMES) :]
+    P = ca.SX.sym("P", N_PARAMETERS + n)
+    scalars, widths = P[:N_PARAMETERS], P[N_PARAMETERS:]
     point = _point_function(structure.relaxed).map(m)
     out = point(x=X[:, 1:], u=U, f=ca.repmat(f, 1, m), p=ca.repmat(scalars, 1, m))
 
@@ -307,7 +353,7 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     def integral(values):
         return ca.mtimes(values, weights.T)
 
-    stride = scalars[4]
+    stride = StrideParameters.rows(scalars).stride_length
     work = integral(out["work"]) / stride
     force_rate = integral(out["force_rate"]) / stride
     penalty = integral(out["penalty"]) / stride  # Eq 27 (every term divided by m g D)

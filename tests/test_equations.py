@@ -11,7 +11,7 @@ import pytest
 
 from quadgym.dynamics import trunk_derivative
 from quadgym.optim.equations import FORCES, N_STATES
-from quadgym.optim.transcription import PARAMETER_NAMES, _point_function
+from quadgym.optim.transcription import StrideParameters, _point_function
 
 M_F, L_H, L_F, T_HAT, D = 0.6, 0.9, 0.8, 3.0, 1.2
 POINT = _point_function(relaxed=False)
@@ -22,8 +22,7 @@ def evaluate(state, footfalls, rates=None):
     u = np.zeros(21)
     if rates is not None:
         u[:7] = rates
-    p = np.zeros(len(PARAMETER_NAMES))
-    p[:5] = [M_F, L_H, L_F, T_HAT, D]
+    p = np.array(StrideParameters(M_F, L_H, L_F, T_HAT, D, c1=0, c2=0, c3a=0, c3b=0, c3c=0))
     out = POINT(state, u, footfalls, p)
     return {name: np.array(v).ravel() for name, v in zip(POINT.name_out(), out, strict=True)}
 
