@@ -1,9 +1,19 @@
 """quadgym: energetically optimal gaits of a planar two-point-mass quadruped.
 
-The model of Polet & Bertram (2019, PLoS Comput Biol 15(11): e1007444). This package holds
-what the optimiser (``optim``), the environment and the training (``train``) share: morphology
-and condition, the trajectory type, the cost of transport and the gait analysis.
+The model of Polet & Bertram (2019, PLoS Comput Biol 15(11): e1007444). The package's core holds
+what the optimiser (:mod:`quadgym.optim`), the environments (:mod:`quadgym.envs`) and training
+(:mod:`quadgym.train`) share: morphology and condition, the trajectory type, the cost of
+transport and the gait analysis. The main job is one call::
+
+    import quadgym
+    search = quadgym.find_optimal_gait("dalmatian", guesses=8, out="runs/dalmatian")
+    print(search.table())
+
+``find_optimal_gait`` (:mod:`quadgym.optim.gait_search`) is imported on first use, so that
+``import quadgym`` stays light.
 """
+
+import importlib
 
 from quadgym.cost import CostOfTransport, cost_of_transport
 from quadgym.morphology import PRESETS, Condition, Morphology, Preset, StrideRelation, preset
@@ -19,8 +29,22 @@ __all__ = [
     "StrideRelation",
     "Trajectory",
     "cost_of_transport",
+    "find_optimal_gait",
     "preset",
 ]
+
+#: Library calls of the layers above the core, imported on first access.
+_LAZY = {
+    "find_optimal_gait": "quadgym.optim.gait_search",
+    "GaitSearch": "quadgym.optim.gait_search",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'quadgym' has no attribute {name!r}")
+
 
 try:  # register the Gymnasium envs when the `env` extra (gymnasium, mujoco) is installed
     import quadgym.envs  # noqa: F401

@@ -34,13 +34,7 @@ def _solve_parser(sub) -> None:
 
 def _solve(args) -> int:
     arguments.check_solve_arguments(args)
-    from quadgym.optim.job import Job
-    from quadgym.optim.multistart import multistart, write_summary
-    from quadgym.optim.polish import polish
-    from quadgym.optim.solution_file import load_trajectory
-    from quadgym.optim.store import ResultStore
-    from quadgym.optim.summary import gait_table
-    from quadgym.plots import save_gait_figures
+    from quadgym.optim.gait_search import find_optimal_gait
 
     morph, cond = arguments.problem(args)
     print(
@@ -48,30 +42,26 @@ def _solve(args) -> int:
         f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
         f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}"
     )
-    job = Job(morph, cond, seed=args.seed, store=str(args.out), **arguments.solver_options(args))
-    multistart(
-        job, args.guesses, first_seed=args.seed, jobs=args.jobs, progress=not args.no_progress
-    )
-    polish(
-        job,
-        top=args.polish,
-        intervals=args.polish_mesh,
+    search = find_optimal_gait(
+        morph,
+        cond,
+        guesses=args.guesses,
+        polish=args.polish,
+        polish_intervals=args.polish_mesh,
+        seed=args.seed,
+        out=args.out,
         jobs=args.jobs,
         progress=not args.no_progress,
+        **arguments.solver_options(args),
     )
-    summary = write_summary(ResultStore(args.out))
-    print(gait_table(summary))
-    best = summary["best"]
+    print(search.table())
+    best = search.best
     if best is not None:
-        store = ResultStore(args.out, best["folder"])
-        trajectory = load_trajectory(store.solution_path(best["seed"]))
         title = (
             f"{args.preset}, U'_H = {cond.speed}: {best['gait']}, "
             f"J_tot = {best['cost_of_transport']:.4f}"
         )
-        paths = save_gait_figures(
-            trajectory, args.out / "figures", threshold=args.threshold, title=title
-        )
+        paths = search.save_figures(title=title)
         print("figures:", ", ".join(str(p) for p in paths))
     print(f"results: {args.out / 'summary.json'}")
     return 0 if best is not None else 1
