@@ -17,6 +17,8 @@ FORBIDDEN = re.compile(
             r"\.\./" + "shared",
             "NOTES" + r"\.md",
             "NOTES " + "erratum",
+            "these " + "machines",
+            "here EGL " + "works",
         ]
     ),
     re.IGNORECASE,
