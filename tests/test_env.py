@@ -12,10 +12,13 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 from quadgym import PRESETS, Trajectory, preset  # noqa: E402
 from quadgym.dynamics import integrate_trunk  # noqa: E402
+from quadgym.envs.observation import QUADRUPED_OBSERVATION  # noqa: E402
 from quadgym.envs.quadruped_v0 import QuadrupedEnv, replay  # noqa: E402
 from quadgym.trajectory import HIND  # noqa: E402
 
 DATA = Path(__file__).parent / "data"
+#: The observation's blocks by name.
+OBS = QUADRUPED_OBSERVATION.slices()
 #: Polished optimiser solutions (48 intervals): Dalmatian singlefoot, Labrador trot.
 SOLUTIONS = [DATA / "dalmatian_singlefoot.npz", DATA / "labrador_trot.npz"]
 
@@ -224,8 +227,8 @@ def test_reset_options_start_from_a_given_state():
     }
     obs, _ = env.reset(seed=0, options=state)
     np.testing.assert_allclose(env.trunk_state(), state["trunk"], atol=1e-12)
-    np.testing.assert_array_equal(obs[21:25], [1, 0, 0, 1])
-    np.testing.assert_allclose(obs[17:21], state["force"])
+    np.testing.assert_array_equal(obs[OBS["contact"]], [1, 0, 0, 1])
+    np.testing.assert_allclose(obs[OBS["force"]], state["force"])
     with pytest.raises(ValueError, match="'foot'"):
         env.reset(options={"trunk": state["trunk"], "force": state["force"]})
     with pytest.raises(ValueError, match="swing"):
@@ -323,7 +326,7 @@ def test_a_lifted_foot_swings_for_min_swing_before_it_can_touch_down():
     # lifted at the end of the release step (t' = 0.02): touches down at t' = 0.12
     assert contacts == [False, False, False, False, False, True]
     obs, *_ = env.step(stand)
-    assert obs[28] == 0.0 and obs.shape == (32,)
+    assert obs[OBS["swing_readiness"]][0] == 0.0 and obs.shape == (32,)
 
 
 def test_step_moves_the_trunk_as_mj_step_does():
@@ -355,7 +358,7 @@ def test_step_moves_the_trunk_as_mj_step_does():
         # and no loaded leg ends a step longer than l'_max
         asked = env._standing_force + action[:4] * env.max_force > env.contact_threshold
         unloaded += int(np.count_nonzero(planted & asked & (info["force"] == 0.0)))
-        assert np.all(obs[5:9][info["force"] > 0.0] <= 1.0)
+        assert np.all(obs[OBS["leg_length"]][info["force"] > 0.0] <= 1.0)
         plain.qpos[:], plain.qvel[:], plain.time = qpos, qvel, time
         plain.mocap_pos[:] = env.data.mocap_pos  # the feet the step acted through
         plain.act[:] = start

@@ -13,6 +13,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 from quadgym import cost_of_transport  # noqa: E402
 from quadgym.envs.footfall_v0 import FootfallEnv  # noqa: E402
 from quadgym.envs.gait_generator import FootfallPattern, GeneratorGains  # noqa: E402
+from quadgym.envs.observation import QUADRUPED_OBSERVATION  # noqa: E402
 from quadgym.gait import analyse_gait, contact_intervals, duty_factors  # noqa: E402
 
 #: Hand-made patterns: a Labrador trot and a Dalmatian lateral-sequence walk.
@@ -165,7 +166,9 @@ def test_speed_conditioned_env_draws_its_speed_per_episode_and_observes_it():
     # the condition follows the Malinois stride relation D' = 1.04 + 1.36 U'_H (Table 2)
     assert obs[-1] == 0.8 and env.condition.speed == 0.8
     assert env.condition.stride_length == pytest.approx(1.04 + 1.36 * 0.8)
-    assert obs[27] == pytest.approx(env.condition.stride_length)
+    assert obs[QUADRUPED_OBSERVATION.slices()["target_x_velocity"]] == pytest.approx(
+        env.condition.stride_length
+    )
     with pytest.raises(ValueError, match=r"must be in speed_range \[0.5, 1.1\]"):
         env.reset(seed=0, options={"speed": 1.2})
     with pytest.raises(ValueError, match="needs a speed-conditioned env"):

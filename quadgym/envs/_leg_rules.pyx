@@ -4,10 +4,12 @@
 :class:`LegRules` holds the legs' state (forces, contacts, feet, liftoff times, limb powers,
 the time and the recorded history) and advances it by one env step: rules 1-4 of the env's
 class docstring around the MuJoCo steps, and the step's work and force-rate integrals. It
-works on views of the env's MjData arrays, so one env step is one call with no NumPy calls on
-four-number arrays; the arithmetic is that of the scalar Python it replaces, operation for
-operation, so results are the same to the bit. Units are the paper's normalised ones (l_B, T,
-m g) except where MuJoCo's (m, s, N) are named.
+writes the observation at the offsets of :data:`quadgym.envs.observation.QUADRUPED_OBSERVATION`
+and records the history in the columns of ``HISTORY_COLUMNS``. It works on views of the env's
+MjData arrays, so one env step is one call with no NumPy calls on four-number arrays; the
+arithmetic is that of the scalar Python it replaces, operation for operation, so results are
+the same to the bit. Units are the paper's normalised ones (l_B, T, m g) except where MuJoCo's
+(m, s, N) are named.
 """
 
 from libc.math cimport cos, sin, sqrt, fabs, isfinite, INFINITY, M_PI
@@ -18,9 +20,44 @@ import numpy as np
 #: mj_forwardSkip's skip stage to recompute everything, or only actuation and acceleration.
 cdef int _FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
 cdef int _FROM_ACTUATION = int(mujoco.mjtStage.mjSTAGE_VEL)
+from quadgym.envs.observation import QUADRUPED_OBSERVATION
+
 #: Columns of a history row: time [T], trunk state (6), forces (4) [m g], feet (4) [l_B].
-cdef int _ROW = 15
-cdef int _OBS = 32
+HISTORY_COLUMNS = {"time": slice(0, 1), "trunk": slice(1, 7), "force": slice(7, 11),
+                   "foot": slice(11, 15)}
+cdef int _TIME_COLUMN = HISTORY_COLUMNS["time"].start
+cdef int _TRUNK_COLUMN = HISTORY_COLUMNS["trunk"].start
+cdef int _FORCE_COLUMN = HISTORY_COLUMNS["force"].start
+cdef int _FOOT_COLUMN = HISTORY_COLUMNS["foot"].start
+cdef int _ROW = HISTORY_COLUMNS["foot"].stop
+
+#: The observation blocks that observe() writes, name -> size: exactly those of
+#: QUADRUPED_OBSERVATION (checked here), at the offsets it gives.
+_WRITTEN = {
+    "height": 1, "pitch": 1, "x_velocity": 1, "y_velocity": 1, "pitch_rate": 1,
+    "leg_length": 4, "leg_length_rate": 4, "foot_offset": 4, "force": 4, "contact": 4,
+    "phase_clock": 2, "target_x_velocity": 1, "swing_readiness": 4,
+}
+if QUADRUPED_OBSERVATION.sizes() != _WRITTEN:
+    raise ImportError(
+        f"LegRules.observe writes {_WRITTEN}, the observation structure is "
+        f"{QUADRUPED_OBSERVATION.sizes()}"
+    )
+_AT = QUADRUPED_OBSERVATION.offsets()
+cdef int _OBS = QUADRUPED_OBSERVATION.size
+cdef int _HEIGHT = _AT["height"]
+cdef int _PITCH = _AT["pitch"]
+cdef int _X_VELOCITY = _AT["x_velocity"]
+cdef int _Y_VELOCITY = _AT["y_velocity"]
+cdef int _PITCH_RATE = _AT["pitch_rate"]
+cdef int _LEG_LENGTH = _AT["leg_length"]
+cdef int _LEG_LENGTH_RATE = _AT["leg_length_rate"]
+cdef int _FOOT_OFFSET = _AT["foot_offset"]
+cdef int _FORCE = _AT["force"]
+cdef int _CONTACT = _AT["contact"]
+cdef int _PHASE_CLOCK = _AT["phase_clock"]
+cdef int _TARGET_X_VELOCITY = _AT["target_x_velocity"]
+cdef int _SWING_READINESS = _AT["swing_readiness"]
 
 
 cdef class LegRules:
@@ -35,7 +72,7 @@ cdef class LegRules:
         contact_threshold [m g]; min_swing [T].
         offset: shoulder/hip fore-aft offset from the COM [l_B] (hind negative).
         max_length: l'_max [l_B]; standing_force: F'_stand [m g].
-        obs_low, obs_high: the observation bounds (32,).
+        obs_low, obs_high: the observation bounds, (QUADRUPED_OBSERVATION.size,) each.
     """
 
     cdef object model, data, _args
@@ -51,8 +88,7 @@ cdef class LegRules:
     cdef double _max_length[4]
     cdef double _max_tendon[4]
     cdef double _standing[4]
-    cdef double _low[32]
-    cdef double _high[32]
+    cdef double[::1] _low, _high
     # state
     cdef readonly double time
     cdef double _force[4]
@@ -102,8 +138,10 @@ cdef class LegRules:
             self._max_length[i] = max_length[i]
             self._max_tendon[i] = max_length[i] * body_length
             self._standing[i] = standing_force[i]
-        for i in range(_OBS):
-            self._low[i], self._high[i] = obs_low[i], obs_high[i]
+        self._low = np.array(obs_low, dtype=np.float64)
+        self._high = np.array(obs_high, dtype=np.float64)
+        if self._low.shape[0] != _OBS or self._high.shape[0] != _OBS:
+            raise ValueError(f"obs_low and obs_high must hold {_OBS} bounds each")
         self._obs_array = np.zeros(_OBS)
         self._obs = self._obs_array
         self._history_array = np.empty((64, _ROW))
@@ -162,7 +200,8 @@ cdef class LegRules:
         return np.array([trunk[i] for i in range(6)])
 
     def history(self):
-        """(steps + 1, 15) samples so far: time, trunk state (6), forces (4), feet (4)."""
+        """(steps + 1, 15) samples so far, columns as HISTORY_COLUMNS: time, trunk state (6),
+        forces (4), feet (4)."""
         return np.array(self._history_array[: self._rows])
 
     # -- episode -------------------------------------------------------------------------------
@@ -192,7 +231,7 @@ cdef class LegRules:
         self.x_velocity = trunk[3]
 
     cdef void _append(self, row):
-        """Append a history row given as a sequence of 15 numbers."""
+        """Append a history row given as a sequence of 15 numbers (see HISTORY_COLUMNS)."""
         cdef Py_ssize_t j
         if self._rows == self._history.shape[0]:
             self._grow()
@@ -295,7 +334,7 @@ cdef class LegRules:
                 if ready[i]:
                     self._mocap[i, 2] = 0.0  # on the ground (see QuadrupedEnv._pose_swing_legs)
                 # the step's start sample acts through the new feet
-                self._history[self._rows - 1, 11 + i] = self._foot[i]
+                self._history[self._rows - 1, _FOOT_COLUMN + i] = self._foot[i]
         return planted
 
     cdef void _advance(self, double* start, double* target, bint moved):
@@ -350,11 +389,11 @@ cdef class LegRules:
             self._grow()
         cdef double[:, ::1] h = self._history
         cdef Py_ssize_t k = self._rows
-        h[k, 0] = self.time
+        h[k, _TIME_COLUMN] = self.time
         for i in range(6):
-            h[k, 1 + i] = trunk[i]
+            h[k, _TRUNK_COLUMN + i] = trunk[i]
         for i in range(4):
-            h[k, 7 + i], h[k, 11 + i] = self._force[i], self._foot[i]
+            h[k, _FORCE_COLUMN + i], h[k, _FOOT_COLUMN + i] = self._force[i], self._foot[i]
         self._rows += 1
 
     cdef bint _is_terminated(self, double* trunk):
@@ -369,29 +408,31 @@ cdef class LegRules:
         return trunk[1] + min(self._offset[0] * s, self._offset[2] * s) <= 0.0
 
     def observe(self):
-        """The observation (see QuadrupedEnv's docstring) at the current time."""
+        """The observation (QUADRUPED_OBSERVATION; see QuadrupedEnv's docstring) now."""
         cdef int i
         cdef double[::1] o = self._obs
         cdef double trunk[6]
         self._trunk(trunk)
         cdef double t = self.time, min_swing = self.min_swing, x = trunk[0]
         cdef double c = cos(trunk[2]), phase = 2 * M_PI * t, v
-        for i in range(5):
-            o[i] = trunk[1 + i]
+        o[_HEIGHT], o[_PITCH] = trunk[1], trunk[2]
+        o[_X_VELOCITY], o[_Y_VELOCITY], o[_PITCH_RATE] = trunk[3], trunk[4], trunk[5]
         for i in range(4):
-            o[17 + i] = self._force[i]
+            o[_FORCE + i] = self._force[i]
             if self._contact[i]:  # leg length, rate and foot are observed in stance only
-                o[5 + i] = self._ten_length[i] / self._max_tendon[i]
-                o[9 + i] = self._ten_velocity[i] * self._rate_scale
-                o[13 + i] = self._foot[i] - (x + self._offset[i] * c)
-                o[21 + i], o[28 + i] = 1.0, 0.0
+                o[_LEG_LENGTH + i] = self._ten_length[i] / self._max_tendon[i]
+                o[_LEG_LENGTH_RATE + i] = self._ten_velocity[i] * self._rate_scale
+                o[_FOOT_OFFSET + i] = self._foot[i] - (x + self._offset[i] * c)
+                o[_CONTACT + i], o[_SWING_READINESS + i] = 1.0, 0.0
             else:
-                o[5 + i] = o[9 + i] = o[13 + i] = o[21 + i] = 0.0
+                o[_LEG_LENGTH + i] = o[_LEG_LENGTH_RATE + i] = o[_FOOT_OFFSET + i] = 0.0
+                o[_CONTACT + i] = 0.0
                 if min_swing == 0.0:
-                    o[28 + i] = 1.0
-                else:  # swing readiness: time in swing (>= 0) / min_swing, at most 1
-                    o[28 + i] = min((t - self._lifted_at[i]) / min_swing, 1.0)
-        o[25], o[26], o[27] = sin(phase), cos(phase), self.stride_length
+                    o[_SWING_READINESS + i] = 1.0
+                else:  # time in swing (>= 0) / min_swing, at most 1
+                    o[_SWING_READINESS + i] = min((t - self._lifted_at[i]) / min_swing, 1.0)
+        o[_PHASE_CLOCK], o[_PHASE_CLOCK + 1] = sin(phase), cos(phase)
+        o[_TARGET_X_VELOCITY] = self.stride_length
         for i in range(_OBS):  # clipped to the bounds as np.clip does (NaN stays NaN)
             v = o[i]
             if v < self._low[i]:

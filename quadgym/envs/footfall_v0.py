@@ -9,12 +9,40 @@ import numpy as np
 from gymnasium import spaces
 
 from quadgym.envs.gait_generator import FootfallPattern, ForceProfileGenerator, GeneratorGains
+from quadgym.envs.observation import ObservationBlock, ObservationStructure
 from quadgym.envs.quadruped_v0 import QuadrupedEnv
 from quadgym.trajectory import Trajectory
 
-__all__ = ["FootfallEnv"]
+__all__ = ["FOOTFALL_EXTRAS", "FootfallEnv"]
 
 _FIELDS = tuple(f.name for f in fields(FootfallPattern))
+
+#: What FootfallEnv appends to QuadrupedEnv's observation; the last block ("speed") only when
+#: the env is speed-conditioned (``speed_range``).
+FOOTFALL_EXTRAS = ObservationStructure(
+    (
+        ObservationBlock(
+            "previous_action",
+            len(_FIELDS),
+            "previous stride's action (0 before first)",
+            "1",
+            1.0,
+            signed=True,
+        ),
+        ObservationBlock(
+            "previous_speed", 1, "its mean fore-aft speed / D' (1 before first)", "1", 3.0
+        ),
+        ObservationBlock(
+            "touchdown_trim",
+            1,
+            "the generator's touchdown trim",
+            "l_B",
+            ForceProfileGenerator.TRIM_MAX,
+            signed=True,
+        ),
+        ObservationBlock("speed", 1, "target speed U'_H (Eq 28; speed_range only)", "1", 10.0),
+    )
+)
 
 
 class FootfallEnv(gym.Env):
@@ -50,10 +78,16 @@ class FootfallEnv(gym.Env):
     ## Observation space
     ``Box(low, high, (41,), float64)``: QuadrupedEnv's 32-entry observation at the stride's
     start (trunk state, legs, contacts, phase clock, target D', swing readiness; see its
-    table), then the previous stride's action (7 entries, 0 before the first), its mean
-    fore-aft speed / D' (1 before the first, clipped to [0, 3]) and the generator's touchdown
-    trim [l_B] (+-0.3). With ``speed_range``, a 42nd entry: the episode's target speed U'_H
-    (Eq 28), in [0, 10].
+    table), then the blocks of :data:`FOOTFALL_EXTRAS` below, clipped to their bounds; the
+    42nd entry, the episode's target speed, only with ``speed_range``.
+    ``observation_structure`` (block name -> size) names all blocks.
+
+    | Num   | Name            | Observation                                   | Unit | Bound   |
+    |-------|-----------------|-----------------------------------------------|------|---------|
+    | 32-38 | previous_action | previous stride's action (0 before first)     | 1    | +-1     |
+    | 39    | previous_speed  | its mean fore-aft speed / D' (1 before first) | 1    | [0, 3]  |
+    | 40    | touchdown_trim  | the generator's touchdown trim                | l_B  | +-0.3   |
+    | 41    | speed           | target speed U'_H (Eq 28; speed_range only)   | 1    | [0, 10] |
 
     ## Rewards
     Per stride, with J the stride's work + force-rate cost per D' (the sum of QuadrupedEnv's
@@ -130,14 +164,18 @@ class FootfallEnv(gym.Env):
         # the fastest speed first: its observation bounds (10 D') contain the slower ones'
         self._build(None if self.speed_range is None else self.speed_range[1])
         self.action_space = spaces.Box(-1.0, 1.0, (len(_FIELDS),), np.float32)
+        extras = FOOTFALL_EXTRAS.blocks
+        if self.speed_range is None:  # the target speed is observed only when it varies
+            extras = tuple(b for b in extras if b.name != "speed")
+        self._extras = ObservationStructure(extras)
+        self._extra_low, self._extra_high = self._extras.bounds()
         base = self.base.observation_space
-        trim = ForceProfileGenerator.TRIM_MAX
-        extra_low, extra_high = [0.0, -trim], [3.0, trim]
-        if self.speed_range is not None:
-            extra_low, extra_high = [*extra_low, 0.0], [*extra_high, 10.0]
-        low = np.concatenate([base.low, -np.ones(len(_FIELDS)), extra_low])
-        high = np.concatenate([base.high, np.ones(len(_FIELDS)), extra_high])
-        self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        self.observation_structure = {**self.base.observation_structure, **self._extras.sizes()}
+        self.observation_space = spaces.Box(
+            np.concatenate([base.low, self._extra_low]),
+            np.concatenate([base.high, self._extra_high]),
+            dtype=np.float64,
+        )
         self._previous = np.zeros(len(_FIELDS))
         self._speed, self._first = 1.0, True
         #: The pattern whose stride the reset state is the start of: the middle of each range.
@@ -214,11 +252,14 @@ class FootfallEnv(gym.Env):
         return self._get_obs(obs), sum(terms.values()), terminated, False, info
 
     def _get_obs(self, base_obs: np.ndarray) -> np.ndarray:
-        speed = min(max(self._speed, 0.0), 3.0)
-        extra = [speed, self.generator.trim]
-        if self.speed_range is not None:
-            extra.append(self.condition.speed)
-        return np.concatenate([base_obs, self._previous, extra])
+        values = {
+            "previous_action": self._previous,
+            "previous_speed": self._speed,
+            "touchdown_trim": self.generator.trim,
+            "speed": self.condition.speed,
+        }
+        extra = np.concatenate([np.atleast_1d(values[b.name]) for b in self._extras.blocks])
+        return np.concatenate([base_obs, np.clip(extra, self._extra_low, self._extra_high)])
 
     def trajectory(self) -> Trajectory:
         """The episode so far, one sample per QuadrupedEnv step (see its ``trajectory``)."""

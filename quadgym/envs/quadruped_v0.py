@@ -10,15 +10,15 @@ import numpy as np
 from gymnasium import spaces
 from scipy.interpolate import interp1d
 
-from quadgym.envs._leg_rules import LegRules
+from quadgym.envs._leg_rules import HISTORY_COLUMNS, LegRules
 from quadgym.envs.mjcf import GRAVITY, make_xml
+from quadgym.envs.observation import QUADRUPED_OBSERVATION
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
 from quadgym.trajectory import HIND, Trajectory
 
 __all__ = ["QuadrupedEnv", "replay"]
 
-_OBS_SIZE = 32
 #: What NaN entries of an action are replaced by: no force, no touchdown offset.
 _NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
 
@@ -90,24 +90,28 @@ class QuadrupedEnv(gym.Env):
     raises ``ValueError``.
 
     ## Observation space
-    ``Box(low, high, (32,), float64)``; the x position is excluded. Observations are clipped to
-    the bounds below (states that reach them are terminal or implausible).
+    ``Box(low, high, (32,), float64)``, the x position excluded. Its structure as data is
+    :data:`quadgym.envs.observation.QUADRUPED_OBSERVATION`; ``observation_structure`` (block
+    name -> size, as in Gymnasium's v5 MuJoCo envs) names the blocks. Blocks of four are per
+    limb: LH, RH, LF, RF. D' is also the target mean speed in l_B / T (one stride per T).
+    Observations are clipped to the bounds below (states that reach them are terminal or
+    implausible).
 
-    | Num   | Observation                                              | Unit     | Bound     |
-    |-------|----------------------------------------------------------|----------|-----------|
-    | 0     | COM height y'                                            | l_B      | [0, 3]    |
-    | 1     | pitch theta (shoulder up > 0)                            | rad      | +-pi      |
-    | 2     | fore-aft velocity x'dot                                  | l_B / T  | +-10 D'   |
-    | 3     | vertical velocity y'dot                                  | l_B / T  | +-10 D'   |
-    | 4     | pitch rate theta dot                                     | rad / T  | +-20 pi   |
-    | 5-8   | leg length / l'_max of LH, RH, LF, RF (0 in swing)       | 1        | [0, 2]    |
-    | 9-12  | leg length rate l'dot (0 in swing)                       | l_B / T  | +-10 D'   |
-    | 13-16 | foot x' minus shoulder/hip x' (0 in swing)               | l_B      | +-2       |
-    | 17-20 | axial force F'                                           | m g      | [0, F'max]|
-    | 21-24 | contact flags (1 planted, 0 swing)                       | 1        | [0, 1]    |
-    | 25-26 | phase clock sin(2 pi t'), cos(2 pi t')                   | 1        | +-1       |
-    | 27    | target mean fore-aft speed D' (one stride per T)         | l_B / T  | [0, 10]   |
-    | 28-31 | swing readiness: time in swing / min_swing (0 planted)   | 1        | [0, 1]    |
+    | Num   | Name              | Observation                            | Unit    | Bound      |
+    |-------|-------------------|----------------------------------------|---------|------------|
+    | 0     | height            | COM height y'                          | l_B     | [0, 3]     |
+    | 1     | pitch             | pitch theta (shoulder up > 0)          | rad     | +-pi       |
+    | 2     | x_velocity        | fore-aft velocity x'dot                | l_B / T | +-10 D'    |
+    | 3     | y_velocity        | vertical velocity y'dot                | l_B / T | +-10 D'    |
+    | 4     | pitch_rate        | pitch rate theta dot                   | rad / T | +-20 pi    |
+    | 5-8   | leg_length        | leg length / l'_max (0 in swing)       | 1       | [0, 2]     |
+    | 9-12  | leg_length_rate   | leg length rate l'dot (0 in swing)     | l_B / T | +-10 D'    |
+    | 13-16 | foot_offset       | foot x' - shoulder/hip x' (0 in swing) | l_B     | +-2        |
+    | 17-20 | force             | axial leg force F'                     | m g     | [0, F'max] |
+    | 21-24 | contact           | contact flag (1 planted, 0 swing)      | 1       | [0, 1]     |
+    | 25-26 | phase_clock       | sin(2 pi t'), cos(2 pi t')             | 1       | +-1        |
+    | 27    | target_x_velocity | target mean fore-aft speed D'          | l_B / T | [0, 10]    |
+    | 28-31 | swing_readiness   | time in swing / min_swing (0 planted)  | 1       | [0, 1]     |
 
     ## Rewards
     Per env step k, from t'_k to t'_k+1 = t'_k + dt' [T], with F' and l'dot at both ends:
@@ -249,7 +253,10 @@ class QuadrupedEnv(gym.Env):
         self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
-        self._obs_low, self._obs_high = self._observation_bounds()
+        self.observation_structure = QUADRUPED_OBSERVATION.sizes()
+        self._obs_low, self._obs_high = QUADRUPED_OBSERVATION.bounds(
+            stride_length=self.condition.stride_length, max_force=self.max_force
+        )
         self.observation_space = spaces.Box(self._obs_low, self._obs_high, dtype=np.float64)
         self._legs = LegRules(
             self.model,
@@ -274,20 +281,6 @@ class QuadrupedEnv(gym.Env):
         )
         self._renderer = None
         self._reset_state(self._standing())
-
-    def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """Bounds of the observation table in the class docstring."""
-        v, pi = 10.0 * self.condition.stride_length, math.pi
-        high = np.array(
-            [3.0, pi, v, v, 20 * pi, *[2.0] * 4, *[v] * 4, *[2.0] * 4]
-            + [self.max_force] * 4
-            + [1.0] * 6
-            + [10.0]
-            + [1.0] * 4
-        )
-        low = -high
-        low[[0, *range(5, 9), *range(17, 25), *range(27, 32)]] = 0.0
-        return low, high
 
     # -- units and kinematics ------------------------------------------------------------------
     @property
@@ -451,8 +444,10 @@ class QuadrupedEnv(gym.Env):
         :func:`quadgym.cost.cost_of_transport` of it reproduces the env's cost terms.
         """
         h = self._legs.history()
-        time, trunk, force, foot = h[:, 0], h[:, 1:7], h[:, 7:11], h[:, 11:15]
-        return Trajectory(time, trunk, force, foot, self.morphology, self.condition)
+        time, trunk, force, foot = (
+            h[:, HISTORY_COLUMNS[c]] for c in ("time", "trunk", "force", "foot")
+        )
+        return Trajectory(time[:, 0], trunk, force, foot, self.morphology, self.condition)
 
     # -- rendering -----------------------------------------------------------------------------
     def render(self):
