@@ -12,8 +12,9 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 from quadgym import PRESETS, Trajectory, preset  # noqa: E402
 from quadgym.dynamics import integrate_trunk  # noqa: E402
+from quadgym.envs.force_replay import replay_forces  # noqa: E402
 from quadgym.envs.observation import QUADRUPED_OBSERVATION  # noqa: E402
-from quadgym.envs.quadruped_v0 import QuadrupedEnv, replay  # noqa: E402
+from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
 from quadgym.trajectory import HIND  # noqa: E402
 
 DATA = Path(__file__).parent / "data"
@@ -120,7 +121,7 @@ def _handmade_trot(name: str) -> Trajectory:
 
 
 def _replay_errors(traj: Trajectory) -> tuple[float, float]:
-    sim = replay(traj)
+    sim = replay_forces(traj)
     err = np.abs(sim.trunk - traj.trunk)
     return float(err[:, :2].max()), float(err[:, 2].max())
 

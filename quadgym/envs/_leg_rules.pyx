@@ -2,8 +2,8 @@
 """The leg rules of :class:`quadgym.envs.quadruped_v0.QuadrupedEnv`, compiled.
 
 :class:`LegRules` holds the legs' state (forces, contacts, feet, liftoff times, limb powers,
-the time and the recorded history) and advances it by one env step: rules 1-4 of the env's
-class docstring around the MuJoCo steps, and the step's work and force-rate integrals. It
+the time and the recorded history) and advances it by one env step: rules 1-4 of
+:mod:`quadgym.envs.legs` around the MuJoCo steps, and the step's work and force-rate integrals. It
 writes the observation at the offsets of :data:`quadgym.envs.observation.QUADRUPED_OBSERVATION`
 and records the history in the columns of ``HISTORY_COLUMNS``. It works on views of the env's
 MjData arrays, so one env step is one call with no NumPy calls on four-number arrays; the
@@ -61,7 +61,7 @@ cdef int _SWING_READINESS = _AT["swing_readiness"]
 
 
 cdef class LegRules:
-    """Rules 1-4 and the cost quadratures of one env step (see QuadrupedEnv's docstring).
+    """Rules 1-4 (see :mod:`quadgym.envs.legs`) and the cost quadratures of one env step.
 
     Args (all per limb LH, RH, LF, RF where a sequence):
         model, data: the env's MjModel and MjData.
@@ -332,7 +332,7 @@ cdef class LegRules:
             for i in range(4):
                 self._mocap[i, 0] = self._foot[i] * lb
                 if ready[i]:
-                    self._mocap[i, 2] = 0.0  # on the ground (see QuadrupedEnv._pose_swing_legs)
+                    self._mocap[i, 2] = 0.0  # on the ground (see QuadrupedRenderer.pose_swing_legs)
                 # the step's start sample acts through the new feet
                 self._history[self._rows - 1, _FOOT_COLUMN + i] = self._foot[i]
         return planted

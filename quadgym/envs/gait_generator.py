@@ -254,13 +254,13 @@ class ForceProfileGenerator:
         shape = np.where(tau < 1.0, np.sin(math.pi * np.clip(tau, 0.0, 1.0)), 0.0)
 
         trunk = env.trunk_state()
-        height = env._attachment_y()
+        height = env.attachment_y()
         climb = trunk[4] + env._offset * math.cos(trunk[2]) * trunk[5]
         lmax, d = self._max_length, env.condition.stride_length
         support = 1.0 + g.height * (p.heights() * lmax - height) / lmax - g.damping * climb / lmax
         amplitude = math.pi * self._pair_mass / (4.0 * self._duty)
         lean = (
-            np.clip((env._attachment_x() - env.foot_positions()) / lmax, -1.0, 1.0) * env.contacts()
+            np.clip((env.attachment_x() - env.foot_positions()) / lmax, -1.0, 1.0) * env.contacts()
         )
         speed_error = (d - trunk[3]) / d
         force = amplitude * np.maximum(support, 0.0) * shape + g.speed * shape * lean * speed_error

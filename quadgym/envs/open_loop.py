@@ -1,4 +1,5 @@
-"""Drive a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv` open loop from a trajectory.
+"""Drive a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv` open loop from a trajectory, by its
+actions and through its leg rules.
 
 A trajectory (an optimiser solution, or any periodic stride) becomes a start state for
 ``env.reset(options=...)`` and, per env step, the action that asks the env's leg rules for the
@@ -11,6 +12,10 @@ reproduce the trajectory, and how fast an open-loop gait drifts. Started at the 
 first state the replay drifts off its gait within a few strides (the Labrador trot falls in its
 third); :func:`quadgym.envs.periodic.periodic_orbit` finds the start state on the env's own
 periodic orbit of the replay, from which it holds until its instability has grown.
+
+The other open-loop replay, :func:`quadgym.envs.force_replay.replay_forces`, bypasses the env
+and its rules: it imposes the trajectory's forces on the bare MuJoCo model, to check the model
+against Eq 6.
 """
 
 from __future__ import annotations
@@ -24,7 +29,8 @@ __all__ = ["OpenLoop"]
 
 
 class OpenLoop:
-    """The start state and per-step actions that replay ``trajectory`` (one stride) in ``env``.
+    """The start state and per-step actions that replay ``trajectory`` (one stride) in ``env``
+    through its leg rules.
 
     Args:
         env: the unwrapped env; its condition should be the trajectory's.

@@ -8,19 +8,18 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 from gymnasium import spaces
-from scipy.interpolate import interp1d
 
 from quadgym.envs._leg_rules import HISTORY_COLUMNS, LegRules
+from quadgym.envs.legs import FORCE_COMMAND, TOUCHDOWN_OFFSET, limb_constants, sanitise_action
 from quadgym.envs.mjcf import GRAVITY, make_xml
 from quadgym.envs.observation import QUADRUPED_OBSERVATION
+from quadgym.envs.rendering import QuadrupedRenderer
+from quadgym.envs.start_state import reset_arrays, standing_start
 from quadgym.morphology import Condition, Morphology
 from quadgym.morphology import preset as _lookup_preset
-from quadgym.trajectory import HIND, Trajectory
+from quadgym.trajectory import Trajectory
 
-__all__ = ["QuadrupedEnv", "replay"]
-
-#: What NaN entries of an action are replaced by: no force, no touchdown offset.
-_NEUTRAL_ACTION = np.array([-1.0] * 4 + [0.0] * 4)
+__all__ = ["QuadrupedEnv"]
 
 
 class QuadrupedEnv(gym.Env):
@@ -52,32 +51,13 @@ class QuadrupedEnv(gym.Env):
     | 0-3 | axial force command of LH, RH, LF, RF               | see below [m g]              |
     | 4-7 | touchdown offset of LH, RH, LF, RF                  | a * max_touchdown_offset[l_B]|
 
-    Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride`` [T]):
-
-    1. Touchdown: a foot in swing touches down at the start of the step when its command is
-       > ``contact_threshold``, it has been in swing for at least ``min_swing`` [T] and its
-       shoulder/hip is lower than l'_max; the anchor is placed
-       at (x'_attach + offset, 0), the offset clipped to the leg's reach
-       +-sqrt(l'_max^2 - y'_attach^2), and stays there until liftoff.
-    2. Force: the axial force F' is continuous and ramps linearly over the step from its value
-       at the step's start to its target: the command for a planted foot whose command is
-       > ``contact_threshold``, else 0 (a swing leg's force is 0). So F'dot is finite and
-       penalised. MuJoCo integrates this exactly (the actuator's control is the force rate).
-    3. Eq 7: if a loaded leg would end the step longer than its standing length l'_max, the
-       step is re-run with that leg's target 0; so F' = 0 wherever l' > l'_max at the step
-       boundaries (as the optimiser enforces Eq 7 at its collocation points). The force then
-       falls to 0 within one step, which the force-rate term charges as (dF')^2 / dt': a
-       penalty that grows as the step shrinks, so a policy learns to unload before full
-       extension.
-    4. Liftoff: a planted foot whose force is 0 at the end of a step lifts off.
-
-    The rules, the cost quadratures and the observation run compiled
-    (:class:`quadgym.envs._leg_rules.LegRules`, Cython, on views of ``data``); each MuJoCo step
-    is ``mj_step``'s to the bit.
-
-    ``min_swing`` is not part of the paper's model, whose massless legs swing in no time: it
-    keeps a policy from re-planting a foot every step (PPO does exactly that without it,
-    measured). The optimiser's optima swing for 0.3-0.5 T, so the default 0.15 T excludes none.
+    Each limb follows the leg rules of :mod:`quadgym.envs.legs` per env step (dt' =
+    ``frame_skip`` / ``substeps_per_stride`` [T]): 1. a foot in swing for ``min_swing`` [T] or
+    more touches down where the offset asks when its command is > ``contact_threshold`` and
+    its shoulder/hip is lower than l'_max; 2. the force ramps linearly over the step to the
+    command of a planted foot (0 in swing), so F'dot is finite and penalised; 3. Eq 7: a loaded
+    leg that would end the step longer than l'_max is unloaded instead; 4. a planted foot whose
+    force ends the step at 0 lifts off.
 
     The force command is F'_cmd = clip(F'_stand + a F'_max, 0, F'_max), with F'_stand the leg's
     share of body weight when standing on all four (m'_H / 2 hind, m'_F / 2 fore): a = 0 holds
@@ -146,7 +126,8 @@ class QuadrupedEnv(gym.Env):
     All four feet planted below their shoulder/hip, hip at 0.95 l'_Hmax and shoulder at
     0.95 l'_Fmax above ground, fore-aft speed D' [l_B/T], each leg carrying half its pair's
     static share (m'_H / 2 hind, m'_F / 2 fore). Uniform noise of +-``reset_noise_scale`` is
-    added to each of the six trunk states (normalised units).
+    added to each of the six trunk states (normalised units). See
+    :mod:`quadgym.envs.start_state`.
 
     ``reset(options=...)`` starts from a given state instead (no noise): ``"trunk"`` (6,) as
     :meth:`trunk_state`, ``"foot"`` (4,) fore-aft foot positions [l_B], ``"force"`` (4,) axial
@@ -245,12 +226,7 @@ class QuadrupedEnv(gym.Env):
         self._weight = self.mass * GRAVITY
         self._c1 = self.condition.force_rate_coefficient(self.morphology)
         self.dt_normalised = self.frame_skip / self.substeps_per_stride  # [T]
-        self._max_length = np.where(
-            HIND, self.morphology.hind_leg_length, self.morphology.fore_leg_length
-        )
-        m = self.morphology
-        self._standing_force = np.where(HIND, m.hind_mass / 2, m.fore_mass / 2)  # [m g]
-        self._offset = np.where(HIND, -self.morphology.hip_offset, self.morphology.shoulder_offset)
+        self._offset, self._max_length, self._standing_force = limb_constants(self.morphology)
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
         self.observation_structure = QUADRUPED_OBSERVATION.sizes()
@@ -280,7 +256,7 @@ class QuadrupedEnv(gym.Env):
             obs_high=self._obs_high,
         )
         self._renderer = None
-        self._reset_state(self._standing())
+        self._reset_state(standing_start(self.morphology, self.condition))
 
     # -- units and kinematics ------------------------------------------------------------------
     @property
@@ -310,39 +286,19 @@ class QuadrupedEnv(gym.Env):
         its last stance's)."""
         return self._legs.foot
 
-    def _attachment_x(self) -> np.ndarray:
+    def attachment_x(self) -> np.ndarray:
         """(4,) fore-aft shoulder/hip positions [l_B] (Eq 2-3)."""
         q = self.data.qpos
         return q[0] / self._lb + self._offset * math.cos(q[2])
 
-    def _attachment_y(self) -> np.ndarray:
+    def attachment_y(self) -> np.ndarray:
         """(4,) shoulder/hip heights [l_B] (Eq 2-3)."""
         q = self.data.qpos
         return q[1] / self._lb + self._offset * math.sin(q[2])
 
     # -- episode -------------------------------------------------------------------------------
-    def _standing(self, noise: np.ndarray | None = None) -> dict:
-        """The default starting state (see the class docstring) as reset options."""
-        m = self.morphology
-        h = 0.95
-        theta = math.asin(max(-1.0, min(1.0, h * (m.fore_leg_length - m.hind_leg_length))))
-        y = m.fore_mass * h * m.fore_leg_length + m.hind_mass * h * m.hind_leg_length
-        trunk = np.array([0.0, y, theta, self.condition.stride_length, 0.0, 0.0])
-        if noise is not None:
-            trunk = trunk + noise
-        attach_x = trunk[0] + self._offset * math.cos(theta)
-        return {"trunk": trunk, "foot": attach_x, "force": self._standing_force}
-
     def _reset_state(self, options: dict):
-        trunk = _option(options, "trunk", 6)
-        force = _option(options, "force", 4)
-        foot = _option(options, "foot", 4)
-        contact = options.get("contact")
-        contact = force > 0 if contact is None else np.array(contact, dtype=bool).reshape(-1)
-        if contact.shape != (4,):
-            raise ValueError(f"options['contact'] must be 4 flags, got {options['contact']!r}")
-        if force.min() < 0 or force[~contact].any():
-            raise ValueError("options['force'] must be >= 0, and 0 for feet in swing")
+        trunk, force, foot, contact = reset_arrays(options)
         self._legs.reset(trunk, force, foot, contact)
         self._stride_index = 0
         self._stride_work = self._stride_rate = 0.0
@@ -354,40 +310,21 @@ class QuadrupedEnv(gym.Env):
             self._reset_state(options)
         else:
             s = self.reset_noise_scale
-            self._reset_state(self._standing(self.np_random.uniform(-s, s, size=6)))
+            noise = self.np_random.uniform(-s, s, size=6)
+            self._reset_state(standing_start(self.morphology, self.condition, noise))
         return self._get_obs(), self._get_info()
-
-    def _sanitise(self, action) -> list[float]:
-        """The action as 8 floats, NaN replaced by the neutral value and clipped to [-1, 1]."""
-        if isinstance(action, np.ndarray) and action.shape == (8,) and action.dtype.char in "fd":
-            values = action.tolist()  # float32 and float64 convert to float exactly
-        else:
-            a = np.asarray(action, dtype=np.float64).reshape(-1)
-            if a.shape != (8,):
-                raise ValueError(f"action must have 8 entries, got shape {np.shape(action)}")
-            values = a.tolist()
-        # a finite sum rules out NaN and +-inf, so that min and max then compare correctly
-        if math.isfinite(sum(values)) and min(values) >= -1.0 and max(values) <= 1.0:
-            return values
-        a = np.array(values)
-        nan = np.isnan(a)
-        a[nan] = _NEUTRAL_ACTION[nan]
-        return np.clip(a, -1.0, 1.0, out=a).tolist()
 
     def action_for(self, force, offset) -> np.ndarray:
         """The action asking for axial forces ``force`` [m g] and touchdown offsets ``offset``
         [l_B] (each (4,)), clipped to the action space."""
-        a = np.concatenate(
-            [
-                (np.asarray(force, float) - self._standing_force) / self.max_force,
-                np.asarray(offset, float) / self.max_touchdown_offset,
-            ]
-        )
+        a = np.empty(8)
+        a[FORCE_COMMAND] = (np.asarray(force, float) - self._standing_force) / self.max_force
+        a[TOUCHDOWN_OFFSET] = np.asarray(offset, float) / self.max_touchdown_offset
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
     def step(self, action):
         legs = self._legs
-        work, rate = legs.step(self._sanitise(action))  # rules 1-4, see the class docstring
+        work, rate = legs.step(sanitise_action(action))  # rules 1-4 of quadgym.envs.legs
         d, dt, terminated = self.condition.stride_length, self.dt_normalised, legs.terminated
         reward_cost = -self.cost_weight * (work + rate) / d
         reward_speed = -self.speed_weight * ((legs.x_velocity - d) / d) ** 2 * dt
@@ -455,88 +392,10 @@ class QuadrupedEnv(gym.Env):
             gym.logger.warn("render() called without render_mode; returning None")
             return None
         if self._renderer is None:
-            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
-
-            cam = {
-                "trackbodyid": 1,
-                "distance": 3.0 * self._lb,
-                "elevation": -10.0,
-                "azimuth": 90.0,
-                "lookat": np.array([0.0, 0.0, 0.4 * self._lb]),
-            }
-            self._renderer = MujocoRenderer(
-                self.model, self.data, cam, width=self.width, height=self.height
-            )
-        self._pose_swing_legs()
-        return self._renderer.render(self.render_mode)
-
-    def _pose_swing_legs(self) -> None:
-        """Hang each swing leg's (force-free) anchor below its shoulder/hip, for drawing only.
-
-        A swing leg carries no force and its tendon is not observed, so moving its anchor does
-        not change the motion; planted anchors stay where they are.
-        """
-        swing = ~self._legs.contact
-        if swing.any():
-            hang = np.maximum(self._attachment_y() - 0.8 * self._max_length, 0.0)
-            pos = self.data.mocap_pos
-            pos[swing, 0] = self._attachment_x()[swing] * self._lb
-            pos[swing, 2] = hang[swing] * self._lb
-            mujoco.mj_forward(self.model, self.data)
+            self._renderer = QuadrupedRenderer(self)
+        return self._renderer.render()
 
     def close(self):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
-
-
-def _option(options: dict, key: str, size: int) -> np.ndarray:
-    """``options[key]`` as a finite float array of shape (size,), or a ValueError."""
-    if key not in options:
-        raise ValueError(f"reset options need {key!r} (shape ({size},)), got {sorted(options)}")
-    value = np.array(options[key], dtype=float).reshape(-1)
-    if value.shape != (size,) or not np.isfinite(value).all():
-        raise ValueError(f"options[{key!r}] must be {size} finite numbers, got {options[key]!r}")
-    return value
-
-
-def replay(
-    trajectory: Trajectory, substeps_per_stride: int = 1000, mass: float = 1.0
-) -> Trajectory:
-    """Simulate ``trajectory``'s forces and feet open loop in MuJoCo from its first trunk state.
-
-    On each MuJoCo step (RK4, dt' = 1 / ``substeps_per_stride``) the force ramps linearly
-    between the trajectory's forces interpolated at the step's ends (the actuator's control is
-    the force rate), and each foot is that of the trajectory's sample at or before the step's
-    start. No feedback or stabilisation is applied; Eq 7 is not enforced (the forces are taken
-    as given). The simulated states are interpolated linearly onto ``trajectory.time``.
-
-    Returns:
-        A Trajectory with the simulated trunk and the input forces and feet.
-    """
-    m, c = trajectory.morphology, trajectory.condition
-    f_max = max(1.0, float(np.max(trajectory.force)) * 1.01)
-    model = mujoco.MjModel.from_xml_string(make_xml(m, c, mass, f_max, substeps_per_stride))
-    data = mujoco.MjData(model)
-    period, lb, weight = c.period_seconds(m, GRAVITY), m.body_length, mass * GRAVITY
-    t = trajectory.time
-    x0 = trajectory.trunk[0]
-    s = lb / period
-    data.qpos[:] = [x0[0] * lb, x0[1] * lb, x0[2]]
-    data.qvel[:] = [x0[3] * s, x0[4] * s, x0[5] / period]
-    dt = 1.0 / substeps_per_stride
-    n = int(math.ceil((t[-1] - t[0]) / dt - 1e-9))
-    grid = np.minimum(t[0] + dt * np.arange(n + 1), t[-1])
-    force = np.clip(interp1d(t, trajectory.force, axis=0, assume_sorted=True)(grid), 0.0, None)
-    foot = interp1d(t, trajectory.foot, axis=0, kind="previous", assume_sorted=True)(grid)
-    states = np.empty((n + 1, 6))
-    states[0] = x0
-    for k in range(n):
-        data.mocap_pos[:, 0] = foot[k] * lb
-        data.act[:] = force[k] * weight
-        data.ctrl[:] = (force[k + 1] - force[k]) * weight / model.opt.timestep
-        mujoco.mj_step(model, data)
-        q, v = data.qpos, data.qvel
-        states[k + 1] = [q[0] / lb, q[1] / lb, q[2], v[0] / s, v[1] / s, v[2] * period]
-    sim = np.stack([np.interp(t, grid, states[:, j]) for j in range(6)], axis=1)
-    return Trajectory(t, sim, trajectory.force, trajectory.foot, m, c, trajectory.force_rate)

@@ -17,14 +17,28 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from quadgym.envs.legs import FORCE_COMMAND, TOUCHDOWN_OFFSET
 from quadgym.envs.quadruped_v0 import QuadrupedEnv
+from quadgym.trajectory import LIMBS
 
 __all__ = ["SymmetricGait", "make_symmetric"]
 
+
+def _entries(limbs: tuple[str, str]) -> np.ndarray:
+    """The entries of QuadrupedEnv's action that command ``limbs``: forces, then offsets."""
+    return np.array(
+        [
+            block.start + LIMBS.index(limb)
+            for block in (FORCE_COMMAND, TOUCHDOWN_OFFSET)
+            for limb in limbs
+        ]
+    )
+
+
 #: Action entries of the left limbs in QuadrupedEnv's action: LH, LF forces, LH, LF offsets.
-_LEFT = np.array([0, 2, 4, 6])
+_LEFT = _entries(("LH", "LF"))
 #: ... and of the right limbs they drive: RH, RF forces, RH, RF offsets.
-_RIGHT = np.array([1, 3, 5, 7])
+_RIGHT = _entries(("RH", "RF"))
 
 
 class SymmetricGait(gym.ActionWrapper):

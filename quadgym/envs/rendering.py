@@ -1,0 +1,59 @@
+"""Drawing a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv`: Gymnasium's MuJoCo renderer with a
+side camera that tracks the trunk, and the swing legs hung below their shoulders and hips."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from quadgym.envs.legs import limb_constants
+
+__all__ = ["QuadrupedRenderer"]
+
+
+class QuadrupedRenderer:
+    """Frames of ``env`` in its ``render_mode`` (``"rgb_array"``), ``env.width`` x ``env.height``.
+
+    The camera looks at the sagittal plane from the side, 3 l_B away, and follows the trunk.
+    """
+
+    def __init__(self, env):
+        from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
+
+        self.env = env
+        lb = env.morphology.body_length
+        camera = {
+            "trackbodyid": 1,
+            "distance": 3.0 * lb,
+            "elevation": -10.0,
+            "azimuth": 90.0,
+            "lookat": np.array([0.0, 0.0, 0.4 * lb]),
+        }
+        self._max_length = limb_constants(env.morphology).max_length
+        self._renderer = MujocoRenderer(
+            env.model, env.data, camera, width=env.width, height=env.height
+        )
+
+    def render(self) -> np.ndarray:
+        """The current frame (swing legs posed first, see :meth:`pose_swing_legs`)."""
+        self.pose_swing_legs()
+        return self._renderer.render(self.env.render_mode)
+
+    def pose_swing_legs(self) -> None:
+        """Hang each swing leg's (force-free) anchor below its shoulder/hip, for drawing only.
+
+        A swing leg carries no force and its tendon is not observed, so moving its anchor does
+        not change the motion; planted anchors stay where they are.
+        """
+        env = self.env
+        swing = ~env.contacts()
+        if swing.any():
+            lb = env.morphology.body_length
+            hang = np.maximum(env.attachment_y() - 0.8 * self._max_length, 0.0)
+            pos = env.data.mocap_pos
+            pos[swing, 0] = env.attachment_x()[swing] * lb
+            pos[swing, 2] = hang[swing] * lb
+            mujoco.mj_forward(env.model, env.data)
+
+    def close(self) -> None:
+        self._renderer.close()
