@@ -1,0 +1,27 @@
+"""The trajectory optimiser (installed as ``quadgym.optim``): one stride of the Polet & Bertram
+(2019) model as a direct-collocation NLP solved by IPOPT, from random multistarts to polished,
+validated optima. The main job as one call: :func:`quadgym.find_optimal_gait`.
+
+To change ..., open:
+
+- the model equations (Eq 2-10, 20-24 in CasADi): ``equations.py``
+- the Radau collocation matrices and polynomial bases: ``collocation.py``
+- the NLP (variables, bounds, constraints, cost, named parameter rows): ``transcription.py``
+- a solved stride on its mesh (times, polynomial interpolation): ``collocated_stride.py``
+- the discretisation error and the mesh redistribution it drives: ``discretisation_error.py``
+- initial guesses (the paper's random ones; resampling onto a mesh): ``guess.py``
+- the continuation stages, solver settings, re-solves (``refine``): ``solve.py``
+- what makes a solve valid, and the tolerances: ``validate.py``
+- a solved stride as the shared trajectory type: ``solution.py``
+- the ``.npz`` solution file others can load: ``solution_file.py``
+- the on-disk cache of the NLP's derivative functions: ``derivative_cache.py``
+- one seeded solve as a job (solve, validate, analyse, store): ``job.py``
+- what a stored solve record holds: ``record.py``
+- the results store on disk (kill-safe, resumable): ``store.py``
+- random multistart on the local cores: ``multistart.py``
+- polishing the best optima on a finer mesh: ``polish.py``
+- a multistart's summary (pseudo-global optimum, spread of optima): ``summary.py``
+- sweeps over grids of conditions: ``sweep.py``
+- where solves run (local worker processes or Ray): ``backends.py``
+- the library call ``find_optimal_gait`` and its result: ``gait_search.py``
+"""

@@ -1,1 +1,13 @@
-"""PPO policies of the footfall-pattern env, their warm starts of the optimiser, comparisons."""
+"""Training (installed as ``quadgym.train``): PPO policies of the quadgym envs, above all the
+footfall-pattern env, their warm starts of the optimiser, and comparisons with random
+multistart.
+
+To change ..., open:
+
+- the PPO hyperparameters per env id (read from ``hyperparams/ppo.yml``): ``config.py``
+- training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
+- a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
+- warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess: ``propose.py``
+- warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``
+- the shipped policies, one folder per preset: ``policies/``
+"""

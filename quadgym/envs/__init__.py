@@ -3,16 +3,34 @@
 Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; any
 ``preset=``, ``morphology=``, ``speed=`` ... keyword) and one id per Table 2 preset,
 ``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), and the same ids
-of the symmetrical-gait variant (:mod:`quadgym.envs.symmetric`), ``quadgym/QuadrupedSymmetric-v0``
-and ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env
-(:mod:`quadgym.envs.footfall_v0`, one step per stride), ``quadgym/Footfall-v0`` and
-``quadgym/Footfall-<Preset>-v0``. Entry points are
+of the symmetrical-gait variant, ``quadgym/QuadrupedSymmetric-v0`` and
+``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env (one step per
+stride), ``quadgym/Footfall-v0`` and ``quadgym/Footfall-<Preset>-v0``. Entry points are
 strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
-stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``: Gymnasium
-imports ``quadgym`` first, which registers the ids.
+stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``:
+Gymnasium imports ``quadgym`` first, which registers the ids.
 
 Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set it to ``glfw`` for a window, or
-``osmesa`` where EGL is missing; here EGL works and OSMesa's library is not installed).
+``osmesa`` where EGL is missing).
+
+To change ..., open:
+
+- the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator): ``mjcf.py``
+- the per-step env (spaces, rewards, info, episode end; its docstring is the manual):
+  ``quadruped_v0.py``
+- the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
+- the leg rules, cost quadratures and observation as compiled code: ``_leg_rules.pyx``
+- what the envs observe (block names, sizes, units, bounds): ``observation.py``
+- the default standing start and the checks of reset options: ``start_state.py``
+- drawing an env (camera, swing legs): ``rendering.py``
+- the symmetrical-gait wrapper (right limbs half a stride behind the left): ``symmetric.py``
+- footfall patterns and the force-profile generator that executes them: ``gait_generator.py``
+- the footfall-pattern env (one action = one stride): ``footfall_v0.py``
+- a trajectory's actions replayed through the env's rules: ``open_loop.py``
+- the env's periodic orbits of such replays and their Floquet multipliers: ``periodic.py``
+- a trajectory's forces imposed on the bare MuJoCo model (a check of Eq 6): ``force_replay.py``
+- videos of rollouts (MP4, GIF): ``video.py``
+- the env ids and their registration: ``__init__.py``
 """
 
 import os
