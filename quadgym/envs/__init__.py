@@ -16,8 +16,7 @@ Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set it to ``glfw`` for
 To change ..., open:
 
 - the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator): ``mjcf.py``
-- the per-step env (spaces, rewards, info, episode end; its docstring is the manual):
-  ``quadruped_v0.py``
+- the per-step env (spaces, rewards, episode end; the manual): ``quadruped_v0.py``
 - the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
 - the leg rules, cost quadratures and observation as compiled code: ``_leg_rules.pyx``
 - what the envs observe (block names, sizes, units, bounds): ``observation.py``
