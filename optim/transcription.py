@@ -39,7 +39,6 @@ __all__ = [
     "Bounds",
     "N_PARAMETERS",
     "NLPStructure",
-    "PARAMETER_NAMES",
     "StrideParameters",
     "Transcription",
     "build_nlp",
@@ -91,10 +90,8 @@ class StrideParameters(NamedTuple):
         )
 
 
-#: Names of the scalar NLP parameters, in row order.
-PARAMETER_NAMES = StrideParameters._fields
 #: Number of scalar NLP parameters; P holds them, then the N mesh interval widths.
-N_PARAMETERS = len(PARAMETER_NAMES)
+N_PARAMETERS = len(StrideParameters._fields)
 
 
 @dataclass(frozen=True)

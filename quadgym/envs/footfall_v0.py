@@ -9,7 +9,11 @@ import numpy as np
 from gymnasium import spaces
 
 from quadgym.envs.gait_generator import FootfallPattern, ForceProfileGenerator, GeneratorGains
-from quadgym.envs.observation import ObservationBlock, ObservationStructure
+from quadgym.envs.observation import (
+    QUADRUPED_OBSERVATION,
+    ObservationBlock,
+    ObservationStructure,
+)
 from quadgym.envs.quadruped_v0 import QuadrupedEnv
 from quadgym.trajectory import Trajectory
 
@@ -170,7 +174,7 @@ class FootfallEnv(gym.Env):
         self._extras = ObservationStructure(extras)
         self._extra_low, self._extra_high = self._extras.bounds()
         base = self.base.observation_space
-        self.observation_structure = {**self.base.observation_structure, **self._extras.sizes()}
+        self.observation_structure = (QUADRUPED_OBSERVATION + self._extras).sizes()
         self.observation_space = spaces.Box(
             np.concatenate([base.low, self._extra_low]),
             np.concatenate([base.high, self._extra_high]),
