@@ -44,6 +44,7 @@ from dataclasses import astuple, dataclass, fields
 
 import numpy as np
 
+from quadgym.envs.legs import limb_constants
 from quadgym.trajectory import HIND
 
 __all__ = ["FootfallPattern", "ForceProfileGenerator", "GeneratorGains"]
@@ -178,7 +179,7 @@ class ForceProfileGenerator:
         self.gains = GeneratorGains() if gains is None else gains
         m = env.morphology
         self._pair_mass = np.where(HIND, m.hind_mass, m.fore_mass)
-        self._max_length = env._max_length
+        self._offset, self._max_length, _ = limb_constants(m)
         self.reset()
 
     #: Largest touchdown trim [l_B].
@@ -229,7 +230,7 @@ class ForceProfileGenerator:
         theta = math.asin(max(-1.0, min(1.0, fore - hind)))
         y = m.hind_mass * hind + m.fore_mass * fore
         trunk = np.array([0.0, y, theta, d, 0.0, 0.0]) + noise
-        offset = self.env._offset
+        offset = self._offset
         attach_x = trunk[0] + offset * math.cos(trunk[2])
         attach_y = trunk[1] + offset * math.sin(trunk[2])
         duty = pattern.duty_factors()
@@ -255,7 +256,7 @@ class ForceProfileGenerator:
 
         trunk = env.trunk_state()
         height = env.attachment_y()
-        climb = trunk[4] + env._offset * math.cos(trunk[2]) * trunk[5]
+        climb = trunk[4] + self._offset * math.cos(trunk[2]) * trunk[5]
         lmax, d = self._max_length, env.condition.stride_length
         support = 1.0 + g.height * (p.heights() * lmax - height) / lmax - g.damping * climb / lmax
         amplitude = math.pi * self._pair_mass / (4.0 * self._duty)
