@@ -31,6 +31,7 @@ import numpy as np
 from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart
+from quadgym.optim.record import best
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.transcription import build_nlp
 
@@ -73,18 +74,19 @@ def bench(name: str, guesses: int, jobs: int) -> dict:
         build_nlp(stage.structure(template.settings.degree)).solver()
     with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
         records = [run_job(replace(template, seed=s, store=one)) for s in range(guesses)]
-        one_core = sum(r["seconds"] for r in records)
+        one_core = sum(r.seconds for r in records)
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
+    top = best(records)
     return {
         "preset": name,
         "guesses": guesses,
-        "median_s": float(np.median([r["seconds"] for r in records])),
-        "max_s": float(np.max([r["seconds"] for r in records])),
-        "median_iterations": float(np.median([r["iterations"] for r in records])),
-        "valid": sum(r["valid"] for r in records) / guesses,
-        "best": min((r["cost_of_transport"] for r in records if r["valid"]), default=float("nan")),
+        "median_s": float(np.median([r.seconds for r in records])),
+        "max_s": float(np.max([r.seconds for r in records])),
+        "median_iterations": float(np.median([r.iterations for r in records])),
+        "valid_fraction": sum(r.valid for r in records) / guesses,
+        "best_cost_of_transport": top.cost_of_transport if top else float("nan"),
         "nlp": nlp_sizes(template.settings),
         "throughput_ratio": (one_core / all_cores),
         "jobs": jobs,
@@ -107,14 +109,16 @@ def main() -> None:
         f"{os.cpu_count()} cores, all stages, validation included)\n"
     )
     print(
-        "| preset | median s/guess | max s | median IPOPT iterations | valid | best J_tot | "
+        "| preset | median s/guess | max s | median IPOPT iterations | valid | "
+        "best_cost_of_transport | "
         f"throughput {args.jobs} cores / 1 core |"
     )
     print("| --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         print(
             f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
-            f"{r['median_iterations']:.0f} | {100 * r['valid']:.0f} % | {r['best']:.4f} | "
+            f"{r['median_iterations']:.0f} | {100 * r['valid_fraction']:.0f} % | "
+            f"{r['best_cost_of_transport']:.4f} | "
             f"{r['throughput_ratio']:.2f} |"
         )
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))

@@ -19,19 +19,19 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import json
 import os
 import tempfile
 import time
 from pathlib import Path
 
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
 
 
 def costs(root: Path) -> dict[str, float]:
     """J_tot of every stored solve, keyed by its path below the sweep folder."""
     return {
-        str(p.relative_to(root)): json.loads(p.read_text())["cost_of_transport"]
+        str(p.relative_to(root)): SolveRecord.read(p).cost_of_transport
         for p in sorted((root / "conditions").rglob("solves/guess_*.json"))
     }
 

@@ -10,6 +10,7 @@ import numpy as np
 from quadgym.gait import analyse_gait
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, random_guess
+from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution import ContactOverlapError, to_trajectory
 from quadgym.optim.solution_file import save_solution
 from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
@@ -42,7 +43,7 @@ class Job:
     guess: Guess | None = None
 
 
-def run_job(job: Job) -> dict:
+def run_job(job: Job) -> SolveRecord:
     """Solve, validate and store one guess; returns the stored record."""
     start = time.perf_counter()
     m, c = job.morphology, job.condition
@@ -53,14 +54,22 @@ def run_job(job: Job) -> dict:
         job.settings.bounds,
     )
     solution = solve_stride(m, c, guess, job.settings)
-    extra = {"guess": "given" if job.guess is not None else "random"}
-    return store_solution(job, ResultStore(job.store), solution, start, extra)
+    guess_kind = "given" if job.guess is not None else "random"
+    return store_solution(job, ResultStore(job.store), solution, start, guess=guess_kind)
 
 
 def store_solution(
-    job: Job, store: ResultStore, solution: StrideSolution, start: float, extra: dict
-) -> dict:
+    job: Job,
+    store: ResultStore,
+    solution: StrideSolution,
+    start: float,
+    guess: str | None = None,
+    refined_from: Refinement | None = None,
+) -> SolveRecord:
     """Validate and analyse ``solution``, write its record and solution file to ``store``.
+
+    ``start`` is the job's :func:`time.perf_counter` at its start; ``guess`` and
+    ``refined_from`` are the record's (:class:`~quadgym.optim.record.SolveRecord`).
 
     A stride that loads a limb through both footholds at once is no trajectory
     (:class:`~quadgym.optim.solution.ContactOverlapError`): it is stored invalid, with no gait and
@@ -72,31 +81,24 @@ def store_solution(
         trajectory = to_trajectory(solution.stride, m, c, tolerance=job.tolerances.overlap)
     except ContactOverlapError:
         trajectory = None
-    gait = (
-        None
-        if trajectory is None
-        else analyse_gait(trajectory, threshold=job.contact_threshold).as_dict()
+    gait = None if trajectory is None else analyse_gait(trajectory, threshold=job.contact_threshold)
+    record = SolveRecord(
+        seed=job.seed,
+        validity=validity,
+        gait=gait,
+        mesh_intervals=solution.structure.intervals,
+        collocation_degree=solution.structure.degree,
+        stages=tuple(solution.reports),
+        seconds=time.perf_counter() - start,
+        guess=guess,
+        refined_from=refined_from,
     )
-    nlp = solution.structure
-    record = {
-        "seed": job.seed,
-        **extra,
-        "valid": validity.valid,
-        "cost_of_transport": validity.cost.total,
-        "validity": validity.as_dict(),
-        "gait": gait,
-        "stages": [asdict(r) for r in solution.reports],
-        "iterations": solution.iterations,
-        "solver_seconds": solution.seconds,
-        "seconds": time.perf_counter() - start,
-        "nlp": {"intervals": nlp.intervals, "degree": nlp.degree},
-    }
     meta = {
         "morphology": asdict(m),
         "condition": asdict(c),
         "force_rate_coefficient": c.force_rate_coefficient(m),
-        **record,
+        **record.to_dict(),
     }
     save_solution(store.solution_path(job.seed), solution.stride, trajectory, meta)
-    store.write_json(store.record_path(job.seed), record)
+    store.write(record)
     return record

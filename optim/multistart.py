@@ -23,12 +23,14 @@ from typing import TypeVar
 from tqdm import tqdm
 
 from quadgym.optim.job import Job, run_job
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
 
 __all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 
 T = TypeVar("T")
+R = TypeVar("R")
 
 
 def _die_with_parent() -> None:
@@ -40,10 +42,10 @@ def _die_with_parent() -> None:
 
 
 def pool_map(
-    function: Callable[[T], dict],
+    function: Callable[[T], R],
     tasks: list[T],
     jobs: int,
-    on_result: Callable[[dict], None] | None = None,
+    on_result: Callable[[R], None] | None = None,
 ) -> None:
     """Run ``function`` on each task, in this process (``jobs`` = 1) or in ``jobs`` workers.
 
@@ -95,12 +97,13 @@ def multistart(
         disable=not progress,
     )
 
-    def finish(record: dict) -> None:
+    def finish(record: SolveRecord) -> None:
         bar.update()
         summary = write_summary(store)
         if summary["best"]:
             bar.set_postfix(
-                valid=summary["valid"], best=f"{summary['best']['cost_of_transport']:.4f}"
+                valid_guesses=summary["valid_guesses"],
+                cost_of_transport=f"{summary['best']['cost_of_transport']:.4f}",
             )
 
     pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)

@@ -18,6 +18,7 @@ from tqdm import tqdm
 
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
+from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution_file import load_stride
 from quadgym.optim.solve import refine
 from quadgym.optim.store import ResultStore
@@ -43,7 +44,7 @@ class PolishJob:
     max_intervals: int = 96
 
 
-def run_polish(task: PolishJob) -> dict:
+def run_polish(task: PolishJob) -> SolveRecord:
     """Refine one stored solution, validate, analyse and store it under refined/."""
     start = time.perf_counter()
     job = task.job
@@ -55,18 +56,15 @@ def run_polish(task: PolishJob) -> dict:
         if 2 * intervals > task.max_intervals or not _fails_only_mesh_error(job, solution):
             break
         intervals *= 2
-    extra = {
-        "refined_from": {
-            "intervals": coarse["nlp"]["intervals"],
-            "cost_of_transport": coarse["cost_of_transport"],
-        }
-    }
-    return store_solution(job, ResultStore(job.store, REFINED), solution, start, extra)
+    origin = Refinement(coarse.mesh_intervals, coarse.cost_of_transport)
+    return store_solution(
+        job, ResultStore(job.store, REFINED), solution, start, refined_from=origin
+    )
 
 
 def polish(
     template: Job, top: int = 5, intervals: int = 48, jobs: int = 1, progress: bool = False
-) -> list[dict]:
+) -> list[SolveRecord]:
     """Refine the ``top`` polishable solves of lowest J_tot in ``template.store``.
 
     Returns the refined records (stored in ``refined/``), lowest J_tot first.
@@ -75,9 +73,7 @@ def polish(
     with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
         pool_map(run_polish, todo, jobs, lambda record: bar.update())
     done = ResultStore(template.store, REFINED).records_by_seed()
-    return sorted(
-        (done[s] for s in _top_seeds(template, top)), key=lambda r: r["cost_of_transport"]
-    )
+    return sorted((done[s] for s in _top_seeds(template, top)), key=_cost)
 
 
 def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[PolishJob]:
@@ -95,12 +91,11 @@ def _fails_only_mesh_error(job: Job, solution) -> bool:
     return not validity.valid and all(r.startswith("mesh_error") for r in validity.reasons)
 
 
-def polishable(record: dict) -> bool:
+def polishable(record: SolveRecord) -> bool:
     """Valid, or failing only the discretisation-error check, which refinement is there to cure
     (at low force-rate penalties the forces are near impulsive, and every solve on the
     multistart's mesh fails that check alone: measured for the Dalmatian at c'_1D = 3e-5)."""
-    reasons = record["validity"].get("reasons", [])
-    return record["valid"] or all(r.startswith("mesh_error") for r in reasons)
+    return record.valid or all(r.startswith("mesh_error") for r in record.validity.reasons)
 
 
 def _top_seeds(template: Job, top: int) -> list[int]:
@@ -108,5 +103,10 @@ def _top_seeds(template: Job, top: int) -> list[int]:
     if not (isinstance(top, int) and top >= 0):
         raise ValueError(f"top must be an integer >= 0, got {top!r}")
     records = ResultStore(template.store).records()
-    candidates = sorted(filter(polishable, records), key=lambda r: r["cost_of_transport"])
-    return [r["seed"] for r in candidates[:top]]
+    candidates = sorted(filter(polishable, records), key=_cost)
+    return [r.seed for r in candidates[:top]]
+
+
+def _cost(record: SolveRecord) -> float:
+    """J_tot (Eq 19), the order of polishing."""
+    return record.cost_of_transport

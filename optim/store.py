@@ -4,9 +4,10 @@ Layout of a store directory::
 
     DIR/
       run.json                    the condition, morphology and settings of the run
-      summary.json                guesses, valid, best (rewritten after every solve)
-      solves/guess_000042.json    one record per solve: seed, solver status per stage,
-                                  validity figures, J_tot and its parts, gait summary
+      summary.json                guesses, valid_guesses, best (rewritten after every solve)
+      solves/guess_000042.json    one record per solve (:class:`quadgym.optim.record.SolveRecord`):
+                                  seed, solver status per stage, validity figures, J_tot and
+                                  its parts, gait summary
       solves/guess_000042.npz     the full solution (format: :mod:`quadgym.optim.solution_file`)
       refined/guess_000042.*      the same solve re-solved on a finer mesh (polishing)
 
@@ -19,11 +20,12 @@ and ``completed()`` tells a restarted run exactly which guesses are done.
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+
+from quadgym.optim.record import SolveRecord, finite
 
 __all__ = ["ResultStore", "atomic_write"]
 
@@ -43,17 +45,6 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> None:
             os.unlink(tmp)
 
 
-def _finite(value):
-    """``value`` with every NaN or infinite float replaced by None (JSON has no NaN)."""
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 class ResultStore:
     """A folder of solve records keyed by guess seed (``folder``: solves/ or refined/)."""
 
@@ -69,8 +60,12 @@ class ResultStore:
 
     def write_json(self, path: Path, data: dict) -> None:
         """Write ``data`` as JSON atomically; non-finite numbers are stored as null."""
-        text = json.dumps(_finite(data), indent=1, allow_nan=False)
+        text = json.dumps(finite(data), indent=1, allow_nan=False)
         atomic_write(path, lambda tmp: tmp.write_text(text))
+
+    def write(self, record: SolveRecord) -> None:
+        """Store ``record`` at :meth:`record_path` of its seed, atomically."""
+        atomic_write(self.record_path(record.seed), lambda tmp: tmp.write_text(record.to_json()))
 
     def completed(self) -> set[int]:
         """Seeds whose record is stored."""
@@ -78,13 +73,18 @@ class ResultStore:
             return set()
         return {int(p.stem.split("_")[1]) for p in self.solves.glob("guess_*.json")}
 
-    def records(self) -> list[dict]:
-        """All stored records, by seed."""
-        return [json.loads(self.record_path(s).read_text()) for s in sorted(self.completed())]
+    def records(self) -> list[SolveRecord]:
+        """All stored records, by seed.
 
-    def records_by_seed(self) -> dict[int, dict]:
+        Raises:
+            quadgym.optim.record.RecordFormatError: for a record of an unknown format version.
+            ValueError: naming the file, for one that is no solve record.
+        """
+        return [SolveRecord.read(self.record_path(s)) for s in sorted(self.completed())]
+
+    def records_by_seed(self) -> dict[int, SolveRecord]:
         """All stored records, keyed by seed."""
-        return {r["seed"]: r for r in self.records()}
+        return {r.seed: r for r in self.records()}
 
     def check_run(self, run: dict) -> None:
         """Store ``run`` on first use; refuse to mix a different run into the same folder."""

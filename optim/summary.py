@@ -6,30 +6,32 @@ from collections import Counter
 
 import numpy as np
 
+from quadgym.optim.record import SolveRecord, best, flatten
+from quadgym.trajectory import LIMBS
+
 __all__ = ["gait_table", "summarise"]
 
 
-def summarise(records: list[dict], refined: list[dict] | None = None) -> dict:
-    """Run summary from stored solve records and, if any, their refined re-solves.
+def summarise(records: list[SolveRecord], refined: list[SolveRecord] = ()) -> dict:
+    """Run summary (summary.json) from stored solve records and their refined re-solves.
 
-    The pseudo-global optimum ("best") is the valid solution of lowest J_tot (Eq 19, without
-    penalty terms), as in the paper (Methods): among the valid refined solves when there are
-    any (``quadgym.optim.polish``), otherwise among the multistart's own. ``best_multistart`` is the
-    latter in either case.
+    ``best`` is the pseudo-global optimum (:func:`quadgym.optim.record.best`: the valid solve of
+    lowest J_tot, Eq 19, refined re-solves first), ``best_multistart`` the best of the
+    multistart's own solves; both as :meth:`~quadgym.optim.record.SolveRecord.entry` gives
+    them, None when no solve is valid. Counts: ``guesses`` and ``valid_guesses`` in solves/,
+    ``refined`` and ``valid_refined`` in refined/; ``valid_cost_of_transport``: min, median and
+    max J_tot of the valid guesses; ``median_seconds_per_guess`` [s].
     """
-    valid = [r for r in records if r["valid"]]
-    polished = [r for r in refined or [] if r["valid"]]
-    coarse = _lowest(valid)
-    best = _lowest(polished) or coarse
-    costs = np.array([r["cost_of_transport"] for r in valid])
-    seconds = np.array([r["seconds"] for r in records])
-    out = {
+    valid = [r for r in records if r.valid]
+    costs = np.array([r.cost_of_transport for r in valid])
+    chosen, multistart = best(records, refined), best(records)
+    return {
         "guesses": len(records),
-        "valid": len(valid),
-        "refined": len(refined or []),
-        "refined_valid": len(polished),
-        "best": _best_entry(best),
-        "best_multistart": _best_entry(coarse),
+        "valid_guesses": len(valid),
+        "refined": len(refined),
+        "valid_refined": sum(r.valid for r in refined),
+        "best": chosen and chosen.entry(),
+        "best_multistart": multistart and multistart.entry(),
         "valid_cost_of_transport": (
             {
                 "min": float(costs.min()),
@@ -39,53 +41,22 @@ def summarise(records: list[dict], refined: list[dict] | None = None) -> dict:
             if valid
             else None
         ),
-        "valid_gaits": dict(Counter(r["gait"]["gait"] for r in valid).most_common()),
+        "valid_gaits": dict(Counter(r.gait.gait for r in valid).most_common()),
         "invalid_reasons": dict(
             Counter(
-                reason.split(" ")[0].rstrip(":")
-                for r in records
-                for reason in r["validity"]["reasons"]
+                reason.split(" ")[0].rstrip(":") for r in records for reason in r.validity.reasons
             ).most_common()
         ),
-        "median_seconds_per_guess": float(np.median(seconds)) if records else None,
-        "median_iterations": float(np.median([r["iterations"] for r in records]))
+        "median_seconds_per_guess": float(np.median([r.seconds for r in records]))
         if records
         else None,
-    }
-    return out
-
-
-def _lowest(records: list[dict]) -> dict | None:
-    return min(records, key=lambda r: r["cost_of_transport"]) if records else None
-
-
-def _best_entry(record: dict | None) -> dict | None:
-    """The summary's view of one record: cost parts, gait, lags, duty factors, mesh."""
-    if record is None:
-        return None
-    gait, cost = record["gait"], record["validity"]["cost"]
-    return {
-        "seed": record["seed"],
-        "folder": "refined" if "refined_from" in record else "solves",
-        "mesh_intervals": record["nlp"]["intervals"],
-        "cost_of_transport": record["cost_of_transport"],
-        "work": cost["work"],
-        "force_rate": cost["force_rate"],
-        "force_rate_share": cost["force_rate_share"],
-        "gait": gait["gait"],
-        "mechanics": gait.get("mechanics"),
-        "hind_lag": gait["hind_lag"],
-        "pair_lag": gait["pair_lag"],
-        "fore_lag": gait["fore_lag"],
-        "duty_factor": gait["duty_factor"],
-        "grf_humps": gait["grf_humps"],
-        "stiffness": gait["stiffness"],
-        "contact_threshold": gait["threshold"],
+        "median_iterations": float(np.median([r.iterations for r in records])) if records else None,
     }
 
 
 def gait_table(summary: dict) -> str:
-    """The best gait as a Markdown table."""
+    """The best gait of a :func:`summarise` summary as a Markdown table, rows named by the
+    vocabulary (docs/names.md) with the paper's symbols."""
     best = summary["best"]
     if best is None:
         return f"No valid solution among {summary['guesses']} guesses."
@@ -93,29 +64,22 @@ def gait_table(summary: dict) -> str:
     def fmt(v):
         return "n/a" if v is None else f"{v:.3f}"
 
+    def joined(names):
+        return " / ".join(names), " / ".join(fmt(best[n]) for n in names)
+
+    best = flatten(best)
     rows = [
-        ("guesses (valid)", f"{summary['guesses']} ({summary['valid']})"),
-        (
-            "cost of transport J_tot",
-            f"{best['cost_of_transport']:.4f} (mesh of {best['mesh_intervals']} intervals)",
-        ),
-        ("force-rate share", f"{100 * best['force_rate_share']:.1f} %"),
+        ("guesses / valid_guesses", f"{summary['guesses']} / {summary['valid_guesses']}"),
+        ("cost_of_transport (J_tot, Eq 19)", f"{best['cost_of_transport']:.4f}"),
+        ("mesh_intervals", str(best["mesh_intervals"])),
+        ("force_rate_share", fmt(best["force_rate_share"])),
         ("gait", best["gait"]),
-        (
-            "Hind Lag / Pair Lag / Fore Lag",
-            " / ".join(fmt(best[k]) for k in ("hind_lag", "pair_lag", "fore_lag")),
-        ),
-        (
-            "duty factor LH / RH / LF / RF",
-            " / ".join(fmt(best["duty_factor"][k]) for k in ("LH", "RH", "LF", "RF")),
-        ),
-        ("GRF humps fore / hind", f"{best['grf_humps']['fore']} / {best['grf_humps']['hind']}"),
-        (
-            "apparent stiffness k' fore / hind",
-            f"{fmt(best['stiffness']['fore'])} / {fmt(best['stiffness']['hind'])}",
-        ),
-        ("contact threshold", f"{best['contact_threshold']} m g"),
-        ("seed of best", str(best["seed"])),
+        joined(("hind_lag", "pair_lag", "fore_lag")),
+        joined(tuple(f"duty_factor_{limb}" for limb in LIMBS)),
+        ("grf_humps_fore / grf_humps_hind", f"{best['grf_humps_fore']} / {best['grf_humps_hind']}"),
+        joined(("stiffness_fore", "stiffness_hind")),
+        ("contact_threshold [m g]", f"{best['contact_threshold']}"),
+        ("seed / folder", f"{best['seed']} / {best['folder']}"),
     ]
     lines = ["| quantity | value |", "| --- | --- |"] + [f"| {a} | {b} |" for a, b in rows]
     return "\n".join(lines)

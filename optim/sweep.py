@@ -27,12 +27,14 @@ conditions, settings, tolerances or polishing mesh in the same ROOT is refused; 
 ``guesses``, another ``first_seed`` or ``polish`` count extends the sweep (sweep.json is
 updated).
 
-CSV columns, one row per condition (empty where a condition has no valid solution):
-key, preset, m_F, l_H, l_F (m'_F, l'_Hmax, l'_Fmax), U_H (U'_H), D (D'), c1 (c'_1 used),
-c1D (c'_1D), guesses and valid (solves stored, valid ones), J_tot (the pseudo-global optimum's
-cost of transport, Eq 19), gait (Hildebrand class), mechanics (walk or run), HL, PL, FL (Hind,
-Pair, Fore Lag), DF_LH, DF_RH, DF_LF, DF_RF (duty factors), force_rate_share (of J_tot), seed,
-folder (solves or refined) and mesh_intervals of the optimum.
+CSV columns, one row per condition, named as everywhere (docs/names.md): key, preset, the
+morphology (fore_mass m'_F, hind_leg_length l'_Hmax, fore_leg_length l'_Fmax), the condition
+(speed U'_H, stride_length D', force_rate_coefficient c'_1 as used, and
+force_rate_coefficient_dalmatian c'_1D), guesses and valid_guesses (solves stored, valid ones),
+then the pseudo-global optimum's :data:`quadgym.optim.record.ENTRY_COLUMNS` (its seed, folder,
+mesh, cost_of_transport J_tot of Eq 19 and its parts, gait class and mechanics, lags, duty
+factors, GRF humps, stiffness and contact threshold), empty where a condition has no valid
+solution.
 """
 
 from __future__ import annotations
@@ -53,6 +55,7 @@ from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import run_description, write_summary
 from quadgym.optim.polish import PolishJob, polish_jobs, run_polish
+from quadgym.optim.record import ENTRY_COLUMNS, flatten
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore, atomic_write
 from quadgym.optim.validate import Tolerances
@@ -72,29 +75,16 @@ CONDITIONS = "conditions"
 CSV_COLUMNS = (
     "key",
     "preset",
-    "m_F",
-    "l_H",
-    "l_F",
-    "U_H",
-    "D",
-    "c1",
-    "c1D",
+    "fore_mass",
+    "hind_leg_length",
+    "fore_leg_length",
+    "speed",
+    "stride_length",
+    "force_rate_coefficient",
+    "force_rate_coefficient_dalmatian",
     "guesses",
-    "valid",
-    "J_tot",
-    "gait",
-    "mechanics",
-    "HL",
-    "PL",
-    "FL",
-    "DF_LH",
-    "DF_RH",
-    "DF_LF",
-    "DF_RF",
-    "force_rate_share",
-    "seed",
-    "folder",
-    "mesh_intervals",
+    "valid_guesses",
+    *ENTRY_COLUMNS,
 )
 
 #: sweep.json entries that may change between runs of one sweep: they extend it.
@@ -386,32 +376,22 @@ def run_sweep(
 
 
 def _row(point: SweepPoint, summary: dict) -> dict:
-    """The sweep_summary.csv row of one condition."""
-    m, c, best = point.morphology, point.condition, summary["best"] or {}
-    duty = best.get("duty_factor", {})
+    """The sweep_summary.csv row of one condition (its optimum: ``summary["best"]``)."""
+    m, c = point.morphology, point.condition
+    best = flatten(summary["best"]) if summary["best"] else dict.fromkeys(ENTRY_COLUMNS)
     return {
         "key": point.key,
         "preset": point.preset,
-        "m_F": m.fore_mass,
-        "l_H": m.hind_leg_length,
-        "l_F": m.fore_leg_length,
-        "U_H": c.speed,
-        "D": c.stride_length,
-        "c1": c.force_rate_coefficient(m),
-        "c1D": c.force_rate_coefficient_dalmatian,
+        "fore_mass": m.fore_mass,
+        "hind_leg_length": m.hind_leg_length,
+        "fore_leg_length": m.fore_leg_length,
+        "speed": c.speed,
+        "stride_length": c.stride_length,
+        "force_rate_coefficient": c.force_rate_coefficient(m),
+        "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
         "guesses": summary["guesses"],
-        "valid": summary["valid"],
-        "J_tot": best.get("cost_of_transport"),
-        "gait": best.get("gait"),
-        "mechanics": best.get("mechanics"),
-        "HL": best.get("hind_lag"),
-        "PL": best.get("pair_lag"),
-        "FL": best.get("fore_lag"),
-        **{f"DF_{limb}": duty.get(limb) for limb in ("LH", "RH", "LF", "RF")},
-        "force_rate_share": best.get("force_rate_share"),
-        "seed": best.get("seed"),
-        "folder": best.get("folder"),
-        "mesh_intervals": best.get("mesh_intervals"),
+        "valid_guesses": summary["valid_guesses"],
+        **best,
     }
 
 

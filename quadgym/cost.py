@@ -47,7 +47,12 @@ class CostOfTransport:
         return self.force_rate / self.total if self.total > 0 else 0.0
 
     def as_dict(self) -> dict[str, float]:
-        return {**asdict(self), "total": self.total, "force_rate_share": self.force_rate_share}
+        """The parts, J_tot as ``cost_of_transport`` and the force-rate share (docs/names.md)."""
+        return {
+            **asdict(self),
+            "cost_of_transport": self.total,
+            "force_rate_share": self.force_rate_share,
+        }
 
     def __add__(self, other: CostOfTransport) -> CostOfTransport:
         """The cost of two sets of contacts that together make one motion over one distance

@@ -295,7 +295,7 @@ class GaitSummary:
     """Gait readout of one stride, limbs labelled after the left/right transformation.
 
     Attributes:
-        threshold: contact threshold used [m g].
+        contact_threshold: contact threshold used [m g].
         gait: Hildebrand class (:func:`classify_gait`), or ``"incomplete: ..."`` naming each
             limb without a touchdown: one never in stance, or one that never lifts off (the
             massless model lets a limb move its foot from trailing to leading contact with no
@@ -312,7 +312,7 @@ class GaitSummary:
             stance (:func:`apparent_stiffness`) [m g].
     """
 
-    threshold: float
+    contact_threshold: float
     gait: str
     mechanics: str
     hind_lag: float
@@ -404,7 +404,7 @@ def analyse_gait(
             trajectory.force[samples, j], length[samples, j], max_length
         )
     return GaitSummary(
-        threshold=float(threshold),
+        contact_threshold=float(threshold),
         gait=gait,
         mechanics=energetics,
         hind_lag=lags.hind,

@@ -179,7 +179,7 @@ def test_cost_record():
         "force_rate": 0.1,
         "positive_work": 0.2,
         "negative_work": 0.1,
-        "total": cot.total,
+        "cost_of_transport": cot.total,
         "force_rate_share": 0.25,
     }
     assert CostOfTransport(0.0, 0.0, 0.0, 0.0).force_rate_share == 0.0

@@ -74,7 +74,7 @@ def test_singlefoot_walk():
     assert summary.hind_lag == pytest.approx(0.5, abs=1e-3)
     assert summary.fore_lag == pytest.approx(0.5, abs=1e-3)
     for limb, td in zip(LIMBS, SINGLEFOOT, strict=True):
-        touchdown, duty = half_sine_stance(td, 0.6, summary.threshold)
+        touchdown, duty = half_sine_stance(td, 0.6, summary.contact_threshold)
         assert summary.touchdown[limb] == pytest.approx(touchdown, abs=1e-3)
         assert summary.duty_factor[limb] == pytest.approx(duty, abs=1e-3)
         assert summary.duty_factor[limb] == pytest.approx(0.6, abs=5e-3)

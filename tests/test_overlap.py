@@ -105,9 +105,10 @@ def test_cost_of_overlapping_contacts_is_summed_per_contact(walk):
 def test_an_overlapping_solve_is_stored_invalid_without_a_trajectory(walk, tmp_path):
     solution, m, c = walk
     job = Job(m, c, seed=3, store=str(tmp_path), tolerances=Tolerances(mesh_error=1.0))
-    record = store_solution(job, ResultStore(job.store), _overlapping(solution), 0.0, {})
-    assert not record["valid"] and record["gait"] is None
-    assert record["validity"]["overlap"] > Tolerances().overlap
+    record = store_solution(job, ResultStore(job.store), _overlapping(solution), 0.0)
+    assert not record.valid and record.gait is None
+    assert record.validity.overlap > Tolerances().overlap
+    assert [r.to_dict() for r in ResultStore(job.store).records()] == [record.to_dict()]
     path = ResultStore(job.store).solution_path(3)
     with pytest.raises(ValueError, match="holds no trajectory"):
         load_trajectory(path)

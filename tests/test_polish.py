@@ -1,10 +1,12 @@
 """Which solves polishing re-solves."""
 
+from solve_records import solve_record
+
 from quadgym.optim.polish import polishable
 
 
 def _record(valid, reasons):
-    return {"valid": valid, "validity": {"reasons": reasons}}
+    return solve_record(0, 0.2, valid=valid, reasons=reasons)
 
 
 def test_valid_solves_and_those_failing_only_the_mesh_error_are_polished():
@@ -24,12 +26,14 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
     p = preset("dalmatian")
     job = Job(p.morphology, p.condition(), seed=3, store="unused")
     meshes = []
-    records = {3: {"nlp": {"intervals": 24}, "cost_of_transport": 0.2}}
+    records = {3: solve_record(3, 0.2)}
     monkeypatch.setattr(polish, "load_stride", lambda path: "stride")
     monkeypatch.setattr(polish.ResultStore, "records_by_seed", lambda self: records)
     monkeypatch.setattr(polish, "refine", lambda stride, m, c, n, s: meshes.append(n) or n)
     monkeypatch.setattr(polish, "_fails_only_mesh_error", lambda job, solution: solution < 96)
-    monkeypatch.setattr(polish, "store_solution", lambda job, store, solution, t, x: solution)
+    monkeypatch.setattr(
+        polish, "store_solution", lambda job, store, solution, start, refined_from: solution
+    )
     assert polish.run_polish(polish.PolishJob(job, 48)) == 96
     assert meshes == [48, 96]
     meshes.clear()

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.solution_file import load_stride, load_trajectory
 
 GUESSES = 3
@@ -91,10 +92,10 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     assert summary["guesses"] == GUESSES
     assert summary["refined"] == 1 and len(list(out.glob("refined/guess_*.npz"))) == 1
     for seed in range(GUESSES):
-        record = json.loads((out / "solves" / f"guess_{seed:06d}.json").read_text())
-        assert record["seed"] == seed
+        record = SolveRecord.read(out / "solves" / f"guess_{seed:06d}.json")
+        assert record.seed == seed
         path = out / "solves" / f"guess_{seed:06d}.npz"
-        if record["gait"] is None:  # both footholds of a limb loaded at once: no trajectory
-            assert not record["valid"] and np.all(np.isfinite(load_stride(path).states))
+        if record.gait is None:  # both footholds of a limb loaded at once: no trajectory
+            assert not record.valid and np.all(np.isfinite(load_stride(path).states))
             continue
         assert np.all(np.isfinite(load_trajectory(path).trunk))

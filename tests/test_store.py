@@ -4,6 +4,7 @@ import json
 import math
 
 import pytest
+from solve_records import solve_record
 
 from quadgym.optim.store import ResultStore, atomic_write
 from quadgym.optim.summary import gait_table, summarise
@@ -71,13 +72,9 @@ def test_write_and_read_records(tmp_path):
     assert store.completed() == set()  # no folder yet
     assert store.records() == []
     for seed in (7, 0, 42):
-        store.write_json(store.record_path(seed), {"seed": seed, "valid": seed % 2 == 0})
+        store.write(solve_record(seed, 0.3, valid=seed % 2 == 0))
     assert store.completed() == {0, 7, 42}
-    assert store.records() == [
-        {"seed": 0, "valid": True},
-        {"seed": 7, "valid": False},
-        {"seed": 42, "valid": True},
-    ]  # by seed
+    assert [(r.seed, r.valid) for r in store.records()] == [(0, True), (7, False), (42, True)]
     assert store.record_path(42) == tmp_path / "run" / "solves" / "guess_000042.json"
     assert store.solution_path(42) == tmp_path / "run" / "solves" / "guess_000042.npz"
     assert files_in(store.solves) == ["guess_000000.json", "guess_000007.json", "guess_000042.json"]
@@ -85,12 +82,12 @@ def test_write_and_read_records(tmp_path):
 
 def test_completed_ignores_solutions_and_temp_files(tmp_path):
     store = ResultStore(tmp_path)
-    store.write_json(store.record_path(3), {"seed": 3})
+    store.write(solve_record(3, 0.3))
     # A solve killed after its .npz but before its .json, and a temp file left by a kill.
     store.solution_path(5).write_bytes(b"npz")
     (store.solves / ".guess_000006.json.abc123.tmp").write_text("{")
     assert store.completed() == {3}
-    assert store.records() == [{"seed": 3}]
+    assert store.records() == [solve_record(3, 0.3)]
 
 
 def test_non_finite_numbers_are_stored_as_null(tmp_path):
@@ -139,35 +136,9 @@ def test_check_run_refuses_a_different_run(tmp_path):
 
 
 # -- summary -----------------------------------------------------------------------------------
-def record(seed, cost, valid=True, gait="walk", reasons=(), seconds=10.0, iterations=100):
-    """The fields of a stored solve record (optim/job.py) that summarise() reads."""
-    return {
-        "seed": seed,
-        "valid": valid,
-        "cost_of_transport": cost,
-        "seconds": seconds,
-        "iterations": iterations,
-        "nlp": {"intervals": 24, "degree": 3},
-        "validity": {
-            "reasons": list(reasons),
-            "cost": {"work": 0.8 * cost, "force_rate": 0.2 * cost, "force_rate_share": 0.2},
-        },
-        "gait": {
-            "gait": gait,
-            "hind_lag": 0.5,
-            "pair_lag": 0.25,
-            "fore_lag": 0.5,
-            "duty_factor": {"LH": 0.6, "RH": 0.61, "LF": 0.62, "RF": 0.63},
-            "grf_humps": {"fore": 2, "hind": 2},
-            "stiffness": {"fore": 12.5, "hind": None},
-            "threshold": 0.01,
-        },
-    }
-
-
 RECORDS = [
-    record(0, 0.30, gait="walk", seconds=10.0, iterations=100),
-    record(
+    solve_record(0, 0.30, gait="walk", seconds=10.0, iterations=100),
+    solve_record(
         1,
         0.10,
         valid=False,
@@ -175,9 +146,9 @@ RECORDS = [
         reasons=["mesh_error 2e-3 > 1e-3", "reach 5e-3 > 1e-3"],
         seconds=50.0,
     ),
-    record(2, 0.25, gait="trot", seconds=20.0, iterations=300),
-    record(3, 0.05, valid=False, reasons=["solver failed"], seconds=40.0, iterations=900),
-    record(4, 0.28, gait="walk", seconds=30.0, iterations=200),
+    solve_record(2, 0.25, gait="trot", seconds=20.0, iterations=300),
+    solve_record(3, 0.05, valid=False, reasons=["solver: failed"], seconds=40.0, iterations=900),
+    solve_record(4, 0.28, gait="walk", seconds=30.0, iterations=200),
 ]
 
 
@@ -193,7 +164,7 @@ def test_summarise_picks_the_cheapest_valid_record():
     assert s["best"]["duty_factor"]["RF"] == 0.63
     assert s["best"]["contact_threshold"] == 0.01
     assert s["guesses"] == 5
-    assert s["valid"] == 3
+    assert s["valid_guesses"] == 3
     assert s["valid_cost_of_transport"] == {"min": 0.25, "median": 0.28, "max": 0.30}
     assert s["valid_gaits"] == {"walk": 2, "trot": 1}
     assert s["invalid_reasons"] == {"mesh_error": 1, "reach": 1, "solver": 1}
@@ -206,9 +177,9 @@ def test_summarise_does_not_depend_on_record_order():
 
 
 def test_summarise_without_valid_records():
-    s = summarise([r for r in RECORDS if not r["valid"]])
+    s = summarise([r for r in RECORDS if not r.valid])
     assert s["best"] is None
-    assert (s["guesses"], s["valid"]) == (2, 0)
+    assert (s["guesses"], s["valid_guesses"]) == (2, 0)
     assert s["valid_cost_of_transport"] is None
     assert s["valid_gaits"] == {}
     assert s["median_seconds_per_guess"] == 45.0
@@ -216,24 +187,18 @@ def test_summarise_without_valid_records():
 
 def test_summarise_no_records():
     s = summarise([])
-    assert (s["guesses"], s["valid"], s["best"]) == (0, 0, None)
+    assert (s["guesses"], s["valid_guesses"], s["best"]) == (0, 0, None)
     assert s["median_seconds_per_guess"] is None and s["median_iterations"] is None
 
 
 def test_summary_of_stored_records_with_nan_cost(tmp_path):
     # An invalid solve whose J_tot is NaN is stored with null and does not break the summary.
     store = ResultStore(tmp_path)
-    for r in (
-        record(0, 0.3),
-        {
-            **record(1, 0.2, valid=False, reasons=["constraint 1 > 0"]),
-            "cost_of_transport": math.nan,
-        },
-    ):
-        store.write_json(store.record_path(r["seed"]), r)
+    for r in (solve_record(0, 0.3), solve_record(1, math.nan, valid=False)):
+        store.write(r)
     s = summarise(store.records())
     assert s["best"]["seed"] == 0
-    assert (s["guesses"], s["valid"]) == (2, 1)
+    assert (s["guesses"], s["valid_guesses"]) == (2, 1)
     store.write_json(tmp_path / "summary.json", s)
     assert json.loads((tmp_path / "summary.json").read_text()) == s
 
@@ -243,27 +208,33 @@ def test_gait_table_with_a_best_gait():
     lines = table.splitlines()
     assert lines[:2] == ["| quantity | value |", "| --- | --- |"]
     assert all(line.startswith("| ") and line.endswith(" |") for line in lines)
-    assert "| guesses (valid) | 5 (3) |" in lines
-    assert "| cost of transport J_tot | 0.2500 (mesh of 24 intervals) |" in lines
-    assert "| force-rate share | 20.0 % |" in lines
+    assert "| guesses / valid_guesses | 5 / 3 |" in lines
+    assert "| cost_of_transport (J_tot, Eq 19) | 0.2500 |" in lines
+    assert "| mesh_intervals | 24 |" in lines
+    assert "| force_rate_share | 0.200 |" in lines
     assert "| gait | trot |" in lines
-    assert "| Hind Lag / Pair Lag / Fore Lag | 0.500 / 0.250 / 0.500 |" in lines
-    assert "| duty factor LH / RH / LF / RF | 0.600 / 0.610 / 0.620 / 0.630 |" in lines
-    assert "| GRF humps fore / hind | 2 / 2 |" in lines
-    assert "| apparent stiffness k' fore / hind | 12.500 / n/a |" in lines
-    assert "| contact threshold | 0.01 m g |" in lines
-    assert "| seed of best | 2 |" in lines
+    assert "| hind_lag / pair_lag / fore_lag | 0.500 / 0.250 / 0.500 |" in lines
+    duty = "duty_factor_LH / duty_factor_RH / duty_factor_LF / duty_factor_RF"
+    assert f"| {duty} | 0.600 / 0.610 / 0.620 / 0.630 |" in lines
+    assert "| grf_humps_fore / grf_humps_hind | 2 / 2 |" in lines
+    assert "| stiffness_fore / stiffness_hind | 12.500 / n/a |" in lines
+    assert "| contact_threshold [m g] | 0.01 |" in lines
+    assert "| seed / folder | 2 / solves |" in lines
 
 
 def test_gait_table_without_a_valid_solution():
-    table = gait_table(summarise([r for r in RECORDS if not r["valid"]]))
+    table = gait_table(summarise([r for r in RECORDS if not r.valid]))
     assert table == "No valid solution among 2 guesses."
 
 
 def test_refined_solves_take_precedence_for_the_best():
-    refined = [record(3, 0.19, gait="singlefoot"), record(1, 0.18, valid=False)]
-    refined[0]["nlp"]["intervals"] = 48
+    refined = [
+        solve_record(4, 0.29, gait="singlefoot", intervals=48, refined_from=0.28),
+        solve_record(2, 0.18, valid=False, refined_from=0.25),
+    ]
     summary = summarise(RECORDS, refined)
-    assert summary["best"]["seed"] == 3 and summary["best"]["mesh_intervals"] == 48
-    assert summary["best_multistart"]["seed"] == summarise(RECORDS)["best"]["seed"]
-    assert (summary["refined"], summary["refined_valid"]) == (2, 1)
+    best = summary["best"]
+    assert (best["seed"], best["folder"], best["mesh_intervals"]) == (4, "refined", 48)
+    assert summary["best_multistart"] == summarise(RECORDS)["best"]
+    assert summary["best_multistart"]["folder"] == "solves"
+    assert (summary["refined"], summary["valid_refined"]) == (2, 1)

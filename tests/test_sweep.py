@@ -6,6 +6,7 @@ import csv
 import json
 import re
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -17,6 +18,7 @@ from quadgym.morphology import Condition, preset
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import run_description
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid, parse_speeds
 from quadgym.optim.validate import Tolerances
@@ -32,15 +34,13 @@ def sweep(out: Path, *extra: str) -> int:
 
 
 def records(out: Path) -> dict[str, dict]:
-    """Every stored record of a sweep, keyed by its path, without the timing fields."""
+    """Every stored record of a sweep in JSON types (NaN as None), keyed by its path, without
+    the timing fields."""
     found = {}
     for path in sorted((out / "conditions").rglob("guess_*.json")):
-        record = json.loads(path.read_text())
-        for name in ("seconds", "solver_seconds"):
-            record.pop(name)
-        for stage in record["stages"]:
-            stage.pop("seconds")
-        found[str(path.relative_to(out))] = record
+        record = SolveRecord.read(path)
+        stages = tuple(replace(stage, seconds=0.0) for stage in record.stages)
+        found[str(path.relative_to(out))] = replace(record, seconds=0.0, stages=stages).to_dict()
     return found
 
 
@@ -60,7 +60,8 @@ def test_sweep_writes_one_solve_store_per_condition_and_a_csv_row_each(local):
     with open(out / "sweep_summary.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert [r["key"] for r in rows] == KEYS
-    assert code == (0 if all(r["J_tot"] for r in rows) else 1)
+    assert code == (0 if all(r["cost_of_transport"] for r in rows) else 1)
+    assert tuple(rows[0]) == quadgym.optim.sweep.CSV_COLUMNS
     malinois = preset("malinois")
     for entry, row, speed in zip(spec["conditions"], rows, SPEEDS, strict=True):
         folder = out / "conditions" / entry["key"]
@@ -82,16 +83,17 @@ def test_sweep_writes_one_solve_store_per_condition_and_a_csv_row_each(local):
             assert (folder / "solves" / f"guess_{seed:06d}.npz").exists()
         summary = json.loads((folder / "summary.json").read_text())
         assert summary["guesses"] == 2 and int(row["guesses"]) == 2
-        assert int(row["valid"]) == summary["valid"]
-        assert float(row["U_H"]) == speed and float(row["D"]) == condition.stride_length
-        assert float(row["c1D"]) == 3e-3
-        if summary["valid"]:
+        assert int(row["valid_guesses"]) == summary["valid_guesses"]
+        assert float(row["speed"]) == speed
+        assert float(row["stride_length"]) == condition.stride_length
+        assert float(row["force_rate_coefficient_dalmatian"]) == 3e-3
+        if summary["valid_guesses"]:
             assert len(list(folder.glob("refined/guess_*.json"))) == 1
             best = summary["best"]
-            assert float(row["J_tot"]) == best["cost_of_transport"]
+            assert float(row["cost_of_transport"]) == best["cost_of_transport"]
             assert row["gait"] == best["gait"]
-            assert float(row["PL"]) == best["pair_lag"]
-            assert float(row["DF_LF"]) == best["duty_factor"]["LF"]
+            assert float(row["pair_lag"]) == best["pair_lag"]
+            assert float(row["duty_factor_LF"]) == best["duty_factor"]["LF"]
             assert float(row["force_rate_share"]) == best["force_rate_share"]
     assert not list(out.rglob(".*.tmp")), "temporary files left behind"
 

@@ -150,11 +150,11 @@ def _sweep(args) -> int:
     )
     for row in rows:
         found = "no valid solution"
-        if row["J_tot"] is not None:
-            found = f"{row['gait']}, J_tot = {row['J_tot']:.4f}"
-        print(f"{row['key']}: {found} ({row['valid']} of {row['guesses']} valid)")
+        if row["cost_of_transport"] is not None:
+            found = f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f}"
+        print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} valid)")
     print(f"results: {args.out / 'sweep_summary.csv'}")
-    return 0 if all(row["J_tot"] is not None for row in rows) else 1
+    return 0 if all(row["cost_of_transport"] is not None for row in rows) else 1
 
 
 def _report_parser(sub) -> None:

@@ -1,0 +1,392 @@
+"""The record of one solve: what ``solves/guess_*.json`` and ``refined/guess_*.json`` hold.
+
+A :class:`SolveRecord` is written once, by the worker that solved the stride
+(:func:`quadgym.optim.job.store_solution`, through :meth:`quadgym.optim.store.ResultStore.write`),
+and every reader takes it back typed (:meth:`SolveRecord.read`). The names of its fields are the
+project's vocabulary (docs/names.md); a flat table names a nested value by its path joined with
+"_", without the block it sits in (``gait.duty_factor.LH`` is ``duty_factor_LH``;
+:func:`flatten`, :meth:`SolveRecord.entry`). The pseudo-global optimum of a store is chosen by
+:func:`best` alone.
+
+The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the current one::
+
+    format_version      2
+    seed                seed of the random guess, the record's key in its store
+    guess               "random" or "given" for a multistart solve, null for a re-solve
+    refined_from        null, or for a re-solve on a finer mesh the solve it started from:
+                        {mesh_intervals, cost_of_transport}
+    valid               the verdict                          (repeats validity.valid)
+    cost_of_transport   J_tot, Eq 19                         (repeats validity.cost's)
+    validity            quadgym.optim.validate.Validity: solver_success, mesh_error,
+                        constraint, reach, order, ventral, pq, overlap, cost_gap,
+                        cost {work, force_rate, positive_work, negative_work,
+                        cost_of_transport, force_rate_share}, nlp_cost, valid, reasons
+    gait                quadgym.gait.GaitSummary, null for a stride with no trajectory
+                        (a limb loaded through both footholds at once)
+    mesh_intervals      mesh of the final solve; collocation_degree: its Radau degree
+    stages              one quadgym.optim.solve.StageReport per IPOPT call
+    iterations          IPOPT iterations, all stages          (sum over stages)
+    solver_seconds      IPOPT time, all stages [s]            (sum over stages)
+    seconds             wall time of the whole job [s]
+
+The repeated and summed values are written for readers without this package and are not read
+back. Non-finite numbers are stored as null and read back as NaN.
+
+A record without ``format_version`` is format 1 (written before the field existed) and is
+converted on read: its mesh was ``nlp {intervals, degree}``, ``refined_from`` held
+``intervals``, J_tot in ``validity.cost`` was ``total``, the gait's contact threshold was
+``threshold``, and re-solves had no ``guess``. Any other version is refused with
+:class:`RecordFormatError`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from quadgym.cost import CostOfTransport
+from quadgym.gait import GaitSummary
+from quadgym.optim.solve import StageReport
+from quadgym.optim.validate import Validity
+from quadgym.trajectory import LIMBS
+
+__all__ = [
+    "ENTRY_COLUMNS",
+    "FORMAT_VERSION",
+    "SUPPORTED_VERSIONS",
+    "RecordFormatError",
+    "Refinement",
+    "SolveRecord",
+    "best",
+    "finite",
+    "flatten",
+]
+
+#: Format version of the records this code writes.
+FORMAT_VERSION = 2
+#: Format versions it reads (1: records without ``format_version``).
+SUPPORTED_VERSIONS = (1, 2)
+
+_PAIRS = ("fore", "hind")
+#: The :class:`~quadgym.gait.GaitSummary` fields of :meth:`SolveRecord.entry`.
+_GAIT_ENTRY = (
+    "gait",
+    "mechanics",
+    "hind_lag",
+    "pair_lag",
+    "fore_lag",
+    "forelimbs_swapped",
+    "duty_factor",
+    "grf_humps",
+    "stiffness",
+    "contact_threshold",
+)
+_FIGURES = ("mesh_error", "constraint", "reach", "order", "ventral", "pq", "overlap", "cost_gap")
+
+
+class RecordFormatError(ValueError):
+    """A solve record of a format version this code does not read.
+
+    Attributes:
+        source: the file (or other source) it came from; version: the version found.
+    """
+
+    def __init__(self, source: str | Path, version):
+        self.source, self.version = str(source), version
+        supported = ", ".join(map(str, SUPPORTED_VERSIONS))
+        super().__init__(
+            f"{self.source}: solve record of format version {version!r}; this version of "
+            f"quadgym reads format versions {supported} (a newer quadgym wrote it?)"
+        )
+
+
+def finite(value):
+    """``value`` with every NaN or infinite float replaced by None (JSON has no NaN)."""
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def flatten(values: dict, prefix: str = "") -> dict:
+    """A nested dict as one level, each key its path joined with "_" (``duty_factor_LH``)."""
+    out = {}
+    for key, value in values.items():
+        name = f"{prefix}{key}"
+        out |= flatten(value, f"{name}_") if isinstance(value, dict) else {name: value}
+    return out
+
+
+def _float(value) -> float:
+    """A stored number as a float, null as NaN."""
+    return math.nan if value is None else float(value)
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """The multistart solve a re-solve on a finer mesh started from.
+
+    Attributes:
+        mesh_intervals: its mesh; cost_of_transport: its J_tot (Eq 19).
+    """
+
+    mesh_intervals: int
+    cost_of_transport: float
+
+
+@dataclass(frozen=True)
+class SolveRecord:
+    """One solve: its verdict, validation figures, J_tot and its parts, gait readout, solver run.
+
+    Attributes:
+        seed: seed of the random guess (the record's key in its store).
+        validity: the validation (:class:`~quadgym.optim.validate.Validity`): verdict, reasons,
+            figures and the cost parts of J_tot (Eq 17-19) recomputed per contact.
+        gait: the gait readout (:class:`~quadgym.gait.GaitSummary`), None for a stride with no
+            trajectory (both footholds of a limb loaded at once; always invalid).
+        mesh_intervals: mesh intervals of the final solve; collocation_degree: its degree.
+        stages: what each IPOPT call did.
+        seconds: wall time of the whole job, validation and storing included [s].
+        guess: "random" or "given" for a multistart solve, None for a re-solve.
+        refined_from: for a re-solve on a finer mesh, the solve it started from.
+    """
+
+    seed: int
+    validity: Validity
+    gait: GaitSummary | None
+    mesh_intervals: int
+    collocation_degree: int
+    stages: tuple[StageReport, ...]
+    seconds: float
+    guess: str | None = None
+    refined_from: Refinement | None = None
+
+    @property
+    def valid(self) -> bool:
+        """The verdict of validation."""
+        return self.validity.valid
+
+    @property
+    def cost(self) -> CostOfTransport:
+        """J_tot's parts: work (Eq 17) and force-rate cost (Eq 18) per weight and distance."""
+        return self.validity.cost
+
+    @property
+    def cost_of_transport(self) -> float:
+        """J_tot (Eq 19), dimensionless."""
+        return self.validity.cost.total
+
+    @property
+    def iterations(self) -> int:
+        """IPOPT iterations over all stages."""
+        return sum(s.iterations for s in self.stages)
+
+    @property
+    def solver_seconds(self) -> float:
+        """IPOPT time over all stages [s]."""
+        return sum(s.seconds for s in self.stages)
+
+    @property
+    def folder(self) -> str:
+        """The store folder it belongs in: "refined" for a re-solve, else "solves"."""
+        return "solves" if self.refined_from is None else "refined"
+
+    # -- the summary's view --------------------------------------------------------------------
+    def entry(self) -> dict:
+        """The record's headline values, keyed by the vocabulary (summary.json's ``best``).
+
+        Cost parts are per body weight and distance (Eq 17-19), lags and duty factors
+        fractions of the stride, stiffness k' and contact threshold in m g. Non-finite values
+        are None; :func:`flatten` gives the table row (:data:`ENTRY_COLUMNS`).
+
+        Raises:
+            ValueError: for a record without a gait readout (never a valid one).
+        """
+        if self.gait is None:
+            raise ValueError(f"the solve of seed {self.seed} has no gait readout")
+        gait = self.gait.as_dict()
+        cost = self.cost
+        return finite(
+            {
+                "seed": self.seed,
+                "folder": self.folder,
+                "mesh_intervals": self.mesh_intervals,
+                "cost_of_transport": self.cost_of_transport,
+                "work": cost.work,
+                "force_rate": cost.force_rate,
+                "force_rate_share": cost.force_rate_share,
+                **{key: gait[key] for key in _GAIT_ENTRY},
+            }
+        )
+
+    # -- JSON ----------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        """The record in JSON types, format :data:`FORMAT_VERSION` (module docstring)."""
+        return finite(
+            {
+                "format_version": FORMAT_VERSION,
+                "seed": self.seed,
+                "guess": self.guess,
+                "refined_from": None if self.refined_from is None else asdict(self.refined_from),
+                "valid": self.valid,
+                "cost_of_transport": self.cost_of_transport,
+                "validity": self.validity.as_dict(),
+                "gait": None if self.gait is None else self.gait.as_dict(),
+                "mesh_intervals": self.mesh_intervals,
+                "collocation_degree": self.collocation_degree,
+                "stages": [asdict(s) for s in self.stages],
+                "iterations": self.iterations,
+                "solver_seconds": self.solver_seconds,
+                "seconds": self.seconds,
+            }
+        )
+
+    def to_json(self) -> str:
+        """The JSON text of :meth:`to_dict`."""
+        return json.dumps(self.to_dict(), indent=1, allow_nan=False)
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str | Path = "<record>") -> SolveRecord:
+        """A record from its JSON form, of any version in :data:`SUPPORTED_VERSIONS`.
+
+        Raises:
+            RecordFormatError: for another format version.
+            ValueError: naming ``source``, for anything else that is not a solve record.
+        """
+        if not isinstance(data, dict):
+            raise ValueError(f"{source}: not a solve record (a JSON object)")
+        version = data.get("format_version", 1)
+        if isinstance(version, bool) or version not in SUPPORTED_VERSIONS:
+            raise RecordFormatError(source, version)
+        try:
+            return _read(_upgrade_format_1(data) if version == 1 else data)
+        except (KeyError, TypeError, ValueError, AttributeError) as err:
+            raise ValueError(
+                f"{source}: not a format {version} solve record ({type(err).__name__}: {err})"
+            ) from None
+
+    @classmethod
+    def from_json(cls, text: str, source: str | Path = "<record>") -> SolveRecord:
+        """:meth:`from_dict` of JSON ``text``; errors name ``source``."""
+        try:
+            data = json.loads(text)
+        except ValueError as err:
+            raise ValueError(f"{source}: not JSON ({err})") from None
+        return cls.from_dict(data, source)
+
+    @classmethod
+    def read(cls, path: str | Path) -> SolveRecord:
+        """The record stored at ``path``."""
+        return cls.from_json(Path(path).read_text(), path)
+
+
+def _upgrade_format_1(data: dict) -> dict:
+    """A format-1 record in the layout of format 2."""
+    refined, gait = data.get("refined_from"), data["gait"]
+    if refined is not None:
+        refined = {
+            "mesh_intervals": refined["intervals"],
+            "cost_of_transport": refined["cost_of_transport"],
+        }
+    return {
+        **data,
+        "guess": data.get("guess"),
+        "refined_from": refined,
+        "gait": None if gait is None else {**gait, "contact_threshold": gait["threshold"]},
+        "mesh_intervals": data["nlp"]["intervals"],
+        "collocation_degree": data["nlp"]["degree"],
+    }
+
+
+def _read(data: dict) -> SolveRecord:
+    """The record of a format-2 dict."""
+    v, refined = data["validity"], data["refined_from"]
+    cost = v["cost"]
+    validity = Validity(
+        solver_success=bool(v["solver_success"]),
+        **{name: _float(v[name]) for name in _FIGURES},
+        cost=CostOfTransport(
+            *(_float(cost[k]) for k in ("work", "force_rate", "positive_work", "negative_work"))
+        ),
+        nlp_cost=_float(v["nlp_cost"]),
+        valid=bool(v["valid"]),
+        reasons=tuple(str(r) for r in v["reasons"]),
+    )
+    return SolveRecord(
+        seed=int(data["seed"]),
+        validity=validity,
+        gait=None if data["gait"] is None else _gait(data["gait"]),
+        mesh_intervals=int(data["mesh_intervals"]),
+        collocation_degree=int(data["collocation_degree"]),
+        stages=tuple(
+            StageReport(
+                **{**s, "seconds": _float(s["seconds"]), "objective": _float(s["objective"])}
+            )
+            for s in data["stages"]
+        ),
+        seconds=_float(data["seconds"]),
+        guess=data["guess"],
+        refined_from=None
+        if refined is None
+        else Refinement(int(refined["mesh_intervals"]), _float(refined["cost_of_transport"])),
+    )
+
+
+def _gait(g: dict) -> GaitSummary:
+    def per(key, kind=_float):
+        return {name: kind(value) for name, value in g[key].items()}
+
+    return GaitSummary(
+        contact_threshold=float(g["contact_threshold"]),
+        gait=str(g["gait"]),
+        mechanics=str(g["mechanics"]),
+        hind_lag=_float(g["hind_lag"]),
+        pair_lag=_float(g["pair_lag"]),
+        fore_lag=_float(g["fore_lag"]),
+        forelimbs_swapped=bool(g["forelimbs_swapped"]),
+        touchdown=per("touchdown"),
+        liftoff=per("liftoff"),
+        duty_factor=per("duty_factor"),
+        grf_humps=per("grf_humps", int),
+        stiffness=per("stiffness"),
+    )
+
+
+#: Keys of ``flatten(record.entry())``: the columns a table of optima takes from a record.
+ENTRY_COLUMNS = (
+    "seed",
+    "folder",
+    "mesh_intervals",
+    "cost_of_transport",
+    "work",
+    "force_rate",
+    "force_rate_share",
+    "gait",
+    "mechanics",
+    "hind_lag",
+    "pair_lag",
+    "fore_lag",
+    "forelimbs_swapped",
+    *(f"duty_factor_{limb}" for limb in LIMBS),
+    *(f"grf_humps_{pair}" for pair in _PAIRS),
+    *(f"stiffness_{pair}" for pair in _PAIRS),
+    "contact_threshold",
+)
+
+
+def best(records: Iterable[SolveRecord], refined: Iterable[SolveRecord] = ()) -> SolveRecord | None:
+    """The pseudo-global optimum: the valid solve of lowest J_tot (Eq 19, without penalties).
+
+    As in the paper (Methods), chosen among the valid ``refined`` re-solves when there is one
+    (:mod:`quadgym.optim.polish`), otherwise among the valid ``records`` of the multistart;
+    ties go to the first. None when no solve is valid.
+    """
+    polished = [r for r in refined if r.valid]
+    candidates = polished or [r for r in records if r.valid]
+    return min(candidates, key=lambda r: r.cost_of_transport, default=None)
