@@ -2,17 +2,19 @@
 
 import csv
 import math
+from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
 import pytest
+from solve_records import solve_record
 
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import anytime, compare
+from quadgym.train.compare import MethodResult, anytime, compare
 from quadgym.train.evaluate import PolicyRollout
 from quadgym.train.propose import Proposal, stride_windows
 
@@ -20,7 +22,7 @@ TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
 
 
 def _record(seed, cost, valid=True, seconds=2.0):
-    return {"seed": seed, "cost_of_transport": cost, "valid": valid, "seconds": seconds}
+    return solve_record(seed, cost, valid=valid, seconds=seconds)
 
 
 def test_anytime_is_the_running_best_valid_cost_in_seed_order():
@@ -85,20 +87,22 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
     )
     rows = list(csv.DictReader((tmp_path / "comparison.csv").open()))
     assert [r["method"] for r in rows] == ["random multistart (2)", "policy warm starts (1)"]
-    assert int(rows[0]["solves"]) == 2 and int(rows[1]["solves"]) == 1
+    assert int(rows[0]["guesses"]) == 2 and int(rows[1]["guesses"]) == 1
+    assert list(rows[0]) == [f.name for f in fields(MethodResult)]
     assert (tmp_path / "anytime.png").stat().st_size > 10_000
     assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()
     assert results[1].policy_cost_of_transport == 0.9
     # each method's best solve re-solved on a finer mesh, stored under refined/
     assert (tmp_path / "random" / "refined").is_dir() and (tmp_path / "warm" / "refined").is_dir()
     for r in results:
-        if r.valid and math.isfinite(r.polished_cost):
-            assert r.polished_cost == pytest.approx(r.best_cost, rel=0.1)
-    assert "best polished J_tot" in (tmp_path / "comparison.md").read_text()
-    best = min(r.best_cost for r in results if r.valid)
+        if r.valid_guesses and math.isfinite(r.polished_cost_of_transport):
+            assert r.polished_cost_of_transport == pytest.approx(r.cost_of_transport, rel=0.1)
+    header = (tmp_path / "comparison.md").read_text().splitlines()[0]
+    assert header == "| " + " | ".join(rows[0]) + " |"
+    best = min(r.cost_of_transport for r in results if r.valid_guesses)
     for r in results:
-        if r.valid and r.best_cost <= best * 1.01:
-            assert r.solves_to_best >= 1 and r.seconds_to_best > 0
+        if r.valid_guesses and r.cost_of_transport <= best * 1.01:
+            assert r.guesses_to_best >= 1 and r.seconds_to_best > 0
     # resuming solves nothing new
     again = compare(
         job,
@@ -110,7 +114,7 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
         polish=1,
         polish_intervals=12,
     )
-    assert [r.best_cost for r in again] == [r.best_cost for r in results]
+    assert [r.cost_of_transport for r in again] == [r.cost_of_transport for r in results]
 
 
 def test_compare_command_names_a_missing_policy(capsys):
@@ -155,6 +159,6 @@ def test_compare_writes_its_outputs_when_no_solve_is_valid(tmp_path):
         Tolerances(constraint=1e-300),  # nothing passes
     )
     results = compare(job, [proposal], random=1, out=tmp_path, progress=False, policy_cot=0.9)
-    assert [r.valid for r in results] == [0, 0]
+    assert [r.valid_guesses for r in results] == [0, 0]
     assert (tmp_path / "anytime.png").stat().st_size > 1_000
     assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()

@@ -48,7 +48,9 @@ def test_run_folder_holds_config_revision_checkpoints_and_evaluations(run):
     ]
     rows = list(csv.DictReader((folder / "evaluations.csv").open()))
     assert [int(r["timesteps"]) for r in rows] == [512, 1024]
-    assert {"cost_of_transport", "speed_ratio", "gait", "PL"} <= set(rows[0])
+    assert {"cost_of_transport", "speed_ratio", "gait", "pair_lag", "duty_factor_LH"} <= set(
+        rows[0]
+    )
     assert (folder / "policy.zip").exists() and any((folder / "tb").iterdir())
 
 
@@ -159,7 +161,7 @@ def test_evaluate_command_tabulates_the_policy_over_speeds(tmp_path, capsys):
     assert main(["evaluate", "--speeds", "0.4,1.0", "--seeds", "1", "--out", str(out)]) == 0
     with (out / "evaluation.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    assert [float(r["U'_H"]) for r in rows] == [0.4, 1.0]
+    assert [float(r["speed"]) for r in rows] == [0.4, 1.0]
     assert [r["gait"] for r in rows] == ["lateral couplets", "trot"]  # the shipped Malinois
     assert "| 1 | 2.4 | 0 | 20 | no |" in capsys.readouterr().out
     assert (out / "evaluation.md").read_text().startswith("Policy ")

@@ -4,10 +4,11 @@
 proposals of a trained policy (``DIR/warm/``, solved without the first continuation stage:
 :meth:`quadgym.optim.solve.SolverSettings.warm`), each a resumable results store, then writes
 ``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/anytime.png``: the best valid J_tot
-of each method (on the multistart mesh), its gait and lags, the policy's own cost of
-transport in simulation, and the solves and solver seconds each method needed to come within
-1 % of the best found by either (solves counted in seed order, as a sequential run would meet
-them; seconds are summed per-solve times, so independent of how many workers ran them).
+(Eq 19) of each method (on the multistart mesh), its gait and lags, the policy's own cost of
+transport in simulation, and the guesses and solver seconds each method needed to come within
+1 % of the best found by either (guesses counted in seed order, as a sequential run would meet
+them; seconds are summed per-solve times, so independent of how many workers ran them). Both
+files name their columns by :class:`MethodResult`'s fields (docs/names.md).
 Because J_tot on the multistart mesh is converged to about 2 % only (see
 :mod:`quadgym.optim.polish`), the best ``polish`` solves of each method are then re-solved on a
 finer mesh (48 intervals) and the best of those is reported too.
@@ -17,7 +18,7 @@ from __future__ import annotations
 
 import csv
 import math
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,7 @@ import numpy as np
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best
+from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.store import ResultStore
 
 __all__ = ["MethodResult", "anytime", "compare"]
@@ -35,53 +37,64 @@ WITHIN = 0.01
 
 @dataclass(frozen=True)
 class MethodResult:
-    """One method's side of the comparison (J_tot on the multistart mesh)."""
+    """One method's side of the comparison: a row of comparison.csv and comparison.md.
+
+    Attributes:
+        method: which method, and how many guesses it was given.
+        guesses, valid_guesses: solves stored, and of them valid.
+        cost_of_transport: J_tot (Eq 19) of its best valid solve on the multistart mesh;
+            gait, hind_lag, pair_lag, fore_lag: that solve's class and lags (fractions of the
+            stride).
+        guesses_to_best, seconds_to_best: guesses (seed order) and summed solver seconds until
+            its running best came within :data:`WITHIN` of the best of either method.
+        policy_cost_of_transport: the policy's own mean cost of transport in simulation.
+        polished_cost_of_transport, polished_gait, polished_pair_lag: the same of its best
+            valid re-solve on the finer mesh.
+    """
 
     method: str
-    solves: int
-    valid: int
-    best_cost: float
-    best_gait: str
+    guesses: int
+    valid_guesses: int
+    cost_of_transport: float
+    gait: str
     hind_lag: float
     pair_lag: float
     fore_lag: float
-    solves_to_best: float
+    guesses_to_best: float
     seconds_to_best: float
     policy_cost_of_transport: float = math.nan
-    polished_cost: float = math.nan
+    polished_cost_of_transport: float = math.nan
     polished_gait: str = "none"
     polished_pair_lag: float = math.nan
 
 
-def anytime(records: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+def anytime(records: list[SolveRecord]) -> tuple[np.ndarray, np.ndarray]:
     """(best valid J_tot after each solve, cumulative solver seconds), records in seed order."""
-    best, seconds = [], []
+    best_so_far, seconds = [], []
     current, total = math.inf, 0.0
-    for record in sorted(records, key=lambda r: r["seed"]):
-        total += record.get("seconds", 0.0)
-        if record["valid"] and record["cost_of_transport"] < current:
-            current = record["cost_of_transport"]
-        best.append(current)
+    for record in sorted(records, key=lambda r: r.seed):
+        total += record.seconds
+        if record.valid and record.cost_of_transport < current:
+            current = record.cost_of_transport
+        best_so_far.append(current)
         seconds.append(total)
-    return np.array(best), np.array(seconds)
+    return np.array(best_so_far), np.array(seconds)
 
 
-def _summarise(method: str, records: list[dict], target: float, policy_cot: float):
-    best, seconds = anytime(records)
-    valid = [r for r in records if r["valid"]]
-    reached = np.flatnonzero(best <= target * (1 + WITHIN))
-    top = min(valid, key=lambda r: r["cost_of_transport"]) if valid else None
-    gait = top["gait"] if top else {}
+def _summarise(method: str, records: list[SolveRecord], target: float, policy_cot: float):
+    running, seconds = anytime(records)
+    reached = np.flatnonzero(running <= target * (1 + WITHIN))
+    top = best(records)
     return MethodResult(
         method=method,
-        solves=len(records),
-        valid=len(valid),
-        best_cost=top["cost_of_transport"] if top else math.nan,
-        best_gait=gait.get("gait", "none"),
-        hind_lag=gait.get("hind_lag", math.nan),
-        pair_lag=gait.get("pair_lag", math.nan),
-        fore_lag=gait.get("fore_lag", math.nan),
-        solves_to_best=float(reached[0] + 1) if reached.size else math.nan,
+        guesses=len(records),
+        valid_guesses=sum(r.valid for r in records),
+        cost_of_transport=top.cost_of_transport if top else math.nan,
+        gait=top.gait.gait if top else "none",
+        hind_lag=top.gait.hind_lag if top else math.nan,
+        pair_lag=top.gait.pair_lag if top else math.nan,
+        fore_lag=top.gait.fore_lag if top else math.nan,
+        guesses_to_best=float(reached[0] + 1) if reached.size else math.nan,
         seconds_to_best=float(seconds[reached[0]]) if reached.size else math.nan,
         policy_cost_of_transport=policy_cot,
     )
@@ -130,8 +143,8 @@ def compare(
     _solve_warm(warm_job, [p.guess for p in proposals], jobs)
     random_records = ResultStore(out / "random").records()[:random]
     warm_records = ResultStore(out / "warm").records()[: len(proposals)]
-    costs = [r["cost_of_transport"] for r in random_records + warm_records if r["valid"]]
-    target = min(costs) if costs else math.nan
+    overall = best(random_records + warm_records)
+    target = overall.cost_of_transport if overall else math.nan
     results = [
         _summarise(f"random multistart ({random})", random_records, target, math.nan),
         _summarise(f"policy warm starts ({len(proposals)})", warm_records, target, policy_cot),
@@ -145,58 +158,53 @@ def compare(
     return results
 
 
-def _with_polished(result: MethodResult, refined: list[dict]) -> MethodResult:
-    """``result`` with the best valid of its ``refined`` records (lowest J_tot first)."""
-    valid = [r for r in refined if r["valid"]]
-    if not valid:
+def _with_polished(result: MethodResult, refined: list[SolveRecord]) -> MethodResult:
+    """``result`` with the best valid of its ``refined`` re-solves."""
+    top = best(refined)
+    if top is None:
         return result
-    gait = valid[0]["gait"]
     return replace(
         result,
-        polished_cost=valid[0]["cost_of_transport"],
-        polished_gait=gait.get("gait", "none"),
-        polished_pair_lag=gait.get("pair_lag", math.nan),
+        polished_cost_of_transport=top.cost_of_transport,
+        polished_gait=top.gait.gait,
+        polished_pair_lag=top.gait.pair_lag,
     )
+
+
+def _cell(value) -> str:
+    """A comparison.md cell: numbers to 4 significant digits."""
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
     import matplotlib.pyplot as plt
     from matplotlib.ticker import NullFormatter
 
-    rows = [r.__dict__ for r in results]
+    rows = [asdict(r) for r in results]
     with (out / "comparison.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    header = (
-        "| method | solves | valid | best J_tot | gait | HL | PL | FL | solves to within 1 % "
-        "| solver s to within 1 % | policy CoT in sim | best polished J_tot | its gait | its PL "
-        "|\n|" + " --- |" * 14
-    )
-    lines = [header]
-    for r in results:
-        lines.append(
-            f"| {r.method} | {r.solves} | {r.valid} | {r.best_cost:.4f} | {r.best_gait} "
-            f"| {r.hind_lag:.3f} | {r.pair_lag:.3f} | {r.fore_lag:.3f} | {r.solves_to_best:.0f} "
-            f"| {r.seconds_to_best:.0f} | {r.policy_cost_of_transport:.3f} "
-            f"| {r.polished_cost:.4f} | {r.polished_gait} | {r.polished_pair_lag:.3f} |"
-        )
+    lines = ["| " + " | ".join(rows[0]) + " |", "|" + " --- |" * len(rows[0])]
+    lines += ["| " + " | ".join(map(_cell, row.values())) + " |" for row in rows]
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
     fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for records, r in zip((random_records, warm_records), results, strict=True):
-        best, seconds = anytime(records)
-        found = np.isfinite(best)  # from the first valid solve on
-        n = np.arange(1, best.size + 1)
-        by_solve.step(n[found], best[found], where="post", label=r.method)
-        by_time.step(seconds[found], best[found], where="post", label=r.method)
-    best = min((r.best_cost for r in results if r.valid), default=math.nan)
+        running, seconds = anytime(records)
+        found = np.isfinite(running)  # from the first valid solve on
+        n = np.arange(1, running.size + 1)
+        by_solve.step(n[found], running[found], where="post", label=r.method)
+        by_time.step(seconds[found], running[found], where="post", label=r.method)
+    lowest = min((r.cost_of_transport for r in results if r.valid_guesses), default=math.nan)
     for ax in (by_solve, by_time):
-        if not math.isfinite(best):  # no valid solve: empty axes, nothing to scale
+        if not math.isfinite(lowest):  # no valid solve: empty axes, nothing to scale
             continue
-        ax.axhline(best * (1 + WITHIN), color="grey", ls=":", lw=1, label="within 1 % of the best")
+        ax.axhline(
+            lowest * (1 + WITHIN), color="grey", ls=":", lw=1, label="within 1 % of the best"
+        )
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())  # major ticks only: no overlapping labels
-    by_solve.set(xlabel="solves (seed order)", ylabel="best valid J_tot")
+    by_solve.set(xlabel="guesses (seed order)", ylabel="best valid cost_of_transport (J_tot)")
     by_time.set(xlabel="summed solver time [s]")
     by_solve.legend()
     fig.suptitle("Anytime best cost of transport")

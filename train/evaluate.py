@@ -41,6 +41,15 @@ class PolicyRollout:
     def as_dict(self) -> dict:
         return asdict(self)
 
+    def gait_columns(self) -> dict:
+        """The last stride's readout as table columns (docs/names.md): gait,
+        duty_factor_<limb> for LH, RH, LF, RF, hind_lag, pair_lag, fore_lag."""
+        return {
+            "gait": self.gait,
+            **{f"duty_factor_{k}": v for k, v in zip(LIMBS, self.duty_factors, strict=True)},
+            **dict(zip(("hind_lag", "pair_lag", "fore_lag"), self.lags, strict=True)),
+        }
+
 
 def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
     """The env ``env_id`` (made with a policy's training ``env_kwargs``) at one condition.
@@ -139,9 +148,9 @@ def speed_table(
         seeds: reset seeds 0 .. seeds - 1 per condition.
 
     Returns:
-        Rows of U'_H, D', seed, strides completed, whether it fell, cost of transport and
-        speed ratio (over the strides after the first), and the last stride's gait class, duty
-        factors and lags (see :class:`PolicyRollout`).
+        Rows of speed (U'_H), stride_length (D'), seed, strides completed, whether it fell,
+        cost_of_transport and speed_ratio (over the strides after the first), and the last
+        stride's :meth:`PolicyRollout.gait_columns`.
     """
     rows = []
     for condition in conditions:
@@ -150,16 +159,14 @@ def speed_table(
             r, _ = rollout(policy, env, seed, normalize=normalize)
             rows.append(
                 {
-                    "U'_H": condition.speed,
-                    "D'": condition.stride_length,
+                    "speed": condition.speed,
+                    "stride_length": condition.stride_length,
                     "seed": seed,
                     "strides": r.strides,
                     "fell": r.terminated,
                     "cost_of_transport": r.cost_of_transport,
                     "speed_ratio": r.speed_ratio,
-                    "gait": r.gait,
-                    **{f"duty_{k}": v for k, v in zip(LIMBS, r.duty_factors, strict=True)},
-                    **dict(zip(("HL", "PL", "FL"), r.lags, strict=True)),
+                    **r.gait_columns(),
                 }
             )
         env.close()
@@ -177,11 +184,11 @@ def speed_figure(rows: list[dict]):
     markers = dict(zip(gaits, "osD^v<>p*hX", strict=False))
     for gait in gaits:
         mine = [r for r in rows if r["gait"] == gait]
-        u = [r["U'_H"] for r in mine]
-        duty = [np.mean([r[f"duty_{k}"] for k in LIMBS]) for r in mine]
+        u = [r["speed"] for r in mine]
+        duty = [np.mean([r[f"duty_factor_{k}"] for k in LIMBS]) for r in mine]
         for ax, values in zip(
             axes,
-            ([r["cost_of_transport"] for r in mine], duty, [r["PL"] for r in mine]),
+            ([r["cost_of_transport"] for r in mine], duty, [r["pair_lag"] for r in mine]),
             strict=True,
         ):
             ax.scatter(u, values, marker=markers[gait], label=gait, alpha=0.8)

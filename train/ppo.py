@@ -4,7 +4,8 @@ A run folder holds::
 
     DIR/config.yml              the resolved TrainConfig, the git revision, library versions
     DIR/checkpoints/            ppo_<steps>_steps.zip + ppo_vecnormalize_<steps>_steps.pkl
-    DIR/evaluations.csv         steps, cost of transport, speed ratio, gait, duty factors, lags
+    DIR/evaluations.csv         timesteps, cost_of_transport, speed_ratio, strides, gait,
+                                duty_factor_<limb>, hind_lag, pair_lag, fore_lag (docs/names.md)
     DIR/tb/                     TensorBoard logs (eval/cost_of_transport, eval/speed_ratio, ...)
     DIR/policy.zip, DIR/vecnormalize.pkl   the final policy and its observation statistics
 
@@ -28,7 +29,6 @@ from stable_baselines3.common.vec_env import VecNormalize
 import quadgym  # noqa: F401  (registers the env ids)
 from quadgym.train.config import TrainConfig, git_revision
 from quadgym.train.evaluate import rollout
-from quadgym.trajectory import LIMBS
 
 __all__ = ["GaitEvaluation", "load_policy", "train"]
 
@@ -39,8 +39,8 @@ class GaitEvaluation(BaseCallback):
     """Every ``eval_freq`` env steps: deterministic episodes on a fresh env, logged and stored.
 
     Logs ``eval/cost_of_transport``, ``eval/speed_ratio``, ``eval/strides`` to TensorBoard and
-    appends a row per evaluation to ``evaluations.csv`` (with the gait class of the last
-    stride of the first episode).
+    appends a row per evaluation to ``evaluations.csv`` (with the gait readout of the last
+    stride of the first episode, :meth:`~quadgym.train.evaluate.PolicyRollout.gait_columns`).
     """
 
     def __init__(self, config: TrainConfig, folder: Path):
@@ -70,9 +70,7 @@ class GaitEvaluation(BaseCallback):
             "cost_of_transport": _mean([r.cost_of_transport for r in results]),
             "speed_ratio": _mean([r.speed_ratio for r in results]),
             "strides": float(np.mean([r.strides for r in results])),
-            "gait": results[0].gait,
-            **{f"duty_{k}": v for k, v in zip(LIMBS, results[0].duty_factors, strict=True)},
-            **{k: v for k, v in zip(("HL", "PL", "FL"), results[0].lags, strict=True)},
+            **results[0].gait_columns(),
         }
         for key in ("cost_of_transport", "speed_ratio", "strides"):
             self.logger.record(f"eval/{key}", row[key])

@@ -125,7 +125,7 @@ def _compare(args) -> int:
         polish=args.polish,
     )
     print((args.out / "comparison.md").read_text())
-    return 0 if all(r.valid for r in results) else 1
+    return 0 if all(r.valid_guesses for r in results) else 1
 
 
 def _evaluate_parser(sub) -> None:
