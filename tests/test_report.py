@@ -6,10 +6,13 @@ figures that need strides get hand-made trajectories saved as ordinary solution 
 
 import csv
 import json
+import shutil
 from dataclasses import asdict
+from pathlib import Path
 
 import numpy as np
 import pytest
+from solve_records import gait_summary, solve_record
 
 from quadgym import paper_values
 from quadgym.app.cli import main
@@ -20,6 +23,8 @@ from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.solution_file import save_solution
 from quadgym.trajectory import HIND, Trajectory
 
+#: A labrador store as the code before format versions wrote it (2 guesses, 1 polished).
+FORMAT1 = Path(__file__).parent / "data" / "format1"
 SINGLEFOOT = (0.0, 0.5, 0.25, 0.75)
 TROT = (0.0, 0.5, 0.5, 0.0)
 
@@ -43,48 +48,6 @@ def stride(name, touchdowns, duty, speed=None, c1d=3e-3):
     return Trajectory(t, trunk, force, foot, m, cond)
 
 
-def gait(name, hl, pl, fl, duty=(0.6, 0.6, 0.6, 0.6), humps=(2, 2), swapped=False, mech="walk"):
-    """A gait readout as ``GaitSummary.as_dict`` writes it."""
-    limbs = ("LH", "RH", "LF", "RF")
-    return {
-        "threshold": 0.01,
-        "gait": name,
-        "mechanics": mech,
-        "hind_lag": hl,
-        "pair_lag": pl,
-        "fore_lag": fl,
-        "forelimbs_swapped": swapped,
-        "touchdown": dict.fromkeys(limbs, 0.0),
-        "liftoff": dict.fromkeys(limbs, 0.5),
-        "duty_factor": dict(zip(limbs, duty, strict=True)),
-        "grf_humps": {"fore": humps[0], "hind": humps[1]},
-        "stiffness": {"fore": 5.0, "hind": 5.0},
-    }
-
-
-def record(seed, cost, gait_dict, valid=True, share=0.24, intervals=24):
-    return {
-        "seed": seed,
-        "valid": valid,
-        "cost_of_transport": cost,
-        "validity": {
-            "valid": valid,
-            "reasons": [] if valid else ["mesh_error 1e-2 > 1e-3"],
-            "cost": {
-                "work": cost * (1 - share),
-                "force_rate": cost * share,
-                "total": cost,
-                "force_rate_share": share,
-            },
-        },
-        "gait": gait_dict,
-        "stages": [],
-        "iterations": 100,
-        "seconds": 1.0,
-        "nlp": {"intervals": intervals, "degree": 3},
-    }
-
-
 def write_solve(folder, sub, seed, rec, trajectory=None):
     """Write a record (and, with ``trajectory``, its solution file) into ``folder/sub``."""
     (folder / sub).mkdir(parents=True, exist_ok=True)
@@ -95,10 +58,10 @@ def write_solve(folder, sub, seed, rec, trajectory=None):
         meta = {
             "morphology": asdict(trajectory.morphology),
             "condition": asdict(trajectory.condition),
-            **rec,
+            **rec.to_dict(),
         }
         save_solution(folder / sub / f"guess_{seed:06d}.npz", dummy, trajectory, meta)
-    (folder / sub / f"guess_{seed:06d}.json").write_text(json.dumps(rec))
+    (folder / sub / f"guess_{seed:06d}.json").write_text(rec.to_json())
 
 
 def run_json(name, speed=None, c1d=3e-3):
@@ -116,18 +79,21 @@ C1D_SWEEP = {
 #: The fake Malinois speed sweep: U'_H -> [(J_tot, gait readout), ...] (valid optima).
 SPEEDS = {
     0.4: [
-        (0.21, gait("singlefoot", 0.5, 0.25, 0.5)),
-        (0.22, gait("singlefoot", 0.5, 0.25, 0.5, swapped=True)),
-        (0.30, gait("asymmetric", 0.2, 0.4, 0.7)),
+        (0.21, gait_summary("singlefoot", 0.5, 0.25, 0.5)),
+        (0.22, gait_summary("singlefoot", 0.5, 0.25, 0.5, swapped=True)),
+        (0.30, gait_summary("asymmetric", 0.2, 0.4, 0.7)),
     ],
     1.0: [
-        (0.40, gait("trot", 0.5, 0.5, 0.5, (0.45,) * 4, (1, 1), mech="run")),
-        (0.41, gait("trot", 0.5, 0.52, 0.5, (0.45,) * 4, (1, 1), mech="run")),
+        (0.40, gait_summary("trot", 0.5, 0.5, 0.5, (0.45,) * 4, (1, 1), mechanics="run")),
+        (0.41, gait_summary("trot", 0.5, 0.52, 0.5, (0.45,) * 4, (1, 1), mechanics="run")),
     ],
     2.8: [
-        (0.55, gait("trot", 0.48, 0.55, 0.52, (0.3,) * 4, (1, 1), mech="run")),
-        (0.57, gait("asymmetric", 0.3, 0.6, 0.7, (0.3,) * 4, (1, 1), mech="run")),
-        (0.60, gait("incomplete: RH never lifts off", None, None, None, (0.3,) * 4, (1, 0))),
+        (0.55, gait_summary("trot", 0.48, 0.55, 0.52, (0.3,) * 4, (1, 1), mechanics="run")),
+        (0.57, gait_summary("asymmetric", 0.3, 0.6, 0.7, (0.3,) * 4, (1, 1), mechanics="run")),
+        (
+            0.60,
+            gait_summary("incomplete: RH never lifts off", None, None, None, (0.3,) * 4, (1, 0)),
+        ),
     ],
 }
 
@@ -151,37 +117,27 @@ def build_sweep(root):
     for c1d, (j0, j1, refined, share) in C1D_SWEEP.items():
         folder = add(f"dalmatian/U0.390_c1D{c1d:.1e}", "dalmatian", c1d=c1d)
         tr = stride("dalmatian", SINGLEFOOT, 0.6 + 10 * c1d, c1d=c1d)
-        walk = analyse_gait(tr).as_dict()
-        write_solve(folder, "solves", 0, record(0, j0, walk, share=share), tr)
-        write_solve(folder, "solves", 1, record(1, j1, gait("trot", 0.5, 0.5, 0.5)), None)
-        write_solve(folder, "solves", 2, record(2, 0.1, walk, valid=False))  # invalid: not a row
-        write_solve(folder, "refined", 0, record(0, refined, walk, share=share, intervals=48), tr)
+        walk = analyse_gait(tr)
+        write_solve(folder, "solves", 0, solve_record(0, j0, gait=walk, share=share), tr)
+        write_solve(
+            folder, "solves", 1, solve_record(1, j1, gait=gait_summary("trot", 0.5, 0.5, 0.5)), None
+        )
+        write_solve(
+            folder, "solves", 2, solve_record(2, 0.1, valid=False, gait=walk)
+        )  # invalid: not a row
+        polished = solve_record(0, refined, gait=walk, share=share, intervals=48, refined_from=j0)
+        write_solve(folder, "refined", 0, polished, tr)
     for speed, optima in SPEEDS.items():
         folder = add(f"malinois/U{speed:.3f}_c1D3.0e-03", "malinois", speed)
         for seed, (cost, g) in enumerate(optima):
-            write_solve(folder, "solves", seed, record(seed, cost, g))
+            write_solve(folder, "solves", seed, solve_record(seed, cost, gait=g))
     for name, touchdowns, duty in (("ridgeback_mix", SINGLEFOOT, 0.67), ("labrador", TROT, 0.45)):
         folder = add(f"{name}/U{PRESETS[name].speed:.3f}_c1D3.0e-03", name)
         tr = stride(name, touchdowns, duty)
-        write_solve(folder, "solves", 0, record(0, 0.3, analyse_gait(tr).as_dict()), tr)
+        write_solve(folder, "solves", 0, solve_record(0, 0.3, gait=analyse_gait(tr)), tr)
     conditions.append({"key": NOT_RUN, "preset": "malinois", **run_json("malinois", 1.5)})
     (root / "sweep.json").write_text(json.dumps({"conditions": conditions}))
     return root
-
-
-def build_old_run(folder):
-    """A single-run store as an older version wrote it: no refined/, no solution files, records
-    without mechanics, forelimbs_swapped, nlp and force_rate_share."""
-    (folder / "run.json").parent.mkdir(parents=True)
-    (folder / "run.json").write_text(json.dumps(run_json("dalmatian")))
-    for seed, (cost, pl) in enumerate(((0.2, 0.24), (0.22, 0.3), (0.25, 0.12))):
-        rec = record(seed, cost, gait("singlefoot", 0.5, pl, 0.5))
-        for key in ("mechanics", "forelimbs_swapped"):
-            del rec["gait"][key]
-        del rec["nlp"], rec["validity"]["cost"]["force_rate_share"]
-        write_solve(folder, "solves", seed, rec)
-    write_solve(folder, "solves", 3, {"seed": 3, "valid": True, "cost_of_transport": 0.3})
-    return folder
 
 
 @pytest.fixture(scope="module")
@@ -203,17 +159,20 @@ def test_table_has_every_valid_optimum_refined_first(sweep):
     dal = table.of("dalmatian/U0.390_c1D3.0e-03")
     assert [(o.seed, o.folder) for o in dal] == [(0, "refined"), (1, "solves")]  # 2 invalid
     best = table.best("dalmatian/U0.390_c1D3.0e-03")
-    assert (best.seed, best.cost, best.mesh_intervals) == (0, 0.19, 48)
-    assert dal[1].relative_cost == pytest.approx(0.25 / 0.19)
-    assert dal[1].cost_above_best == pytest.approx(0.25 - 0.19)
-    assert best.force_rate_share == pytest.approx(0.25) and best.c1d == 3e-3
+    assert (best.seed, best.cost_of_transport, best.mesh_intervals) == (0, 0.19, 48)
+    assert dal[1].relative_cost_of_transport == pytest.approx(0.25 / 0.19)
+    assert dal[1].cost_of_transport_above_best == pytest.approx(0.25 - 0.19)
+    assert best.force_rate_share == pytest.approx(0.25)
+    assert best.force_rate_coefficient_dalmatian == 3e-3
     malinois = table.of("malinois/U0.400_c1D3.0e-03")
-    assert [o.relative_cost for o in malinois] == pytest.approx([1.0, 0.22 / 0.21, 0.30 / 0.21])
+    relative = [o.relative_cost_of_transport for o in malinois]
+    assert relative == pytest.approx([1.0, 0.22 / 0.21, 0.30 / 0.21])
     assert [o.gait for o in malinois] == ["singlefoot", "singlefoot", "asymmetric"]
     assert malinois[1].raw_pair_lag == pytest.approx(0.75)  # swapped back: PL + FL
-    assert malinois[1].duty_mean == pytest.approx(0.6)
+    assert malinois[1].duty_factor_mean == pytest.approx(0.615)
+    assert malinois[1].as_row()["duty_factor_RF"] == 0.63
     assert len(table.optima) == 3 * 2 + 3 + 2 + 3 + 2
-    counts = {c.key: (c.guesses, c.valid, c.refined) for c in table.conditions}
+    counts = {c.key: (c.guesses, c.valid_guesses, c.refined) for c in table.conditions}
     assert counts["dalmatian/U0.390_c1D3.0e-05"] == (3, 2, 1)
     assert counts[NOT_RUN] == (0, 0, 0)
     assert any(f"{NOT_RUN}: no folder" in note for note in table.notes)
@@ -221,7 +180,8 @@ def test_table_has_every_valid_optimum_refined_first(sweep):
 
 def test_groups_for_the_figures(sweep):
     table = load_store(sweep)
-    assert [c.c1d for c in table.force_rate_sweep()] == [3e-5, 3e-3, 1e-2]
+    c1d = [c.force_rate_coefficient_dalmatian for c in table.force_rate_sweep()]
+    assert c1d == [3e-5, 3e-3, 1e-2]
     assert [c.speed for c in table.speed_sweep()] == [0.4, 1.0, 2.8]
     assert [c.preset for c in table.table2_cases()] == ["ridgeback_mix", "dalmatian", "labrador"]
 
@@ -253,18 +213,23 @@ def test_report_puts_the_papers_values_beside_the_measured_ones(sweep_report):
     out, text = sweep_report.parent, sweep_report.read_text()
     with open(out / "fig4_force_rate_sweep.csv") as fh:
         rows = list(csv.DictReader(fh))
-    assert [float(r["paper [%]"]) for r in rows] == pytest.approx([12, 24, 33])
-    assert [float(r["force-rate share [%]"]) for r in rows] == pytest.approx([11, 25, 35])
-    assert {r["Table 2 DFh"] for r in rows} == {"0.61"}
-    assert "| 3e-05 | 0.14 | 11 | 12 |" in text
+    assert [float(r["paper_force_rate_share"]) for r in rows] == pytest.approx([0.12, 0.24, 0.33])
+    assert [float(r["force_rate_share"]) for r in rows] == pytest.approx([0.11, 0.25, 0.35])
+    assert {r["table2_duty_factor_hind"] for r in rows} == {"0.61"}
+    assert "| 3e-05 | 0.14 | 0.11 | 0.12 |" in text
     with open(out / "fig5_table2_cases.csv") as fh:
-        cases = {r["case"]: r for r in csv.DictReader(fh)}
-    assert cases["labrador"]["Table 2 PL"] == "0.5" and cases["labrador"]["paper gait"] == "trot"
-    assert cases["ridgeback_mix"]["Table 2 gait"] == "Walk in lateral couplets lateral sequence"
+        cases = {r["preset"]: r for r in csv.DictReader(fh)}
+    assert cases["labrador"]["table2_pair_lag"] == "0.5"
+    assert cases["labrador"]["paper_gait"] == "trot"
+    assert cases["ridgeback_mix"]["table2_gait"] == "Walk in lateral couplets lateral sequence"
     with open(out / "fig10_cost_vs_speed.csv") as fh:
         cost = list(csv.DictReader(fh))
-    assert [r["paper min"] for r in cost] == ["", "", "0.56"]
-    assert [float(r["J_tot min"]) for r in cost] == pytest.approx([0.21, 0.40, 0.55])
+    assert [r["paper_cost_of_transport_min"] for r in cost] == ["", "", "0.56"]
+    minimum = [float(r["cost_of_transport_min"]) for r in cost]
+    assert minimum == pytest.approx([0.21, 0.40, 0.55])
+    with open(out / "optima.csv") as fh:
+        columns = next(csv.reader(fh))
+    assert {"cost_of_transport", "duty_factor_LH", "hind_lag", "grf_humps_fore"} <= set(columns)
     assert "between U'_H = 0.4 (singlefoot) and 1 (trot)" in text
     assert "between U'_H = 0.65 and 0.7" in text
     # every cited value says where the paper states it
@@ -272,19 +237,27 @@ def test_report_puts_the_papers_values_beside_the_measured_ones(sweep_report):
     assert '0.56 (model): Results, paragraph "The difference in cost' in text
 
 
-def test_figures_without_data_are_skipped_with_a_reason(tmp_path):
-    folder = build_old_run(tmp_path / "old")
+def test_an_older_store_is_read_and_figures_without_data_are_skipped(tmp_path):
+    """A labrador run as the code before format versions wrote it, without solution files, with
+    a record of an older layout and one of an unknown format version beside its own."""
+    folder = tmp_path / "old"
+    shutil.copytree(FORMAT1, folder)
+    lacking = {"seed": 7, "valid": True, "cost_of_transport": 0.3}
+    (folder / "solves" / "guess_000007.json").write_text(json.dumps(lacking))
+    (folder / "solves" / "guess_000008.json").write_text(json.dumps({"format_version": 9}))
     table = load_store(folder)
-    assert table.kind == "single run" and table.conditions[0].preset == "dalmatian"
-    assert [o.seed for o in table.optima] == [0, 1, 2, 3]
-    o = table.optima[3]
-    assert o.gait is None and o.force_rate_share is None and o.relative_cost == pytest.approx(1.5)
-    assert table.optima[0].force_rate_share == pytest.approx(0.24)  # force_rate / total
-    assert table.optima[0].raw_pair_lag is None and table.optima[0].mesh_intervals is None
+    assert table.kind == "single run" and table.conditions[0].preset == "labrador"
+    assert [(o.seed, o.folder) for o in table.optima] == [(0, "refined"), (1, "solves")]
+    best = table.best("old")
+    assert (best.seed, best.mesh_intervals, best.gait) == (0, 48, "trot")
+    assert best.cost_of_transport == pytest.approx(0.43751, abs=1e-5)
+    assert table.conditions[0].guesses == 2  # the two unreadable records are not counted
+    notes = "\n".join(table.notes)
+    assert "guess_000007.json: not a format 1 solve record" in notes
+    assert "guess_000008.json: solve record of format version 9" in notes
     report = write_report(table, tmp_path / "out")
     text = report.read_text()
     assert (tmp_path / "out" / "fig9_lag_space.png").exists()  # needs no stride
-    assert "[0.5, 0.24, 0.5] transformed" in text  # no forelimbs_swapped: lags as stored
     for name in FIGURES:
         if name != "fig9_lag_space.png":
             assert not (tmp_path / "out" / name).exists(), name
@@ -292,7 +265,9 @@ def test_figures_without_data_are_skipped_with_a_reason(tmp_path):
     assert "Fig 5: no solution file (.npz)" in text
     assert "Fig 8: needs valid optima at two speeds or more" in text
     assert "Fig 10: needs valid optima at two speeds or more" in text
-    assert "no refined/ folder" in text and "without a gait readout" in text
+    assert "format version 9" in text
+    shutil.rmtree(folder / "refined")
+    assert any("no refined/ folder" in note for note in load_store(folder).notes)
 
 
 def test_cli_report(sweep, tmp_path, capsys):
@@ -322,7 +297,10 @@ def test_paper_values_only_for_the_papers_cases(tmp_path):
         (root / "conditions" / key).mkdir(parents=True)
         (root / "conditions" / key / "run.json").write_text(json.dumps(run))
         write_solve(
-            root / "conditions" / key, "solves", 0, record(0, cost, gait(name, 0.5, 0.25, 0.5))
+            root / "conditions" / key,
+            "solves",
+            0,
+            solve_record(0, cost, gait=gait_summary(name, 0.5, 0.25, 0.5)),
         )
         entries.append({"key": key, "preset": "dalmatian", **run})
     (root / "sweep.json").write_text(json.dumps({"conditions": entries}))
@@ -332,9 +310,9 @@ def test_paper_values_only_for_the_papers_cases(tmp_path):
     assert "Not the paper's case (the Belgian Malinois" in text
     with open(tmp_path / "out" / "fig8_speed_sweep.csv") as fh:
         rows = list(csv.DictReader(fh))
-    assert [r["paper gait"] for r in rows] == ["", ""]
+    assert [r["paper_gait"] for r in rows] == ["", ""]
     with open(tmp_path / "out" / "fig10_cost_vs_speed.csv") as fh:
-        assert [r["paper min"] for r in csv.DictReader(fh)] == ["", ""]
+        assert [r["paper_cost_of_transport_min"] for r in csv.DictReader(fh)] == ["", ""]
 
 
 def test_paper_values_say_where_the_paper_states_them():

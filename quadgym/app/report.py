@@ -7,8 +7,11 @@ beside the value the paper states (:mod:`quadgym.paper_values`), paper values on
 store holds the paper's case. A figure the store has no data for is skipped, with the reason in
 the report.
 
-Units: phase lags and duty factors are fractions of the stride, U'_H = U / sqrt(g l_Hmax)
-(Eq 28), J_tot per body weight and distance (Eq 19), force-rate shares in percent of J_tot.
+Every column is named by the project's vocabulary (docs/names.md); a value the paper or Table 2
+states sits beside the measured one, prefixed ``paper_`` or ``table2_``. Units: phase lags and
+duty factors are fractions of the stride, speed U'_H = U / sqrt(g l_Hmax) (Eq 28),
+cost_of_transport J_tot per body weight and distance (Eq 19), force_rate_share a fraction of
+J_tot.
 """
 
 from __future__ import annotations
@@ -33,12 +36,12 @@ from quadgym.app.report_figures import (
     fig9_lag_space,
     fig10_cost,
 )
+from quadgym.app.store_reader import load_store
 from quadgym.app.store_table import (
     OPTIMUM_COLUMNS,
     RUNS,
     Optimum,
     StoreTable,
-    load_store,
     paper_dalmatian,
     paper_malinois,
 )
@@ -97,16 +100,17 @@ def conditions_rows(table: StoreTable) -> list[dict]:
             {
                 "condition": c.key,
                 "preset": c.preset,
-                "U'_H": c.speed,
-                "D' [l_B]": c.stride_length,
-                "c'_1D": c.c1d,
+                "speed": c.speed,
+                "stride_length": c.stride_length,
+                "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
                 "guesses": c.guesses,
-                "valid": c.valid,
+                "valid_guesses": c.valid_guesses,
                 "refined": c.refined,
-                "valid optima": len(table.of(c.key)),
-                "best J_tot": best and best.cost,
-                "best gait": best and best.gait,
-                "best from": best and f"{best.folder} (seed {best.seed})",
+                "valid_optima": len(table.of(c.key)),
+                "best_cost_of_transport": best and best.cost_of_transport,
+                "best_gait": best and best.gait,
+                "best_folder": best and best.folder,
+                "best_seed": best and best.seed,
             }
         )
     return rows
@@ -162,14 +166,6 @@ class Section:
         return lines
 
 
-def _percent(value: float | None) -> float | None:
-    return None if value is None else 100 * value
-
-
-def _humps(o: Optimum) -> str:
-    return f"{_fmt(o.humps_fore)} / {_fmt(o.humps_hind)}"
-
-
 def _value(stated: Stated | None, section: Section):
     """The stated value (a range as text), noted as cited; None when there is none."""
     if stated is None:
@@ -206,25 +202,26 @@ def force_rate_section(table: StoreTable, out: Path) -> Section:
     rows = []
     for c in runs:
         o = table.best(c.key)
-        share = paper.force_rate_share_at(c.c1d) if ours else None
+        share = paper.force_rate_share_at(c.force_rate_coefficient_dalmatian) if ours else None
         rows.append(
             {
                 "condition": c.key,
-                "c'_1D": c.c1d,
-                "J_tot": o.cost,
-                "force-rate share [%]": _percent(o.force_rate_share),
-                "paper [%]": _percent(_value(share, s)),
+                "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
+                "cost_of_transport": o.cost_of_transport,
+                "force_rate_share": o.force_rate_share,
+                "paper_force_rate_share": _value(share, s),
                 "gait": o.gait,
-                "paper gait": _value(model["gait"], s) if ours else None,
-                "PL": o.pair_lag,
-                "paper PL": _value(model["pair_lag"], s) if ours else None,
-                "Table 2 PL": t2.pair_lag if ours else None,
-                "DF hind": o.duty_hind,
-                "Table 2 DFh": t2.duty_hind if ours else None,
-                "DF fore": o.duty_fore,
-                "Table 2 DFf": t2.duty_fore if ours else None,
-                "GRF humps fore / hind": _humps(o),
-                "paper humps": _value(model["grf_humps"], s) if ours else None,
+                "paper_gait": _value(model["gait"], s) if ours else None,
+                "pair_lag": o.pair_lag,
+                "paper_pair_lag": _value(model["pair_lag"], s) if ours else None,
+                "table2_pair_lag": t2.pair_lag if ours else None,
+                "duty_factor_hind": o.duty_factor_hind,
+                "table2_duty_factor_hind": t2.duty_hind if ours else None,
+                "duty_factor_fore": o.duty_factor_fore,
+                "table2_duty_factor_fore": t2.duty_fore if ours else None,
+                "grf_humps_fore": o.grf_humps_fore,
+                "grf_humps_hind": o.grf_humps_hind,
+                "paper_grf_humps": _value(model["grf_humps"], s) if ours else None,
             }
         )
     s.table(out, "fig4_force_rate_sweep.csv", rows)
@@ -253,23 +250,24 @@ def table2_section(table: StoreTable, out: Path) -> Section:
         o, t2, model = table.best(c.key), paper.TABLE2[c.preset], paper.FIG5_MODEL[c.preset]
         rows.append(
             {
-                "Fig 5": letters[c.preset],
-                "case": c.preset,
-                "U'_H": c.speed,
-                "J_tot": o.cost,
+                "fig5_panel": letters[c.preset],
+                "preset": c.preset,
+                "speed": c.speed,
+                "cost_of_transport": o.cost_of_transport,
                 "gait": o.gait,
-                "paper gait": _value(model["gait"], s),
-                "Table 2 gait": t2.classification,
-                "PL": o.pair_lag,
-                "Table 2 PL": t2.pair_lag,
-                "DF hind": o.duty_hind,
-                "Table 2 DFh": t2.duty_hind,
-                "DF fore": o.duty_fore,
-                "Table 2 DFf": t2.duty_fore,
-                "GRF humps fore / hind": _humps(o),
-                "paper humps": _value(model["grf_humps"], s),
+                "paper_gait": _value(model["gait"], s),
+                "table2_gait": t2.classification,
+                "pair_lag": o.pair_lag,
+                "table2_pair_lag": t2.pair_lag,
+                "duty_factor_hind": o.duty_factor_hind,
+                "table2_duty_factor_hind": t2.duty_hind,
+                "duty_factor_fore": o.duty_factor_fore,
+                "table2_duty_factor_fore": t2.duty_fore,
+                "grf_humps_fore": o.grf_humps_fore,
+                "grf_humps_hind": o.grf_humps_hind,
+                "paper_grf_humps": _value(model["grf_humps"], s),
                 "mechanics": o.mechanics,
-                "paper mechanics": _value(model.get("mechanics"), s),
+                "paper_mechanics": _value(model.get("mechanics"), s),
             }
         )
     s.table(out, "fig5_table2_cases.csv", rows)
@@ -312,19 +310,19 @@ def speed_section(table: StoreTable, out: Path) -> Section:
         rows.append(
             {
                 "condition": c.key,
-                "U'_H": c.speed,
-                "D'": c.stride_length,
-                "J_tot": o.cost,
+                "speed": c.speed,
+                "stride_length": c.stride_length,
+                "cost_of_transport": o.cost_of_transport,
                 "gait": o.gait,
-                "paper gait": _value(stated.get("gait"), s),
-                "DF mean": o.duty_mean,
-                "paper DF": _value(stated.get("duty_factor"), s),
-                "DF hind": o.duty_hind,
-                "DF fore": o.duty_fore,
-                "HL": o.hind_lag,
-                "PL": o.pair_lag,
-                "paper PL": _value(stated.get("pair_lag"), s),
-                "FL": o.fore_lag,
+                "paper_gait": _value(stated.get("gait"), s),
+                "duty_factor_mean": o.duty_factor_mean,
+                "paper_duty_factor_mean": _value(stated.get("duty_factor"), s),
+                "duty_factor_hind": o.duty_factor_hind,
+                "duty_factor_fore": o.duty_factor_fore,
+                "hind_lag": o.hind_lag,
+                "pair_lag": o.pair_lag,
+                "paper_pair_lag": _value(stated.get("pair_lag"), s),
+                "fore_lag": o.fore_lag,
             }
         )
     s.table(out, "fig8_speed_sweep.csv", rows)
@@ -348,31 +346,25 @@ def lag_space_section(table: StoreTable, out: Path) -> Section:
         "Fig 9: local optima in [HL, PL, FL] space",
         "Every valid local optimum of each condition shown, coloured by J_tot relative to the "
         "condition's best (the paper colours CoT - min CoT); lags untransformed as in the paper "
-        "where the records say whether the forelimbs were swapped. The paper's clusters are its "
-        "Malinois' (text on Fig 9).",
+        "(raw_pair_lag, raw_fore_lag: the limbs as the optimiser labelled them). The paper's "
+        "clusters are its Malinois' (text on Fig 9).",
     )
     s.draw("Fig 9", fig9_lag_space, table, out)
     rows = []
     for c in fig9_conditions(table):
         optima, best = table.of(c.key), table.best(c.key)
         clusters = paper.fig9_clusters_near(c.speed) if paper_malinois([c]) else []
-        raw = best.raw_pair_lag is not None
-        lags = (
-            best.hind_lag,
-            *((best.raw_pair_lag, best.raw_fore_lag) if raw else (best.pair_lag, best.fore_lag)),
-        )
         rows.append(
             {
                 "condition": c.key,
-                "U'_H": c.speed,
-                "valid optima": len(optima),
+                "speed": c.speed,
+                "valid_optima": len(optima),
                 "gaits": gait_classes(optima),
-                "relative cost max": max(o.relative_cost for o in optima),
-                "best [HL, PL, FL]": "["
-                + ", ".join(map(_fmt, lags))
-                + "]"
-                + ("" if raw else " transformed"),
-                "paper clusters": "; ".join(_value(v, s) for v in clusters) or None,
+                "max_relative_cost_of_transport": max(o.relative_cost_of_transport for o in optima),
+                "best_hind_lag": best.hind_lag,
+                "best_raw_pair_lag": best.raw_pair_lag,
+                "best_raw_fore_lag": best.raw_fore_lag,
+                "paper_clusters": "; ".join(_value(v, s) for v in clusters) or None,
             }
         )
     s.table(out, "fig9_lag_space.csv", rows)
@@ -396,11 +388,11 @@ def cost_section(table: StoreTable, out: Path) -> Section:
         rows.append(
             {
                 "condition": c.key,
-                "U'_H": c.speed,
-                "valid optima": len(table.of(c.key)),
-                **{f"J_tot {k}": v for k, v in spread.items() if k != "sd"},
-                "SD / min": spread["sd"] / spread["min"],
-                "paper min": _value(stated, s),
+                "speed": c.speed,
+                "valid_optima": len(table.of(c.key)),
+                **{f"cost_of_transport_{k}": v for k, v in spread.items() if k != "sd"},
+                "cost_of_transport_sd_over_min": spread["sd"] / spread["min"],
+                "paper_cost_of_transport_min": _value(stated, s),
             }
         )
     s.table(out, "fig10_cost_vs_speed.csv", rows)
@@ -410,13 +402,14 @@ def cost_section(table: StoreTable, out: Path) -> Section:
         trend = paper.COST_OF_TRANSPORT["increases_with_speed"]
         skew = paper.COST_OF_TRANSPORT["skewed"]
         s.cited += [trend, skew, paper.COST_OF_TRANSPORT["trot_at_2.8"]]
-        rising = {
-            k: bool(np.all(np.diff([r[f"J_tot {k}"] for r in rows]) > 0)) for k in ("min", "median")
-        }
+        column = {k: [r[f"cost_of_transport_{k}"] for r in rows] for k in ("min", "median", "max")}
+        rising = {k: bool(np.all(np.diff(column[k]) > 0)) for k in ("min", "median")}
         position = [
-            (r["J_tot median"] - r["J_tot min"]) / (r["J_tot max"] - r["J_tot min"])
-            for r in rows
-            if r["J_tot max"] > r["J_tot min"]
+            (median - low) / (high - low)
+            for low, median, high in zip(
+                column["min"], column["median"], column["max"], strict=True
+            )
+            if high > low
         ]
         s.lines += [
             f"Minimum J_tot rises with every speed step: {_fmt(rising['min'])}; median: "
@@ -436,13 +429,14 @@ def write_report(table: StoreTable, out_dir) -> Path:
     optima_csv = write_csv(out / "optima.csv", [o.as_row() for o in table.optima], OPTIMUM_COLUMNS)
     conditions = conditions_rows(table)
     conditions_csv = write_csv(out / "conditions.csv", conditions)
-    thresholds = sorted({o.threshold for o in table.optima if o.threshold is not None})
+    thresholds = sorted({o.contact_threshold for o in table.optima})
     lines = [
         f"# Report: {table.root}",
         "",
         f"A {table.kind} of {len(table.conditions)} condition(s) with {len(table.optima)} valid "
         "local optima. Each condition's best is its lowest-J_tot valid solve, refined solves "
-        "first (as the optimiser's summary); relative cost is J_tot / best J_tot. Contact "
+        "first (as the optimiser's summary); relative_cost_of_transport is J_tot / best J_tot. "
+        "Contact "
         f"threshold of the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} "
         "m g. Paper: "
         "Polet & Bertram (2019), PLoS Comput Biol 15(11): e1007444; where it states each value "

@@ -108,7 +108,13 @@ def _bests(table: StoreTable, runs: list[ConditionRun]) -> list[Optimum]:
 
 
 def _no_c1d_sweep(table: StoreTable) -> MissingData:
-    values = sorted({c.c1d for c in table.conditions if c.c1d is not None})
+    values = sorted(
+        {
+            c.force_rate_coefficient_dalmatian
+            for c in table.conditions
+            if c.force_rate_coefficient_dalmatian is not None
+        }
+    )
     return MissingData(
         "needs valid optima at two c'_1D values or more for one morphology, U'_H and D'; "
         f"the store has c'_1D = {', '.join(f'{v:g}' for v in values) or 'none'}"
@@ -151,13 +157,15 @@ def fig3_grf(table: StoreTable, out_dir: Path) -> list[Path]:
         raise MissingData("no solution file (.npz) for the best optimum at any c'_1D")
     fig = Figure(figsize=(9, 3.6), layout="constrained")
     axes = fig.subplots(1, 2, sharey=True)
-    logs = np.log10([o.c1d for o, _ in loaded])
+    logs = np.log10([o.force_rate_coefficient_dalmatian for o, _ in loaded])
     norm = Normalize(logs.min() - 0.5, logs.max() + 0.5)
     for (optimum, trajectory), log_c in zip(loaded, logs, strict=True):
         colour = colormaps["viridis"](norm(log_c))
         for ax, limb in zip(axes, ("LF", "LH"), strict=True):
-            x, f = _stance_grf(trajectory, limb, optimum.threshold or 0.01)
-            ax.plot(x, f, color=colour, label=f"c'_1D = {optimum.c1d:g}")
+            x, f = _stance_grf(trajectory, limb, optimum.contact_threshold)
+            ax.plot(
+                x, f, color=colour, label=f"c'_1D = {optimum.force_rate_coefficient_dalmatian:g}"
+            )
     for ax, name in zip(axes, ("forelimb (LF)", "hindlimb (LH)"), strict=True):
         ax.set(title=name, xlabel="time since touchdown [fraction of stride]")
         ax.grid(alpha=0.3)
@@ -182,11 +190,15 @@ def fig4_force_rate(table: StoreTable, out_dir: Path) -> list[Path]:
     if not runs:
         raise _no_c1d_sweep(table)
     best = _bests(table, runs)
-    c1d = np.array([o.c1d for o in best])
+    c1d = np.array([o.force_rate_coefficient_dalmatian for o in best])
     fig = Figure(figsize=(12, 3.6), layout="constrained")
     ax_df, ax_pl, ax_share = fig.subplots(1, 3, sharex=True)
-    ax_df.plot(c1d, _values(best, "duty_hind"), "o-", color="tab:blue", label="hind (measured)")
-    ax_df.plot(c1d, _values(best, "duty_fore"), "s-", color="tab:orange", label="fore (measured)")
+    ax_df.plot(
+        c1d, _values(best, "duty_factor_hind"), "o-", color="tab:blue", label="hind (measured)"
+    )
+    ax_df.plot(
+        c1d, _values(best, "duty_factor_fore"), "s-", color="tab:orange", label="fore (measured)"
+    )
     ax_pl.plot(c1d, _values(best, "pair_lag"), "o-", color="k", label="PL (measured)")
     share = _values(best, "force_rate_share") * 100
     ax_share.plot(c1d, share, "o-", color="k", label="measured")
@@ -268,18 +280,18 @@ def fig5_cases(table: StoreTable, out_dir: Path) -> list[Path]:
         if trajectory is None:
             continue
         t2, model = paper.TABLE2[run.preset], paper.FIG5_MODEL[run.preset]
-        diagram = gait_diagram(trajectory, optimum.threshold or 0.01)
+        diagram = gait_diagram(trajectory, optimum.contact_threshold)
         diagram.suptitle(
             f"Fig 5, {run.preset} (U'_H = {run.speed:g}): {optimum.gait}, PL "
-            f"{_num(optimum.pair_lag)}, DFh {_num(optimum.duty_hind)}, DFf "
-            f"{_num(optimum.duty_fore)}, J_tot {optimum.cost:.4f}\n"
+            f"{_num(optimum.pair_lag)}, DFh {_num(optimum.duty_factor_hind)}, DFf "
+            f"{_num(optimum.duty_factor_fore)}, J_tot {optimum.cost_of_transport:.4f}\n"
             f"paper: {model['gait'].value}; Table 2 {t2.source}: {t2.gait}, PL {t2.pair_lag}, "
             f"DFh {t2.duty_hind}, DFf {t2.duty_fore}",
             fontsize=9,
         )
         grf = grf_figure(trajectory)
         grf.suptitle(
-            f"GRF humps fore / hind: {optimum.humps_fore} / {optimum.humps_hind} "
+            f"GRF humps fore / hind: {optimum.grf_humps_fore} / {optimum.grf_humps_hind} "
             f"(paper: {model['grf_humps'].value})",
             fontsize=10,
         )
@@ -333,12 +345,14 @@ def fig8_speed(table: StoreTable, out_dir: Path) -> list[Path]:
     margin = 0.05 * (speed.max() - speed.min())
     for ax in (ax_df, ax_phase, ax_sym):
         ax.set_xlim(speed.min() - margin, speed.max() + margin)
-    ax_df.plot(speed, _values(best, "duty_hind"), "-", color="0.6", lw=1, label="hind")
-    ax_df.plot(speed, _values(best, "duty_fore"), "--", color="0.6", lw=1, label="fore")
+    ax_df.plot(speed, _values(best, "duty_factor_hind"), "-", color="0.6", lw=1, label="hind")
+    ax_df.plot(speed, _values(best, "duty_factor_fore"), "--", color="0.6", lw=1, label="fore")
     for gait in dict.fromkeys(gaits):
         pick = [g == gait for g in gaits]
         colour = _GAIT_COLOURS.get(gait, "0.4")
-        ax_df.plot(speed[pick], _values(best, "duty_mean")[pick], "o", color=colour, label=gait)
+        ax_df.plot(
+            speed[pick], _values(best, "duty_factor_mean")[pick], "o", color=colour, label=gait
+        )
     hl, pl, fl = (_values(best, k) for k in ("hind_lag", "pair_lag", "fore_lag"))
     for offset, marker, limb in ((hl, "^", "RH"), (pl, "o", "LF"), ((pl + fl) % 1.0, "s", "RF")):
         ax_phase.plot(speed, offset, marker, color="k", mfc="none", ms=8, label=limb)
@@ -389,9 +403,8 @@ def fig8_speed(table: StoreTable, out_dir: Path) -> list[Path]:
         ax.set_xlabel("U'_H")
         ax.grid(alpha=0.3)
         _legend_below(ax)
-    title = (
-        f"Fig 8: best optimum per speed ({runs[0].preset or 'custom'}, c'_1D = {_g(runs[0].c1d)})"
-    )
+    c1d = _g(runs[0].force_rate_coefficient_dalmatian)
+    title = f"Fig 8: best optimum per speed ({runs[0].preset or 'custom'}, c'_1D = {c1d})"
     return _finish_speed_figure(fig, title, ours, Path(out_dir) / "fig8_speed_sweep.png")
 
 
@@ -428,7 +441,7 @@ def fig9_lag_space(table: StoreTable, out_dir: Path) -> list[Path]:
         raise MissingData("no valid optimum with phase lags in the store")
     raw = all(o.raw_pair_lag is not None for row in rows for o in row)
     pl_name, fl_name = ("raw_pair_lag", "raw_fore_lag") if raw else ("pair_lag", "fore_lag")
-    top = max(o.relative_cost for row in rows for o in row)
+    top = max(o.relative_cost_of_transport for row in rows for o in row)
     norm = Normalize(1.0, max(top, 1.0 + 1e-3))
     fig = Figure(figsize=(11, 3.2 * len(runs) + 0.6), layout="constrained")
     axes = np.atleast_2d(fig.subplots(len(runs), 3))
@@ -436,7 +449,7 @@ def fig9_lag_space(table: StoreTable, out_dir: Path) -> list[Path]:
     names = ("Hind Lag HL", "Pair Lag PL", "Fore Lag FL")
     for run, optima, row in zip(runs, rows, axes, strict=True):
         lags = np.array([[o.hind_lag, getattr(o, pl_name), getattr(o, fl_name)] for o in optima])
-        cost = np.array([o.relative_cost for o in optima])
+        cost = np.array([o.relative_cost_of_transport for o in optima])
         clusters = paper.fig9_clusters_near(run.speed) if paper_malinois([run]) else []
         for ax, (i, j) in zip(row, pairs, strict=True):
             if len(lags):
@@ -468,7 +481,7 @@ def fig9_lag_space(table: StoreTable, out_dir: Path) -> list[Path]:
 # -- Fig 10: cost of transport against speed ---------------------------------------------------
 def cost_spread(optima: list[Optimum]) -> dict[str, float]:
     """Minimum, quartiles, median, maximum and standard deviation of the optima's J_tot."""
-    j = np.array([o.cost for o in optima])
+    j = np.array([o.cost_of_transport for o in optima])
     q1, median, q3 = np.percentile(j, [25, 50, 75])
     return {
         "min": float(j.min()),
