@@ -9,8 +9,10 @@ transport and the gait analysis. The main job is one call::
     search = quadgym.find_optimal_gait("dalmatian", guesses=8, out="runs/dalmatian")
     print(search.table())
 
-``find_optimal_gait`` (:mod:`quadgym.optim.gait_search`) is imported on first use, so that
-``import quadgym`` stays light.
+The other main jobs are ``quadgym.run_sweep(quadgym.SweepSpec(quadgym.grid(...)), out)``
+(:mod:`quadgym.optim.sweep`) and ``quadgym.compare_warm_starts(...)``
+(:mod:`quadgym.train.compare`). They are imported on first use, so that ``import quadgym``
+stays light.
 """
 
 import importlib
@@ -29,14 +31,22 @@ __all__ = [
     "StrideRelation",
     "Trajectory",
     "cost_of_transport",
+    "compare_warm_starts",
     "find_optimal_gait",
+    "grid",
     "preset",
+    "run_sweep",
+    "SweepSpec",
 ]
 
 #: Library calls of the layers above the core, imported on first access.
 _LAZY = {
     "find_optimal_gait": "quadgym.optim.gait_search",
     "GaitSearch": "quadgym.optim.gait_search",
+    "run_sweep": "quadgym.optim.sweep",
+    "SweepSpec": "quadgym.optim.sweep",
+    "grid": "quadgym.optim.sweep",
+    "compare_warm_starts": "quadgym.train.compare",
 }
 
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from solve_records import solve_record
 
+from quadgym.morphology import Morphology
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
 from quadgym.optim.solution_file import load_trajectory
@@ -162,3 +163,41 @@ def test_compare_writes_its_outputs_when_no_solve_is_valid(tmp_path):
     assert [r.valid_guesses for r in results] == [0, 0]
     assert (tmp_path / "anytime.png").stat().st_size > 1_000
     assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()
+
+
+def test_compare_warm_starts_runs_the_shipped_policy_through_the_library(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from quadgym.train.compare import compare_warm_starts
+
+    comparison = compare_warm_starts(
+        "labrador",
+        random=1,
+        warm=1,
+        polish=0,
+        out=tmp_path,
+        jobs=1,
+        settings=SolverSettings().with_mesh((6, 6, 8, 10)),
+        tolerances=Tolerances(mesh_error=1e-2),
+        progress=False,
+    )
+    assert [r.guesses for r in comparison.results] == [1, 1]
+    assert comparison.policy.name == "labrador" and len(comparison.proposal_gaits) == 1
+    assert math.isfinite(comparison.policy_cost_of_transport)
+    assert comparison.table().startswith("| method |")
+    assert (tmp_path / "anytime.png").is_file()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"random": 0}, "random must be an integer >= 1, got 0"),
+        ({"warm": 1.5}, "warm must be an integer >= 1, got 1.5"),
+        ({"morphology": "ridgeback_mix"}, "no policy shipped for preset 'ridgeback_mix'"),
+        ({"morphology": Morphology(0.6, 0.9, 0.8)}, "needs both a condition and a policy"),
+    ],
+)
+def test_compare_warm_starts_refuses_bad_arguments(tmp_path, kwargs, message):
+    from quadgym.train.compare import compare_warm_starts
+
+    with pytest.raises(ValueError, match=message):
+        compare_warm_starts(**{"out": tmp_path, "progress": False, **kwargs})

@@ -18,18 +18,22 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best
 from quadgym.optim.record import SolveRecord, best
+from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
+from quadgym.optim.validate import Tolerances
 
-__all__ = ["MethodResult", "anytime", "compare"]
+__all__ = ["Comparison", "MethodResult", "anytime", "compare", "compare_warm_starts"]
 
 #: How close to the best found by either method counts as "reached" (relative).
 WITHIN = 0.01
@@ -211,3 +215,117 @@ def _write(out: Path, results: list[MethodResult], random_records, warm_records)
     fig.tight_layout()
     fig.savefig(out / "anytime.png", dpi=120)
     plt.close(fig)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The outcome of :func:`compare_warm_starts`.
+
+    Attributes:
+        results: random multistart's and the policy's warm starts' rows (comparison.csv).
+        policy: the policy folder that proposed the warm starts.
+        policy_cost_of_transport, policy_gait: the policy's mean actions in simulation at the
+            condition (J_tot of its stride, Eq 19; gait class); NaN and "none" if the mean-action
+            rollout completed no stride.
+        proposal_gaits: the gait classes of every proposal's rollout stride.
+        out: the comparison folder (random/, warm/, comparison.csv, .md, anytime.png).
+    """
+
+    results: list[MethodResult]
+    policy: Path
+    policy_cost_of_transport: float
+    policy_gait: str
+    proposal_gaits: list[str]
+    out: Path
+
+    def table(self) -> str:
+        """comparison.md: one row per method, columns named as in docs/names.md."""
+        return (self.out / "comparison.md").read_text()
+
+
+def compare_warm_starts(
+    morphology: Morphology | str = "labrador",
+    condition: Condition | None = None,
+    *,
+    policy: str | Path | None = None,
+    random: int = 50,
+    warm: int = 5,
+    polish: int = 3,
+    out: str | Path = "runs/compare/labrador",
+    jobs: int | None = None,
+    settings: SolverSettings | None = None,
+    tolerances: Tolerances | None = None,
+    contact_threshold: float = 0.01,
+    progress: bool = True,
+) -> Comparison:
+    """Warm starts proposed by a trained policy against random multistart at one condition.
+
+    What ``quadgym compare`` runs: ``warm`` proposals from the policy's rollouts
+    (:func:`~quadgym.train.propose.warm_starts`) and ``random`` seeded random guesses are
+    solved into ``out`` (resumable), and :func:`compare` tabulates them.
+
+    Args:
+        morphology: a :class:`Morphology` or the name of a Table 2 preset.
+        condition: the condition; default: the preset's measured one (required with a custom
+            ``Morphology``).
+        policy: a trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default:
+            the shipped policy of the preset (``quadgym.train.policies``).
+        random, warm: random guesses N >= 1 and warm starts K >= 1.
+        polish: re-solve this many of each method's best solves on 48 intervals (0: none).
+        out, jobs, settings, tolerances, contact_threshold, progress: as for
+            :func:`quadgym.optim.gait_search.find_optimal_gait`.
+
+    Raises:
+        ValueError: on a bad count, a custom morphology without ``policy``, or a policy that
+            completes no usable stride at the condition.
+    """
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.policies import shipped_policy
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import warm_starts
+
+    for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
+        if not (isinstance(value, int) and value >= low):
+            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    if isinstance(morphology, str):
+        case = preset(morphology)
+        folder = Path(policy) if policy is not None else shipped_policy(morphology)
+        morphology, condition = case.morphology, condition or case.condition()
+    elif condition is None or policy is None:
+        raise ValueError("a custom Morphology needs both a condition and a policy folder")
+    else:
+        folder = Path(policy)
+    model, normalize, config = load_policy(folder)
+    env = env_at(config.env_id, config.env_kwargs, morphology, condition)
+    proposals = warm_starts(model, env, warm, normalize=normalize)
+    if not proposals:
+        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
+    mean_actions = [p.rollout for p in proposals if p.deterministic]
+    policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
+    template = Job(
+        morphology,
+        condition,
+        seed=0,
+        store=str(Path(out) / "random"),
+        settings=settings or SolverSettings(),
+        tolerances=tolerances or Tolerances(),
+        contact_threshold=contact_threshold,
+    )
+    results = compare(
+        template,
+        proposals,
+        random,
+        out,
+        jobs or os.cpu_count() or 1,
+        progress,
+        policy_cot,
+        polish=polish,
+    )
+    return Comparison(
+        results,
+        folder,
+        policy_cot,
+        mean_actions[0].gait if mean_actions else "none",
+        sorted(p.rollout.gait for p in proposals),
+        Path(out),
+    )

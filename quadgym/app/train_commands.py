@@ -3,7 +3,6 @@ a policy's warm starts with random multistart, ``quadgym evaluate`` runs a polic
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from quadgym.app import arguments
@@ -92,40 +91,30 @@ def _compare(args) -> int:
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--polish", args.polish, 0, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
-    from quadgym.optim.job import Job
-    from quadgym.train.compare import compare
-    from quadgym.train.evaluate import env_at
+    from quadgym.train.compare import compare_warm_starts
     from quadgym.train.policies import shipped_policy
-    from quadgym.train.ppo import load_policy
-    from quadgym.train.propose import warm_starts
 
     morph, cond = arguments.problem(args)
-    folder = args.policy or shipped_policy(args.preset)
-    model, normalize, config = load_policy(folder)
-    env = env_at(config.env_id, config.env_kwargs, morph, cond)
-    proposals = warm_starts(model, env, args.warm, normalize=normalize)
-    if not proposals:
-        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
-    mean_actions = [p.rollout for p in proposals if p.deterministic]
-    policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
-    print(
-        f"{len(proposals)} proposals from {folder}; the policy's mean actions in simulation: "
-        f"CoT {policy_cot:.3f}, gait {mean_actions[0].gait if mean_actions else 'none'}; "
-        f"gaits of all proposals' rollouts: {sorted({p.rollout.gait for p in proposals})}"
-    )
-    job = Job(morph, cond, seed=0, store=str(args.out / "random"), **arguments.solver_options(args))
-    results = compare(
-        job,
-        proposals,
-        args.random,
-        args.out,
-        args.jobs,
-        not args.no_progress,
-        policy_cot,
+    comparison = compare_warm_starts(
+        morph,
+        cond,
+        policy=args.policy or shipped_policy(args.preset),
+        random=args.random,
+        warm=args.warm,
         polish=args.polish,
+        out=args.out,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+        **arguments.solver_options(args),
     )
-    print((args.out / "comparison.md").read_text())
-    return 0 if all(r.valid_guesses for r in results) else 1
+    print(
+        f"{len(comparison.proposal_gaits)} proposals from {comparison.policy}; the policy's mean "
+        f"actions in simulation: CoT {comparison.policy_cost_of_transport:.3f}, gait "
+        f"{comparison.policy_gait}; gaits of all proposals' rollouts: "
+        f"{sorted(set(comparison.proposal_gaits))}"
+    )
+    print(comparison.table())
+    return 0 if all(r.valid_guesses for r in comparison.results) else 1
 
 
 def _evaluate_parser(sub) -> None:
