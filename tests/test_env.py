@@ -73,7 +73,7 @@ def test_bad_actions_give_finite_state(value):
     for _ in range(10):
         obs, reward, *_ = env.step(np.full(8, value))
         assert np.all(np.isfinite(obs)) and np.isfinite(reward)
-    with pytest.raises(ValueError, match="8 entries"):
+    with pytest.raises(ValueError, match=r"shape \(8,\), got shape \(3,\)"):
         env.step(np.zeros(3))
 
 
@@ -311,7 +311,7 @@ def test_symmetric_gait_repeats_the_left_limbs_half_a_stride_later():
         np.testing.assert_array_equal(full[[1, 3, 5, 7]], expected)
     with pytest.raises(ValueError, match="even number of env steps"):
         SymmetricGait(QuadrupedEnv(substeps_per_stride=51))
-    with pytest.raises(ValueError, match="4 entries"):
+    with pytest.raises(ValueError, match=r"shape \(4,\), got shape \(8,\)"):
         sym.action(np.zeros(8))
 
 

@@ -106,7 +106,7 @@ def test_deterministic_under_seed_and_bad_actions_are_clipped():
     fixed = a.copy()
     fixed[[0, 3]] = [0.0, 1.0]
     np.testing.assert_array_equal(run(3, bad), run(3, fixed))
-    with pytest.raises(ValueError, match="action must have 7 entries"):
+    with pytest.raises(ValueError, match=r"action must have shape \(7,\), got shape \(8,\)"):
         FootfallEnv().step(np.zeros(8))
 
 

@@ -26,6 +26,26 @@ def test_rgb_array_frames_show_the_moving_body():
     env.close()
 
 
+def test_the_camera_follows_the_trunk_under_a_sky():
+    from quadgym.envs.footfall_v0 import FootfallEnv
+    from quadgym.envs.gait_generator import FootfallPattern
+
+    env = FootfallEnv(preset="labrador", render_mode="rgb_array", width=192, height=128)
+    env.reset(seed=0)
+    trot = np.array([-0.6, -0.6, 1.0, 0.0, 0.0, -0.375, -0.375])  # duty 0.4, phase 0.5
+    assert FootfallPattern.from_action(trot).fore_phase == 0.5
+    for _ in range(2):
+        assert not env.step(trot)[2]
+    frame = env.render().astype(int)  # after two strides, 3.9 l_B on from the start
+    r, g, b = frame[..., 0], frame[..., 1], frame[..., 2]
+    # the hip and the hind legs (red), in the middle half of the frame
+    hind = (r > g + 60) & (r > b + 60)
+    assert hind[:, 48:144].sum() >= 20
+    sky = frame[:4].reshape(-1, 3).mean(axis=0)
+    assert sky.min() > 80 and sky[2] > sky[0]  # light blue, not black
+    env.close()
+
+
 def test_render_command_writes_a_gif(tmp_path, capsys):
     out = tmp_path / "trot.gif"
     argv = ["render", str(TROT), "--strides", "0.2", "--width", "64", "--height", "48"]

@@ -15,13 +15,14 @@ Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set it to ``glfw`` for
 
 To change ..., open:
 
-- the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator): ``mjcf.py``
+- the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator; tracking camera, sky,
+  ground): ``mjcf.py``
 - the per-step env (spaces, rewards, episode end; the manual): ``quadruped_v0.py``
 - the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
 - the leg rules, cost quadratures and observation as compiled code: ``_leg_rules.pyx``
 - what the envs observe (block names, sizes, units, bounds): ``observation.py``
 - the default standing start and the checks of reset options: ``start_state.py``
-- drawing an env (camera, swing legs): ``rendering.py``
+- drawing an env (the renderer, swing legs): ``rendering.py``
 - the symmetrical-gait wrapper (right limbs half a stride behind the left): ``symmetric.py``
 - footfall patterns and the force-profile generator that executes them: ``gait_generator.py``
 - the footfall-pattern env (one action = one stride): ``footfall_v0.py``

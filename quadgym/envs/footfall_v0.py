@@ -9,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from quadgym.envs.gait_generator import FootfallPattern, ForceProfileGenerator, GeneratorGains
+from quadgym.envs.legs import action_array
 from quadgym.envs.observation import (
     QUADRUPED_OBSERVATION,
     ObservationBlock,
@@ -77,7 +78,7 @@ class FootfallEnv(gym.Env):
     | 6   | height_fore    | [0.6, 1] l'_Fmax           | l_B    |
 
     NaN entries become 0 (the middle of each range) and +-inf or out-of-range entries are
-    clipped; a wrong shape raises ``ValueError``.
+    clipped; any shape but (7,), (1, 7) and (7, 1) included, raises ``ValueError``.
 
     ## Observation space
     ``Box(low, high, (41,), float64)``: QuadrupedEnv's 32-entry observation at the stride's
@@ -121,6 +122,18 @@ class FootfallEnv(gym.Env):
     unless ``stride_length`` is given), the stride period T, c'_1 and everything in
     normalised units follow it; ``condition`` is the current episode's.
 
+    ## Rendering
+    ``render()`` draws the state at the end of the latest stride (QuadrupedEnv's side view,
+    which tracks the trunk): one frame per step, i.e. per stride period T [s]. So
+    ``metadata["render_fps"]`` is 1 / T [Hz] (2.3 at the Labrador, 1.2 at the Dalmatian), set
+    per env and rebuilt with the speed: a video of one frame per step
+    (``gymnasium.wrappers.RecordVideo``) plays at real time. Such a video is stroboscopic:
+    every frame shows the same phase of the stride, so a steady gait holds nearly one pose
+    while the ground passes by D' per frame; the motion within a stride is what a video of the
+    per-step env shows (``quadgym render``). With ``speed_range``, T differs between episodes
+    and a recorder that reads ``render_fps`` once (as ``RecordVideo`` does) keeps that of the
+    first build, at the highest speed.
+
     ## Episode end
     ``terminated`` when QuadrupedEnv terminates within the stride (the trunk reaches the
     ground or exceeds ``max_pitch``). Truncation: ``max_episode_steps`` strides at
@@ -140,7 +153,8 @@ class FootfallEnv(gym.Env):
       unchanged).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+    #: ``render_fps`` is each env's own, 1 / T (see Rendering).
+    metadata = {"render_modes": ["rgb_array"]}
 
     def __init__(
         self,
@@ -194,6 +208,8 @@ class FootfallEnv(gym.Env):
         self.generator = ForceProfileGenerator(self.base, self.gains)
         self.morphology, self.condition = self.base.morphology, self.base.condition
         self.steps_per_stride = self.base.substeps_per_stride
+        stride_period = self.base.dt * self.steps_per_stride  # [s]
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / stride_period}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -219,9 +235,7 @@ class FootfallEnv(gym.Env):
         return self._get_obs(obs), info
 
     def _sanitise(self, action) -> np.ndarray:
-        a = np.array(action, dtype=np.float64).reshape(-1)
-        if a.shape != (len(_FIELDS),):
-            raise ValueError(f"action must have {len(_FIELDS)} entries, got {np.shape(action)}")
+        a = action_array(action, len(_FIELDS))
         return np.clip(np.nan_to_num(a, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
 
     def step(self, action):

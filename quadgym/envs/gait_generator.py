@@ -44,7 +44,7 @@ from dataclasses import astuple, dataclass, fields
 
 import numpy as np
 
-from quadgym.envs.legs import limb_constants
+from quadgym.envs.legs import action_array, limb_constants
 from quadgym.trajectory import HIND
 
 __all__ = ["FootfallPattern", "ForceProfileGenerator", "GeneratorGains"]
@@ -99,10 +99,9 @@ class FootfallPattern:
     def from_action(cls, action) -> FootfallPattern:
         """The pattern of an action in [-1, 1]^7, each entry mapped linearly onto its range
         in the order of the attributes: a = 0 is the middle of each range (a singlefoot walk
-        with ``fore_phase`` 0.25), a = +-1 its ends."""
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
-        if a.shape != (len(fields(cls)),):
-            raise ValueError(f"action must have {len(fields(cls))} entries, got {a.shape}")
+        with ``fore_phase`` 0.25), a = +-1 its ends; a shape other than (7,) raises
+        ``ValueError``."""
+        a = np.clip(action_array(action, len(fields(cls))), -1.0, 1.0)
         mid_duty, half_duty = (cls.DUTY_MAX + cls.DUTY_MIN) / 2, (cls.DUTY_MAX - cls.DUTY_MIN) / 2
         mid_height, half_height = (1.0 + cls.HEIGHT_MIN) / 2, (1.0 - cls.HEIGHT_MIN) / 2
         return cls(

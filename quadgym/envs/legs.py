@@ -22,7 +22,8 @@ Leg rules, per limb and env step (dt' = ``frame_skip`` / ``substeps_per_stride``
 The rules, the cost quadratures and the observation run compiled
 (:class:`quadgym.envs._leg_rules.LegRules`, Cython, on views of the env's MjData); each MuJoCo
 step is ``mj_step``'s to the bit. This module holds their Python side: the per-limb constants
-they act with (:func:`limb_constants`) and the sanitising of actions (:func:`sanitise_action`).
+they act with (:func:`limb_constants`) and the sanitising of actions (:func:`sanitise_action`;
+:func:`action_array` checks the shape of every quadgym env's action).
 
 ``min_swing`` is not part of the paper's model, whose massless legs swing in no time: it keeps
 a policy from re-planting a foot every step (PPO does exactly that without it, measured). The
@@ -49,6 +50,7 @@ __all__ = [
     "LimbConstants",
     "NEUTRAL_ACTION",
     "TOUCHDOWN_OFFSET",
+    "action_array",
     "limb_constants",
     "sanitise_action",
 ]
@@ -86,17 +88,23 @@ def limb_constants(morphology: Morphology) -> LimbConstants:
     )
 
 
+def action_array(action, size: int) -> np.ndarray:
+    """``action`` as a float64 array of shape (size,); any other shape, (1, size) and
+    (size, 1) included, raises ``ValueError`` naming the expected and the received shape."""
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (size,):
+        raise ValueError(f"action must have shape ({size},), got shape {a.shape}")
+    return a
+
+
 def sanitise_action(action) -> list[float]:
     """The action as 8 floats: NaN replaced by :data:`NEUTRAL_ACTION`'s entry (no force, no
-    offset), +-inf and out-of-range values clipped to [-1, 1]; a wrong shape raises
-    ``ValueError``."""
+    offset), +-inf and out-of-range values clipped to [-1, 1]; a shape other than (8,) raises
+    ``ValueError`` (:func:`action_array`)."""
     if isinstance(action, np.ndarray) and action.shape == (8,) and action.dtype.char in "fd":
         values = action.tolist()  # float32 and float64 convert to float exactly
     else:
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (8,):
-            raise ValueError(f"action must have 8 entries, got shape {np.shape(action)}")
-        values = a.tolist()
+        values = action_array(action, 8).tolist()
     # a finite sum rules out NaN and +-inf, so that min and max then compare correctly
     if math.isfinite(sum(values)) and min(values) >= -1.0 and max(values) <= 1.0:
         return values

@@ -20,19 +20,28 @@ default) and ``g = 9.81 m/s^2``.
   torque acts at shoulder or hip.
   Left and right limbs sit at y = +-``LATERAL_OFFSET`` l_B for rendering only: tendon and
   anchor share y, so the force stays in the sagittal plane.
-- Ground: a visual plane. All contacts are disabled (``<flag contact="disable"/>``); the
-  environment checks "trunk above ground" (Eq 9) in Python. With no contacts, joint limits or
+- Ground: a visual plane, checkered in squares of l_B / 2 so that the motion shows in a
+  tracking view, under a sky (a gradient skybox). All contacts are disabled
+  (``<flag contact="disable"/>``); the environment checks "trunk above ground" (Eq 9) in
+  Python. With no contacts, joint limits or
   equalities the model has no constraints, so the constraint stage is disabled too
   (``constraint="disable"``): the same motion, about 0.5 us less per step.
 - Integrator RK4, timestep ``T / substeps_per_stride``.
+- Camera ``TRACKING_CAMERA`` (the one Gymnasium's MuJoCo renderer picks by default): a side
+  view of the sagittal plane from ``CAMERA_DISTANCE`` l_B away and ``CAMERA_ELEVATION``
+  above, aimed ``CAMERA_DROP`` l_B below the trunk's centre of mass, which it follows
+  (``mode="trackcom"``: a constant offset from the COM, a constant orientation). Cameras,
+  textures and lights do not enter the dynamics.
 """
 
 from __future__ import annotations
 
+import math
+
 from quadgym.morphology import Condition, Morphology
 from quadgym.trajectory import HIND, LIMBS
 
-__all__ = ["GRAVITY", "LATERAL_OFFSET", "make_xml"]
+__all__ = ["GRAVITY", "LATERAL_OFFSET", "TRACKING_CAMERA", "make_xml"]
 
 #: Gravitational acceleration of the model [m/s^2].
 GRAVITY = 9.81
@@ -40,6 +49,13 @@ GRAVITY = 9.81
 LATERAL_OFFSET = 0.15
 #: Radius of the visual geoms [l_B].
 _RADIUS = 0.03
+#: Name of the camera that follows the trunk.
+TRACKING_CAMERA = "track"
+#: The tracking camera's distance from its aim point [l_B], its elevation above the aim
+#: point's level [rad] and how far below the trunk's centre of mass it aims [l_B].
+CAMERA_DISTANCE = 3.0
+CAMERA_ELEVATION = math.radians(10.0)
+CAMERA_DROP = 0.35
 
 
 def _limb_site(limb: str) -> str:
@@ -76,6 +92,9 @@ def make_xml(
     w = LATERAL_OFFSET * lb
     rad = _RADIUS * lb
     f_max = max_force * mass * GRAVITY
+    cos_e, sin_e = math.cos(CAMERA_ELEVATION), math.sin(CAMERA_ELEVATION)
+    camera_y = -CAMERA_DISTANCE * cos_e * lb
+    camera_z = (CAMERA_DISTANCE * sin_e - CAMERA_DROP) * lb
     sites, feet, tendons, motors = [], [], [], []
     for limb, hind in zip(LIMBS, HIND, strict=True):
         y = w if limb[0] == "L" else -w
@@ -102,9 +121,12 @@ def make_xml(
   </option>
   <visual><global offwidth="640" offheight="480"/></visual>
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" width="512" height="3072"
+             rgb1="0.45 0.65 0.9" rgb2="0.9 0.95 1"/>
     <texture name="grid" type="2d" builtin="checker" width="512" height="512"
-             rgb1="0.85 0.85 0.85" rgb2="0.7 0.7 0.7"/>
-    <material name="grid" texture="grid" texrepeat="1 1" texuniform="true"/>
+             rgb1="0.75 0.72 0.62" rgb2="0.5 0.47 0.4" mark="edge" markrgb="0.3 0.3 0.3"/>
+    <material name="grid" texture="grid" texrepeat="{1 / lb:.9g} {1 / lb:.9g}"
+              texuniform="true"/>
   </asset>
   <worldbody>
     <light pos="0 0 {10 * lb:.9g}" dir="0 0 -1" directional="true"/>
@@ -114,6 +136,8 @@ def make_xml(
       <joint name="x" type="slide" axis="1 0 0"/>
       <joint name="z" type="slide" axis="0 0 1"/>
       <joint name="pitch" type="hinge" axis="0 -1 0"/>
+      <camera name="{TRACKING_CAMERA}" mode="trackcom" pos="0 {camera_y:.9g} {camera_z:.9g}"
+              xyaxes="1 0 0 0 {sin_e:.9g} {cos_e:.9g}"/>
       <inertial pos="0 0 0" mass="{mass:.9g}"
                 diaginertia="{inertia:.9g} {inertia:.9g} {inertia:.9g}"/>
       <geom name="spine" type="capsule" fromto="{-r_h:.9g} 0 0 {r_f:.9g} 0 0" size="{rad}"

@@ -66,8 +66,8 @@ class QuadrupedEnv(gym.Env):
     asks for given forces and offsets.
 
     Bad actions: NaN entries are replaced by the neutral value (-1 for a force, i.e. zero
-    force; 0 for an offset), +-inf and out-of-range values are clipped to [-1, 1]. A wrong shape
-    raises ``ValueError``.
+    force; 0 for an offset), +-inf and out-of-range values are clipped to [-1, 1]. Any shape
+    but (8,), (1, 8) and (8, 1) included, raises ``ValueError``.
 
     ## Observation space
     ``Box(low, high, (32,), float64)``, the x position excluded. Its structure as data is

@@ -1,5 +1,5 @@
-"""Drawing a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv`: Gymnasium's MuJoCo renderer with a
-side camera that tracks the trunk, and the swing legs hung below their shoulders and hips."""
+"""Drawing a :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv`: Gymnasium's MuJoCo renderer through
+the model's tracking camera, and the swing legs hung below their shoulders and hips."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 
 from quadgym.envs.legs import limb_constants
+from quadgym.envs.mjcf import TRACKING_CAMERA
 
 __all__ = ["QuadrupedRenderer"]
 
@@ -14,24 +15,21 @@ __all__ = ["QuadrupedRenderer"]
 class QuadrupedRenderer:
     """Frames of ``env`` in its ``render_mode`` (``"rgb_array"``), ``env.width`` x ``env.height``.
 
-    The camera looks at the sagittal plane from the side, 3 l_B away, and follows the trunk.
+    The camera is the model's :data:`~quadgym.envs.mjcf.TRACKING_CAMERA`: it looks at the
+    sagittal plane from the side, 3 l_B away, and follows the trunk's centre of mass.
     """
 
     def __init__(self, env):
         from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
         self.env = env
-        lb = env.morphology.body_length
-        camera = {
-            "trackbodyid": 1,
-            "distance": 3.0 * lb,
-            "elevation": -10.0,
-            "azimuth": 90.0,
-            "lookat": np.array([0.0, 0.0, 0.4 * lb]),
-        }
         self._max_length = limb_constants(env.morphology).max_length
         self._renderer = MujocoRenderer(
-            env.model, env.data, camera, width=env.width, height=env.height
+            env.model,
+            env.data,
+            width=env.width,
+            height=env.height,
+            camera_name=TRACKING_CAMERA,
         )
 
     def render(self) -> np.ndarray:

@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from quadgym.envs.legs import FORCE_COMMAND, TOUCHDOWN_OFFSET
+from quadgym.envs.legs import FORCE_COMMAND, TOUCHDOWN_OFFSET, action_array
 from quadgym.envs.quadruped_v0 import QuadrupedEnv
 from quadgym.trajectory import LIMBS
 
@@ -41,16 +41,22 @@ _LEFT = _entries(("LH", "LF"))
 _RIGHT = _entries(("RH", "RF"))
 
 
-class SymmetricGait(gym.ActionWrapper):
+class SymmetricGait(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     """A :class:`QuadrupedEnv` driven through its left limbs; the right ones follow T/2 later.
 
     Action: ``Box(-1, 1, (4,))`` = (LH force, LF force, LH offset, LF offset), each as in
     :class:`QuadrupedEnv`. The right hind and right fore get the left hind's and left fore's
     action of half a stride earlier; during the first half stride they hold a = 0 (the
-    standing share, no touchdown offset). Observations, rewards and info are the env's.
+    standing share, no touchdown offset); any shape but (4,) raises ``ValueError``.
+    Observations, rewards and info are the env's.
+
+    The wrapper records its (empty) constructor arguments, so ``env.spec`` lists it with
+    ``kwargs={}`` among its ``additional_wrappers`` and ``gymnasium.make(env.spec)`` re-creates
+    the wrapped env, also around an env made by id.
     """
 
     def __init__(self, env: QuadrupedEnv):
+        gym.utils.RecordConstructorArgs.__init__(self)
         super().__init__(env)
         per_stride = env.unwrapped.substeps_per_stride / env.unwrapped.frame_skip
         if per_stride != int(per_stride) or int(per_stride) % 2:
@@ -67,9 +73,7 @@ class SymmetricGait(gym.ActionWrapper):
         return super().reset(**kwargs)
 
     def action(self, action):
-        left = np.asarray(action, dtype=np.float64).reshape(-1)
-        if left.shape != (4,):
-            raise ValueError(f"action must have 4 entries, got shape {np.shape(action)}")
+        left = action_array(action, 4)
         full = np.empty(8)
         full[_LEFT] = left
         full[_RIGHT] = self._queue[0]
