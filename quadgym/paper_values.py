@@ -21,6 +21,7 @@ __all__ = [
     "COST_SPEED",
     "DALMATIAN_MODEL",
     "FIG5_MODEL",
+    "FIG6",
     "FIG9_CLUSTERS",
     "FORCE_RATE_SHARE",
     "SPEED_SWEEP",
@@ -204,6 +205,58 @@ FIG5_MODEL["labrador"]["mechanics"] = Stated(
     "the sense that it exhibits in-phase potential and kinetic energy changes, but no flight "
     "phase.",
 )
+
+
+# -- Fig 6: a sample of local optima at a walking and a running speed -------------------------
+_SAMPLE = (
+    'Results, "Detailed comparison to four test cases", paragraph "Fig 6 shows some examples ..."'
+)
+_FIG6_SPEEDS = (
+    "At both a walking speed of U'_H = 0.39 (A-D) and running speed of U'_H = 1.1 (E-H), "
+    "asymmetric (A,B,E,F) and symmetric gaits (C,D,G,H) are possible."
+)
+_FIG6_KINDS = (
+    "some that look like patterns utilized by animals (Fig 6C, 6D, 6F\u20136H), and some that are "
+    "not typical for quadrupeds (Fig 6A and 6B). The model also sometimes used fewer than four "
+    "limbs (Fig 6E)."
+)
+_FIG6_BEST = (
+    "Yet the pseudo-globally optimal gaits are readily identified as those utilized by dogs at "
+    "those speeds (Fig 6D and 6H)"
+)
+
+#: Fig 6's sample of local optima (stick figures) at its two speeds, keyed ``"walking"`` (panels
+#: A-D) and ``"running"`` (E-H): the speed U'_H, which panels are asymmetrical and symmetrical,
+#: what the text says of their kinds, and which is the pseudo-global optimum. The caption names
+#: no morphology.
+FIG6: dict[str, dict[str, Stated]] = {
+    role: {
+        # Fig 6 caption: "At both a walking speed of U'_H = 0.39 (A-D) and running speed ...".
+        "speed": Stated(speed, "Fig 6 caption", _FIG6_SPEEDS),
+        # Same sentence.
+        "symmetry": Stated(symmetry, "Fig 6 caption", _FIG6_SPEEDS),
+        # Results, paragraph "Fig 6 shows some examples ...".
+        "kinds": Stated(kinds, _SAMPLE, _FIG6_KINDS),
+        # Same paragraph.
+        "best": Stated(best, _SAMPLE, _FIG6_BEST),
+    }
+    for role, speed, symmetry, kinds, best in (
+        (
+            "walking",
+            0.39,
+            "A, B asymmetrical; C, D symmetrical",
+            "C, D like the gaits of animals; A, B not typical for quadrupeds",
+            "D, the gait dogs use at this speed",
+        ),
+        (
+            "running",
+            1.1,
+            "E, F asymmetrical; G, H symmetrical",
+            "F-H like the gaits of animals; E uses fewer than four limbs",
+            "H, the gait dogs use at this speed",
+        ),
+    )
+}
 
 
 # -- Fig 8-10: the Belgian Malinois over speed -------------------------------------------------

@@ -7,7 +7,7 @@ figures that need strides get hand-made trajectories saved as ordinary solution 
 import csv
 import json
 import shutil
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
@@ -17,14 +17,16 @@ from solve_records import gait_summary, solve_record
 from quadgym import paper_values
 from quadgym.app.cli import main
 from quadgym.app.report import load_store, write_report
+from quadgym.app.report.gallery import distinct_optima, galleries, gallery_conditions
 from quadgym.gait import analyse_gait
 from quadgym.morphology import PRESETS
 from quadgym.optim.collocated_stride import CollocatedStride
-from quadgym.optim.solution_file import save_solution
+from quadgym.optim.solution_file import load_trajectory, save_solution
 from quadgym.trajectory import HIND, Trajectory
 
+DATA = Path(__file__).parent / "data"
 #: A labrador store as the code before format versions wrote it (2 guesses, 1 polished).
-FORMAT1 = Path(__file__).parent / "data" / "format1"
+FORMAT1 = DATA / "format1"
 SINGLEFOOT = (0.0, 0.5, 0.25, 0.75)
 TROT = (0.0, 0.5, 0.5, 0.0)
 
@@ -193,6 +195,8 @@ FIGURES = (
     "fig5_ridgeback_mix.png",
     "fig5_dalmatian.png",
     "fig5_labrador.png",
+    "fig6_gallery_walking.png",
+    "fig6_gallery_running.png",
     "fig8_speed_sweep.png",
     "fig9_lag_space.png",
     "fig10_cost_vs_speed.png",
@@ -263,11 +267,96 @@ def test_an_older_store_is_read_and_figures_without_data_are_skipped(tmp_path):
             assert not (tmp_path / "out" / name).exists(), name
     assert "Fig 3: needs valid optima at two c'_1D values or more" in text
     assert "Fig 5: no solution file (.npz)" in text
+    assert (
+        "Fig 6: needs a valid optimum with a loadable solution file (.npz); the store has 2 "
+        "valid optima, none with one" in text
+    )
     assert "Fig 8: needs valid optima at two speeds or more" in text
     assert "Fig 10: needs valid optima at two speeds or more" in text
     assert "format version 9" in text
     shutil.rmtree(folder / "refined")
     assert any("no refined/ folder" in note for note in load_store(folder).notes)
+
+
+# -- Fig 6: the gallery of distinct optima -----------------------------------------------------
+def test_distinct_optima_merge_near_equal_readouts_and_keep_classes_apart(sweep):
+    table = load_store(sweep)
+    slow = table.of("malinois/U0.400_c1D3.0e-03")  # singlefoot 0.21, 0.22 (swapped), asymmetric
+    groups = distinct_optima(slow)
+    assert [[o.cost_of_transport for o in g] for g in groups] == [[0.21, 0.22], [0.30]]
+    trots = distinct_optima(table.of("malinois/U1.000_c1D3.0e-03"))  # PL 0.5 and 0.52
+    assert [len(g) for g in trots] == [2]
+    walk = slow[0]
+    for changed, apart in (
+        ({"pair_lag": 0.25 + 0.06}, True),  # beyond the 0.05 tolerance
+        ({"duty_factor_LF": walk.duty_factor_LF + 0.06}, True),
+        ({"gait": "lateral couplets"}, True),  # same lags, another class
+        ({"hind_lag": 0.5 + 0.04}, False),
+    ):
+        other = replace(walk, cost_of_transport=0.5, **changed)
+        assert len(distinct_optima([walk, other])) == (2 if apart else 1), changed
+    pace = replace(walk, gait="pace", pair_lag=0.98)
+    assert len(distinct_optima([pace, replace(pace, pair_lag=0.02)])) == 1  # lags modulo 1
+
+
+def test_gallery_speeds_nearest_the_papers(sweep, sweep_report):
+    table = load_store(sweep)
+    chosen = [(role, run.key) for role, run in gallery_conditions(table)]
+    # the Malinois speed sweep has no strides; of the Dalmatian's c'_1D the paper's 3e-3
+    assert chosen == [
+        ("walking", "dalmatian/U0.390_c1D3.0e-03"),
+        ("running", "labrador/U1.150_c1D3.0e-03"),
+    ]
+    with open(sweep_report.parent / "fig6_gallery.csv") as fh:
+        rows = [(r["gallery"], r["gait"], r["paper_gait"]) for r in csv.DictReader(fh)]
+    assert rows == [("walking", "singlefoot", "singlefoot"), ("running", "trot", "trot")]
+    text = sweep_report.read_text()
+    assert "Paper, Fig 6's walking speed U'_H = 0.39: A, B asymmetrical" in text
+    assert "0.39 (model): Fig 6 caption" in text
+
+
+def _solved(folder, seed, npz, cost, valid=True):
+    """A record of ``npz`` (a stored optimiser solution) at J_tot ``cost`` in ``folder``."""
+    gait = analyse_gait(load_trajectory(npz))
+    (folder / "solves").mkdir(parents=True, exist_ok=True)
+    shutil.copy(npz, folder / "solves" / f"guess_{seed:06d}.npz")
+    record = solve_record(seed, cost, valid=valid, gait=gait)
+    (folder / "solves" / f"guess_{seed:06d}.json").write_text(record.to_json())
+
+
+def test_gallery_of_stored_solutions(tmp_path):
+    """The walking gallery of the Dalmatian's singlefoot and the running one of the Labrador's
+    trot; a second record of the same stride is the same optimum, an invalid one is left out."""
+    root, entries = tmp_path / "sweep", []
+    for name, npz, costs in (
+        ("dalmatian", DATA / "dalmatian_singlefoot.npz", (0.2, 0.21, 0.1)),
+        ("labrador", DATA / "labrador_trot.npz", (0.4, 0.42, 0.3)),
+    ):
+        key = f"{name}/U{PRESETS[name].speed:.3f}_c1D3.0e-03"
+        folder, run = root / "conditions" / key, run_json(name)
+        folder.mkdir(parents=True)
+        (folder / "run.json").write_text(json.dumps(run))
+        for seed, cost in enumerate(costs):
+            _solved(folder, seed, npz, cost, valid=seed < 2)
+        entries.append({"key": key, "preset": name, **run})
+    (root / "sweep.json").write_text(json.dumps({"conditions": entries}))
+    table = load_store(root)
+    shown = galleries(table)
+    assert [(g.role, g.drawable, g.groups) for g in shown] == [("walking", 2, 1), ("running", 2, 1)]
+    assert [[len(group) for group, _ in g.shown] for g in shown] == [[2], [2]]
+    report = write_report(table, tmp_path / "out")
+    for role in ("walking", "running"):
+        png = (tmp_path / "out" / f"fig6_gallery_{role}.png").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    with open(tmp_path / "out" / "fig6_gallery.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [(r["gait"], r["similar_optima"], r["seed"]) for r in rows] == [
+        ("singlefoot", "2", "0"),
+        ("trot", "2", "0"),
+    ]
+    assert "Paper, Fig 6's running speed U'_H = 1.1" in report.read_text()
+    alone = galleries(load_store(root / "conditions" / entries[1]["key"]))
+    assert [g.role for g in alone] == ["running"]  # one speed, nearer the running one
 
 
 def test_cli_report(sweep, tmp_path, capsys):
@@ -323,6 +412,7 @@ def test_paper_values_say_where_the_paper_states_them():
         *paper_values.COST_OF_TRANSPORT.values(),
         *paper_values.FIG9_CLUSTERS.values(),
         *(v for case in paper_values.FIG5_MODEL.values() for v in case.values()),
+        *(v for speed in paper_values.FIG6.values() for v in speed.values()),
     ]
     for s in stated:
         assert s.where and s.quote and s.kind in ("model", "empirical")

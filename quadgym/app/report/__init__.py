@@ -1,13 +1,12 @@
 """``quadgym report``: a store's optima as tables and figures, next to the paper's values.
 
-:func:`write_report` reads nothing itself: :func:`load_store` reads a store (a sweep folder or
-one ``quadgym solve`` folder) into a :class:`~quadgym.app.store_table.StoreTable`, and
-:func:`write_report` writes ``report.md``, one PNG per paper figure the store has data for and
-every table as CSV. Every column is named by the project's vocabulary (docs/names.md); a value
-the paper or Table 2 states sits beside the measured one, prefixed ``paper_`` or ``table2_``.
-Units: phase lags and duty factors are fractions of the stride, speed U'_H = U / sqrt(g l_Hmax)
-(Eq 28), cost_of_transport J_tot per body weight and distance (Eq 19), force_rate_share a
-fraction of J_tot.
+:func:`load_store` reads a store (a sweep folder or one ``quadgym solve`` folder) into a
+:class:`~quadgym.app.store_table.StoreTable`; :func:`write_report` writes its ``report.md``, the
+PNGs of each paper figure the store has data for and every table as CSV. Every column is named
+by the project's vocabulary (docs/names.md); a value the paper or Table 2 states sits beside the
+measured one, prefixed ``paper_`` or ``table2_``. Units: phase lags and duty factors are
+fractions of the stride, speed U'_H = U / sqrt(g l_Hmax) (Eq 28), cost_of_transport J_tot per
+body weight and distance (Eq 19), force_rate_share a fraction of J_tot.
 
 To change ..., open:
 
@@ -17,6 +16,7 @@ To change ..., open:
 - what the figures share (colours, DPI, MissingData, loading an optimum's stride): ``drawing.py``
 - Fig 3-4, the force-rate coefficient c'_1D: ``force_rate.py``
 - Fig 5, the Table 2 cases: ``table2_cases.py``
+- Fig 6, a gallery of distinct local optima as stick figures: ``gallery.py``
 - Fig 8 and Fig 10 (gait and cost against speed) and the walk-trot transition: ``speed.py``
 - Fig 9, local optima in [HL, PL, FL] space: ``lag_space.py``
 """

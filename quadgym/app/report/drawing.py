@@ -33,6 +33,7 @@ __all__ = [
     "save",
     "stack",
     "title_number",
+    "two_decimals",
     "values",
 ]
 
@@ -58,6 +59,11 @@ class MissingData(Exception):
 def title_number(value: float | None) -> str:
     """A number for a title, ``?`` if the store lacks it."""
     return "?" if value is None else f"{value:g}"
+
+
+def two_decimals(value: float | None) -> str:
+    """A lag or duty factor for a title, to 2 decimals; ``n/a`` if the optimum lacks it."""
+    return "n/a" if value is None else f"{value:.2f}"
 
 
 def save(fig: Figure, path: Path) -> Path:

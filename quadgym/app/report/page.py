@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from quadgym.app.report.force_rate import force_rate_section
+from quadgym.app.report.gallery import gallery_section
 from quadgym.app.report.lag_space import lag_space_section
 from quadgym.app.report.speed import cost_section, speed_section
 from quadgym.app.report.table2_cases import table2_section
@@ -24,6 +25,7 @@ __all__ = ["SECTIONS", "conditions_rows", "write_report"]
 SECTIONS = (
     force_rate_section,
     table2_section,
+    gallery_section,
     speed_section,
     lag_space_section,
     cost_section,

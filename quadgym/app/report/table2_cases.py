@@ -10,16 +10,12 @@ from pathlib import Path
 from matplotlib.image import imsave
 
 from quadgym import paper_values as paper
-from quadgym.app.report.drawing import DPI, MissingData, load_optimum, rgba, stack
+from quadgym.app.report.drawing import DPI, MissingData, load_optimum, rgba, stack, two_decimals
 from quadgym.app.report.section import TABLE2_CITED, Section, cite
 from quadgym.app.store_table import StoreTable
 from quadgym.plots import gait_diagram, grf_figure
 
 __all__ = ["fig5_cases", "table2_section"]
-
-
-def _num(value: float | None) -> str:
-    return "n/a" if value is None else f"{value:.2f}"
 
 
 def fig5_cases(table: StoreTable, out_dir: Path) -> list[Path]:
@@ -45,8 +41,8 @@ def fig5_cases(table: StoreTable, out_dir: Path) -> list[Path]:
         diagram = gait_diagram(trajectory, optimum.contact_threshold)
         diagram.suptitle(
             f"Fig 5, {run.preset} (U'_H = {run.speed:g}): {optimum.gait}, PL "
-            f"{_num(optimum.pair_lag)}, DFh {_num(optimum.duty_factor_hind)}, DFf "
-            f"{_num(optimum.duty_factor_fore)}, J_tot {optimum.cost_of_transport:.4f}\n"
+            f"{two_decimals(optimum.pair_lag)}, DFh {two_decimals(optimum.duty_factor_hind)}, DFf "
+            f"{two_decimals(optimum.duty_factor_fore)}, J_tot {optimum.cost_of_transport:.4f}\n"
             f"paper: {model['gait'].value}; Table 2 {t2.source}: {t2.gait}, PL {t2.pair_lag}, "
             f"DFh {t2.duty_hind}, DFf {t2.duty_fore}",
             fontsize=9,
