@@ -1,6 +1,7 @@
 """PPO training runs, resumes and reloads (tiny runs: a few thousand steps)."""
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,11 +12,18 @@ import gymnasium as gym  # noqa: E402
 import yaml  # noqa: E402
 
 from quadgym.app.cli import main  # noqa: E402
-from quadgym.train.config import TrainConfig, load_config  # noqa: E402
+from quadgym.train.config import (  # noqa: E402
+    DEFAULT_HYPERPARAMS,
+    QUADGYM_SECTION,
+    TrainConfig,
+    load_config,
+    parse_zoo_dict,
+)
 from quadgym.train.evaluate import rollout  # noqa: E402
 from quadgym.train.policies import shipped_policy  # noqa: E402
 from quadgym.train.ppo import load_policy, train  # noqa: E402
 
+DATA = Path(__file__).parent / "data"
 TINY = {
     "n_envs": 2,
     "total_timesteps": 1024,
@@ -96,21 +104,87 @@ def test_resume_continues_from_the_latest_checkpoint(run, tmp_path):
     assert [int(r["timesteps"]) for r in rows] == [1536]
 
 
+#: TINY as an entry of a hyperparameter file (the RL Zoo's format) and its quadgym_train part.
+TINY_ZOO = {
+    "n_timesteps": 1024,
+    "policy": "MlpPolicy",
+    "n_envs": 2,
+    "normalize": True,
+    "env_kwargs": TINY["env_kwargs"],
+    **TINY["ppo"],
+}
+TINY_ONLY_QUADGYM = {k: TINY[k] for k in ("eval_freq", "checkpoint_freq", "n_eval_episodes")}
+
+
+def test_the_zoo_file_resolves_to_the_configurations_of_the_file_it_replaced():
+    """Each env id of train/hyperparams/ppo.yml resolves to what the nested file before it
+    gave (tests/data/ppo_nested.yml: the same settings, keyed default / footfall / ppo)."""
+    nested = yaml.safe_load((DATA / "ppo_nested.yml").read_text())
+    zoo = yaml.safe_load(DEFAULT_HYPERPARAMS.read_text())
+    ids = sorted(k for k in nested if k.startswith("quadgym/"))
+    assert ids == sorted(k for k in zoo if k != QUADGYM_SECTION)
+    for env_id in ids:
+        assert load_config(env_id) == TrainConfig(env_id=env_id, **nested[env_id]), env_id
+
+
+@pytest.mark.parametrize("preset", ["dalmatian", "labrador", "malinois"])
+def test_the_shipped_policies_configurations_resolve_from_the_zoo_file(preset):
+    shipped = TrainConfig.read(shipped_policy(preset) / "config.yml")
+    assert load_config(shipped.env_id, seed=shipped.seed) == shipped
+
+
+def test_zoo_strings_are_parsed_never_evaluated():
+    assert parse_zoo_dict(
+        "dict(net_arch=dict(pi=[64], vf=[64]), activation_fn=nn.ReLU, ortho_init=False)"
+    ) == {"net_arch": {"pi": [64], "vf": [64]}, "activation_fn": "ReLU", "ortho_init": False}
+    assert parse_zoo_dict("{'norm_obs': True, 'clip_obs': -1e1}") == {
+        "norm_obs": True,
+        "clip_obs": -10.0,
+    }
+    for text in (
+        "dict(activation_fn=os.system)",
+        "dict(activation_fn=nn.Sigmoid)",
+        "dict(x=__import__('os').system('true'))",
+        "dict(**{'a': 1})",
+        "[1, 2]",
+        "dict(",
+    ):
+        with pytest.raises(ValueError):
+            parse_zoo_dict(text)
+
+
 def test_config_errors_name_the_parameter(tmp_path):
     with pytest.raises(ValueError, match="no hyperparameters for env id 'nope'"):
         load_config("nope")
+    with pytest.raises(ValueError, match="no hyperparameters for env id 'quadgym_train'"):
+        load_config(QUADGYM_SECTION)
     with pytest.raises(ValueError, match="total_timesteps must be an integer >= 1"):
         load_config("quadgym/Quadruped-Labrador-v0", total_timesteps=0)
     bad = tmp_path / "bad.yml"
-    bad.write_text("x:\n  ppo:\n    policy_kwargs:\n      activation_fn: os.system\n")
-    with pytest.raises(ValueError, match="activation_fn must be one of"):
+    for entry, message in [
+        ({**TINY_ZOO, "policy_kwargs": "dict(activation_fn=os.system)"}, "os.system"),
+        ({**TINY_ZOO, "policy": "CnnPolicy"}, "policy must be 'MlpPolicy'"),
+        ({**TINY_ZOO, "normalize": False}, "always normalises"),
+        ({**TINY_ZOO, "learning_rate": "lin_0.0003"}, r"not schedules, for \['learning_rate'\]"),
+        ({**TINY_ZOO, "frame_stack": 4}, r"does not implement \['frame_stack'\]"),
+        ({k: v for k, v in TINY_ZOO.items() if k != "n_timesteps"}, r"needs \['n_timesteps'\]"),
+    ]:
+        bad.write_text(yaml.safe_dump({"x": entry}))
+        with pytest.raises(ValueError, match=message):
+            load_config("x", bad)
+    bad.write_text(yaml.safe_dump({"x": TINY_ZOO, QUADGYM_SECTION: {"x": {"eval_every": 1}}}))
+    with pytest.raises(ValueError, match=r"unknown keys \['eval_every'\]"):
         load_config("x", bad)
 
 
 def test_train_command_runs_a_tiny_training(tmp_path, capsys):
+    env_id = "quadgym/Quadruped-Dalmatian-v0"
     params = tmp_path / "tiny.yml"
-    params.write_text(yaml.safe_dump({"quadgym/Quadruped-Dalmatian-v0": TINY}))
-    argv = ["train", "--env", "quadgym/Quadruped-Dalmatian-v0", "--hyperparams", str(params)]
+    params.write_text(
+        yaml.safe_dump({env_id: TINY_ZOO, QUADGYM_SECTION: {env_id: TINY_ONLY_QUADGYM}})
+    )
+    assert load_config(env_id, params) == TrainConfig(env_id=env_id, **TINY)
+    argv = ["train", "--env", env_id, "--hyperparams", str(params)]
     assert main([*argv, "--out", str(tmp_path / "run"), "--no-progress"]) == 0
     assert "policy:" in capsys.readouterr().out
 

@@ -4,7 +4,8 @@ multistart.
 
 To change ..., open:
 
-- the PPO hyperparameters per env id (read from ``hyperparams/ppo.yml``): ``config.py``
+- the PPO hyperparameters per env id (``hyperparams/ppo.yml``, in the RL Zoo's format) and
+  their parsing: ``config.py``
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
 - warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess: ``propose.py``

@@ -16,17 +16,22 @@ def _train_parser(sub) -> None:
         "train",
         help="train a PPO policy on a quadgym env (stable-baselines3)",
         description=(
-            "PPO with VecNormalize on a registered quadgym env, hyperparameters from a YAML "
-            "file keyed by env id. Writes the resolved config with the git revision, "
-            "checkpoints, TensorBoard logs and evaluations.csv (cost of transport, speed, gait "
-            "class) to --out; --resume continues from the latest checkpoint."
+            "PPO with VecNormalize on a registered quadgym env, hyperparameters from an RL Zoo "
+            "(rl_zoo3) hyperparameter file keyed by env id. Writes the resolved config with the "
+            "git revision, checkpoints, TensorBoard logs and evaluations.csv (cost of transport, "
+            "speed, gait class) to --out; --resume continues from the latest checkpoint."
         ),
     )
     p.add_argument("--env", default="quadgym/Quadruped-Labrador-v0", help="env id")
     p.add_argument("--timesteps", type=int, default=None, help="total env steps (YAML default)")
     p.add_argument("--n-envs", type=int, default=None, help="training envs (YAML default)")
     p.add_argument("--seed", type=int, default=0, help="seed of PPO and the envs")
-    p.add_argument("--hyperparams", type=Path, default=None, help="YAML file (default: shipped)")
+    p.add_argument(
+        "--hyperparams",
+        type=Path,
+        default=None,
+        help="hyperparameter file in the RL Zoo's format (default: train/hyperparams/ppo.yml)",
+    )
     p.add_argument("--out", type=Path, default=Path("runs/train/labrador"), help="run folder")
     p.add_argument("--resume", action="store_true", help="continue from the latest checkpoint")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")

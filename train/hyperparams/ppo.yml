@@ -1,54 +1,42 @@
-# PPO hyperparameters keyed by env id (rl-baselines3-zoo style). Values are plain YAML: no
-# strings are evaluated. policy_kwargs.activation_fn names a torch.nn activation class
-# (one of the names in train.config.ACTIVATIONS). Keys under `ppo` go to
-# stable_baselines3.PPO as they are; `env_kwargs` to gymnasium.make; `normalize` to VecNormalize.
-default: &default
+# PPO hyperparameters keyed by env id, in the RL Zoo's format (rl_zoo3): read by
+#   python -m rl_zoo3.train --algo ppo --env ID --gym-packages quadgym \
+#       -conf train/hyperparams/ppo.yml
+# and by `quadgym train --env ID` (train/config.py, which parses the strings below and never
+# evaluates them). Per entry: n_timesteps, policy, n_envs, normalize (VecNormalize's
+# arguments; its discount is the entry's gamma), env_kwargs (for gymnasium.make),
+# policy_kwargs, and PPO's own arguments. The key quadgym_train at the end is no env id, so the
+# zoo never reads it: it holds what only `quadgym train` uses.
+
+quadgym/Quadruped-Labrador-v0: &quadruped
+  n_timesteps: 1000000
+  policy: MlpPolicy
   n_envs: 4
-  total_timesteps: 1000000
   # Survival must outweigh the cost of an untrained policy's jittery forces, or PPO learns to
   # fall early: healthy_reward 50 per stride (1 per step) against J_tot ~ 0.2-0.5 per stride
   # for a good gait (measured: with healthy_reward 1 the episodes shrank to one stride).
   env_kwargs:
     healthy_reward: 50.0
     speed_weight: 10.0
-  normalize:
-    norm_obs: true
-    norm_reward: true
-    gamma: 0.99
-  ppo:
-    n_steps: 512
-    batch_size: 256
-    n_epochs: 10
-    learning_rate: 0.0003
-    gamma: 0.99
-    gae_lambda: 0.95
-    clip_range: 0.2
-    ent_coef: 0.0
-    policy_kwargs:
-      net_arch: [64, 64]
-      activation_fn: Tanh
-      log_std_init: -1.0
-  eval_freq: 20000
-  n_eval_episodes: 2
-  checkpoint_freq: 50000
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 512
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
 
-quadgym/Quadruped-Labrador-v0:
-  <<: *default
+quadgym/Quadruped-Dalmatian-v0: *quadruped
 
-quadgym/Quadruped-Dalmatian-v0:
-  <<: *default
+quadgym/Quadruped-RidgebackMix-v0: *quadruped
 
-quadgym/Quadruped-RidgebackMix-v0:
-  <<: *default
+quadgym/Quadruped-Malinois-v0: *quadruped
 
-quadgym/Quadruped-Malinois-v0:
-  <<: *default
+quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped
 
-quadgym/QuadrupedSymmetric-Labrador-v0:
-  <<: *default
-
-quadgym/QuadrupedSymmetric-Dalmatian-v0:
-  <<: *default
+quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped
 
 # The footfall-pattern env: one step per stride, a 7-entry pattern per step. Rewards are per
 # stride: J_tot ~ 0.3-0.5 for a steady gait, speed penalty 30 (s - 1)^2 and healthy_reward 3
@@ -58,38 +46,25 @@ quadgym/QuadrupedSymmetric-Dalmatian-v0:
 # Dalmatian drifted to trots and paces at J_tot 0.7-1.5); with 3 it walks at the Dalmatian.
 # Speed weight 30 puts the optimum of cost (which scales with distance) plus speed penalty at
 # s = 1 - J / 60, within 1 %. Near a contextual bandit, so a short horizon (gamma 0.5).
-footfall: &footfall
+quadgym/Footfall-Labrador-v0: &footfall
+  n_timesteps: 150000
+  policy: MlpPolicy
   n_envs: 4
-  total_timesteps: 150000
   env_kwargs:
     healthy_reward: 3.0
     speed_weight: 30.0
-  normalize:
-    norm_obs: true
-    norm_reward: true
-    gamma: 0.5
-  ppo:
-    n_steps: 256
-    batch_size: 256
-    n_epochs: 10
-    learning_rate: 0.0003
-    gamma: 0.5
-    gae_lambda: 0.9
-    clip_range: 0.2
-    ent_coef: 0.0
-    policy_kwargs:
-      net_arch: [64, 64]
-      activation_fn: Tanh
-      log_std_init: -1.0
-  eval_freq: 4000
-  n_eval_episodes: 1
-  checkpoint_freq: 10000
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.5
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
 
-quadgym/Footfall-Labrador-v0:
-  <<: *footfall
-
-quadgym/Footfall-Dalmatian-v0:
-  <<: *footfall
+quadgym/Footfall-Dalmatian-v0: *footfall
 
 # Speed-conditioned (U'_H in the observation): each episode draws its speed from the Malinois
 # range that spans the paper's optimal walks (U'_H < 0.65) and trots (0.7-1.15, Fig 8).
@@ -97,8 +72,28 @@ quadgym/Footfall-Dalmatian-v0:
 # seed 0 fell at U'_H = 0.4; both trot from 0.7.
 quadgym/Footfall-Malinois-v0:
   <<: *footfall
-  total_timesteps: 300000
+  n_timesteps: 300000
   env_kwargs:
     healthy_reward: 3.0
     speed_weight: 30.0
     speed_range: [0.4, 1.2]
+
+# Only for `quadgym train`, per env id: evaluate every eval_freq env steps (summed over the
+# envs) on n_eval_episodes episodes, checkpoint every checkpoint_freq env steps. The zoo's
+# equivalents are its flags --eval-freq, --eval-episodes and --save-freq.
+quadgym_train:
+  quadgym/Quadruped-Labrador-v0: &quadruped_only
+    eval_freq: 20000
+    n_eval_episodes: 2
+    checkpoint_freq: 50000
+  quadgym/Quadruped-Dalmatian-v0: *quadruped_only
+  quadgym/Quadruped-RidgebackMix-v0: *quadruped_only
+  quadgym/Quadruped-Malinois-v0: *quadruped_only
+  quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped_only
+  quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped_only
+  quadgym/Footfall-Labrador-v0: &footfall_only
+    eval_freq: 4000
+    n_eval_episodes: 1
+    checkpoint_freq: 10000
+  quadgym/Footfall-Dalmatian-v0: *footfall_only
+  quadgym/Footfall-Malinois-v0: *footfall_only

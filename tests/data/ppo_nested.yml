@@ -1,0 +1,104 @@
+# PPO hyperparameters keyed by env id (rl-baselines3-zoo style). Values are plain YAML: no
+# strings are evaluated. policy_kwargs.activation_fn names a torch.nn activation class
+# (one of the names in train.config.ACTIVATIONS). Keys under `ppo` go to
+# stable_baselines3.PPO as they are; `env_kwargs` to gymnasium.make; `normalize` to VecNormalize.
+default: &default
+  n_envs: 4
+  total_timesteps: 1000000
+  # Survival must outweigh the cost of an untrained policy's jittery forces, or PPO learns to
+  # fall early: healthy_reward 50 per stride (1 per step) against J_tot ~ 0.2-0.5 per stride
+  # for a good gait (measured: with healthy_reward 1 the episodes shrank to one stride).
+  env_kwargs:
+    healthy_reward: 50.0
+    speed_weight: 10.0
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    gamma: 0.99
+  ppo:
+    n_steps: 512
+    batch_size: 256
+    n_epochs: 10
+    learning_rate: 0.0003
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.2
+    ent_coef: 0.0
+    policy_kwargs:
+      net_arch: [64, 64]
+      activation_fn: Tanh
+      log_std_init: -1.0
+  eval_freq: 20000
+  n_eval_episodes: 2
+  checkpoint_freq: 50000
+
+quadgym/Quadruped-Labrador-v0:
+  <<: *default
+
+quadgym/Quadruped-Dalmatian-v0:
+  <<: *default
+
+quadgym/Quadruped-RidgebackMix-v0:
+  <<: *default
+
+quadgym/Quadruped-Malinois-v0:
+  <<: *default
+
+quadgym/QuadrupedSymmetric-Labrador-v0:
+  <<: *default
+
+quadgym/QuadrupedSymmetric-Dalmatian-v0:
+  <<: *default
+
+# The footfall-pattern env: one step per stride, a 7-entry pattern per step. Rewards are per
+# stride: J_tot ~ 0.3-0.5 for a steady gait, speed penalty 30 (s - 1)^2 and healthy_reward 3
+# per stride survived. Measured on 40-60k-step runs: with healthy_reward 1 and speed weight 20
+# PPO learned to fall in the first stride (a fall was cheaper than a stride off speed); with
+# healthy_reward 10 it learned to survive its own exploration noise and ignored the cost (the
+# Dalmatian drifted to trots and paces at J_tot 0.7-1.5); with 3 it walks at the Dalmatian.
+# Speed weight 30 puts the optimum of cost (which scales with distance) plus speed penalty at
+# s = 1 - J / 60, within 1 %. Near a contextual bandit, so a short horizon (gamma 0.5).
+footfall: &footfall
+  n_envs: 4
+  total_timesteps: 150000
+  env_kwargs:
+    healthy_reward: 3.0
+    speed_weight: 30.0
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    gamma: 0.5
+  ppo:
+    n_steps: 256
+    batch_size: 256
+    n_epochs: 10
+    learning_rate: 0.0003
+    gamma: 0.5
+    gae_lambda: 0.9
+    clip_range: 0.2
+    ent_coef: 0.0
+    policy_kwargs:
+      net_arch: [64, 64]
+      activation_fn: Tanh
+      log_std_init: -1.0
+  eval_freq: 4000
+  n_eval_episodes: 1
+  checkpoint_freq: 10000
+
+quadgym/Footfall-Labrador-v0:
+  <<: *footfall
+
+quadgym/Footfall-Dalmatian-v0:
+  <<: *footfall
+
+# Speed-conditioned (U'_H in the observation): each episode draws its speed from the Malinois
+# range that spans the paper's optimal walks (U'_H < 0.65) and trots (0.7-1.15, Fig 8).
+# Seeds 0 and 1 trained: seed 1 (shipped) runs all 20 strides at every speed in the range,
+# seed 0 fell at U'_H = 0.4; both trot from 0.7.
+quadgym/Footfall-Malinois-v0:
+  <<: *footfall
+  total_timesteps: 300000
+  env_kwargs:
+    healthy_reward: 3.0
+    speed_weight: 30.0
+    speed_range: [0.4, 1.2]
