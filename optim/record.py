@@ -367,16 +367,15 @@ ENTRY_COLUMNS = (
     "work",
     "force_rate",
     "force_rate_share",
-    "gait",
-    "mechanics",
-    "hind_lag",
-    "pair_lag",
-    "fore_lag",
-    "forelimbs_swapped",
-    *(f"duty_factor_{limb}" for limb in LIMBS),
-    *(f"grf_humps_{pair}" for pair in _PAIRS),
-    *(f"stiffness_{pair}" for pair in _PAIRS),
-    "contact_threshold",
+    *(
+        column
+        for key in _GAIT_ENTRY
+        for column in {
+            "duty_factor": [f"duty_factor_{limb}" for limb in LIMBS],
+            "grf_humps": [f"grf_humps_{pair}" for pair in _PAIRS],
+            "stiffness": [f"stiffness_{pair}" for pair in _PAIRS],
+        }.get(key, [key])
+    ),
 )
 
 
