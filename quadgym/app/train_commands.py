@@ -22,7 +22,11 @@ def _train_parser(sub) -> None:
             "speed, gait class) to --out; --resume continues from the latest checkpoint."
         ),
     )
-    p.add_argument("--env", default="quadgym/Quadruped-Labrador-v0", help="env id")
+    p.add_argument(
+        "--env",
+        default="quadgym/Footfall-Labrador-v0",
+        help="env id; the footfall-pattern envs are the ones PPO learns (the shipped policies)",
+    )
     p.add_argument("--timesteps", type=int, default=None, help="total env steps (YAML default)")
     p.add_argument("--n-envs", type=int, default=None, help="training envs (YAML default)")
     p.add_argument("--seed", type=int, default=0, help="seed of PPO and the envs")
@@ -32,7 +36,9 @@ def _train_parser(sub) -> None:
         default=None,
         help="hyperparameter file in the RL Zoo's format (default: train/hyperparams/ppo.yml)",
     )
-    p.add_argument("--out", type=Path, default=Path("runs/train/labrador"), help="run folder")
+    p.add_argument(
+        "--out", type=Path, default=Path("runs/train/footfall-labrador"), help="run folder"
+    )
     p.add_argument("--resume", action="store_true", help="continue from the latest checkpoint")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p.set_defaults(func=_train)
