@@ -12,7 +12,7 @@ To change ..., open:
 - initial guesses (the paper's random ones; resampling onto a mesh): ``guess.py``
 - the continuation stages, solver settings, re-solves (``refine``): ``solve.py``
 - what makes a solve valid, and the tolerances: ``validate.py``
-- a solved stride as the shared trajectory type: ``solution.py``
+- a solved stride as the shared trajectory type: ``stride_trajectory.py``
 - the ``.npz`` solution file others can load: ``solution_file.py``
 - the on-disk cache of the NLP's derivative functions: ``derivative_cache.py``
 - one seeded solve as a job (solve, validate, analyse, store): ``job.py``

@@ -11,10 +11,10 @@ from quadgym.gait import analyse_gait
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, random_guess
 from quadgym.optim.record import Refinement, SolveRecord
-from quadgym.optim.solution import ContactOverlapError, to_trajectory
 from quadgym.optim.solution_file import save_solution
 from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
 from quadgym.optim.store import ResultStore
+from quadgym.optim.stride_trajectory import ContactOverlapError, to_trajectory
 from quadgym.optim.validate import Tolerances, validate
 
 __all__ = ["Job", "run_job", "store_solution"]
@@ -72,8 +72,8 @@ def store_solution(
     ``refined_from`` are the record's (:class:`~quadgym.optim.record.SolveRecord`).
 
     A stride that loads a limb through both footholds at once is no trajectory
-    (:class:`~quadgym.optim.solution.ContactOverlapError`): it is stored invalid, with no gait and
-    no dense per-limb arrays.
+    (:class:`~quadgym.optim.stride_trajectory.ContactOverlapError`): it is stored invalid, with
+    no gait and no dense per-limb arrays.
     """
     m, c = job.morphology, job.condition
     validity = validate(solution, m, c, job.tolerances)

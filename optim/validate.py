@@ -8,11 +8,11 @@ Eq 8 bounds the product F'_T integral F'_L, which stays small while the leading 
 carried little, so a limb can push through both footholds at once and pass it; such a stride
 is not one of the model's (massless single-strut legs, one foot per limb; Fig 2F), so the
 largest force carried by both contacts of a limb at once is checked on its own
-(:func:`quadgym.optim.solution.contact_overlap`). Each figure is reported separately, so that a user
-can see why a solution was rejected. J_tot (Eq 19, without penalty terms) is recomputed per
-contact on a dense sampling with the shared cost function
-(:func:`quadgym.optim.solution.stride_cost`) and compared with the NLP's own quadrature of the same
-terms."""
+(:func:`quadgym.optim.stride_trajectory.contact_overlap`). Each figure is reported separately,
+so that a user can see why a solution was rejected. J_tot (Eq 19, without penalty terms) is
+recomputed per contact on a dense sampling with the shared cost function
+(:func:`quadgym.optim.stride_trajectory.stride_cost`) and compared with the NLP's own
+quadrature of the same terms."""
 
 from __future__ import annotations
 
@@ -25,8 +25,13 @@ from quadgym.checks import check_range
 from quadgym.cost import CostOfTransport
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.discretisation_error import discretisation_errors
-from quadgym.optim.solution import OVERLAP_TOLERANCE, contact_overlap, sample_contacts, stride_cost
 from quadgym.optim.solve import StrideSolution
+from quadgym.optim.stride_trajectory import (
+    OVERLAP_TOLERANCE,
+    contact_overlap,
+    sample_contacts,
+    stride_cost,
+)
 from quadgym.optim.transcription import build_nlp
 
 __all__ = ["Tolerances", "Validity", "validate"]

@@ -9,15 +9,15 @@ import pytest
 from quadgym import Condition, Morphology, cost_of_transport
 from quadgym.optim.equations import N_TRUNK, PAIRS
 from quadgym.optim.job import Job, store_solution
-from quadgym.optim.solution import (
+from quadgym.optim.solution_file import load_stride, load_trajectory, read_metadata
+from quadgym.optim.solve import PAPER_STAGES, StageReport, StrideSolution, parameter_vector
+from quadgym.optim.store import ResultStore
+from quadgym.optim.stride_trajectory import (
     ContactOverlapError,
     contact_overlap,
     stride_cost,
     to_trajectory,
 )
-from quadgym.optim.solution_file import load_stride, load_trajectory, read_metadata
-from quadgym.optim.solve import PAPER_STAGES, StageReport, StrideSolution, parameter_vector
-from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import Tolerances, validate
 

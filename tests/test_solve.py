@@ -8,9 +8,9 @@ from quadgym import cost_of_transport, preset
 from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
 from quadgym.optim.guess import random_guess
-from quadgym.optim.solution import to_trajectory
 from quadgym.optim.solution_file import load_trajectory, read_metadata, save_solution
 from quadgym.optim.solve import SolverSettings, solve_stride
+from quadgym.optim.stride_trajectory import to_trajectory
 from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import Tolerances, validate
 

@@ -11,9 +11,9 @@ from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
 from quadgym.optim.equations import FORCE_IS_LEADING, N_FORCES, N_TRUNK
 from quadgym.optim.guess import guess_from_trajectory
-from quadgym.optim.solution import limb_forces, to_trajectory
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import WARM_STAGES, SolverSettings, solve_stride
+from quadgym.optim.stride_trajectory import limb_forces, to_trajectory
 from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp
 from quadgym.trajectory import Trajectory
 
