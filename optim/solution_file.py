@@ -28,7 +28,8 @@ key                     shape       meaning
 
 The dense per-limb arrays (``time`` to ``foot``) are absent from the file of a stride that loads
 a limb through both its footholds at once
-(:class:`quadgym.optim.stride_trajectory.ContactOverlapError`), which has no one-foot-per-limb form; such a solve is always invalid.
+(:class:`quadgym.optim.stride_trajectory.ContactOverlapError`), which has no one-foot-per-limb
+form; such a solve is always invalid.
 
 Load it back as a :class:`~quadgym.trajectory.Trajectory` with :func:`load_trajectory`.
 """
