@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from solve_records import solve_record
+from solve_records import gait_summary, solve_record
 
 from quadgym.morphology import Morphology
 from quadgym.optim.guess import guess_from_trajectory
@@ -201,3 +201,19 @@ def test_compare_warm_starts_refuses_bad_arguments(tmp_path, kwargs, message):
 
     with pytest.raises(ValueError, match=message):
         compare_warm_starts(**{"out": tmp_path, "progress": False, **kwargs})
+
+
+def test_comparison_files_take_a_best_solve_without_lags(tmp_path):
+    """A best solve whose gait readout has no lags (NaN) is written, not a crash."""
+    from quadgym.train.compare import _summarise, _write
+
+    lagless = solve_record(0, 0.5, gait=gait_summary(hind_lag=None, pair_lag=None, fore_lag=None))
+    rows = [_summarise("random multistart (1)", [lagless], 0.5, math.nan)]
+    rows.append(_summarise("policy warm starts (1)", [_record(0, 0.6)], 0.5, 0.7))
+    _write(tmp_path, rows, [lagless], [_record(0, 0.6)])
+    table = (tmp_path / "comparison.md").read_text().splitlines()
+    assert table[2].startswith(
+        "| random multistart (1) | 1 | 1 | 0.5 | walk | nan | nan | nan | 1 |"
+    )
+    with (tmp_path / "comparison.csv").open() as fh:
+        assert [r["pair_lag"] for r in csv.DictReader(fh)] == ["nan", "0.25"]
