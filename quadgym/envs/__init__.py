@@ -5,7 +5,9 @@ Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; an
 ``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), and the same ids
 of the symmetrical-gait variant, ``quadgym/QuadrupedSymmetric-v0`` and
 ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env (one step per
-stride), ``quadgym/Footfall-v0`` and ``quadgym/Footfall-<Preset>-v0``. Entry points are
+stride), ``quadgym/Footfall-v0`` and ``quadgym/Footfall-<Preset>-v0``, and of its variant for
+any gait (per-limb phases and duty factors), ``quadgym/FootfallAsymmetric-v0`` and
+``quadgym/FootfallAsymmetric-<Preset>-v0``. Entry points are
 strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
 stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``:
 Gymnasium imports ``quadgym`` first, which registers the ids.
@@ -24,8 +26,15 @@ To change ..., open:
 - the default standing start and the checks of reset options: ``start_state.py``
 - drawing an env (the renderer, swing legs): ``rendering.py``
 - the symmetrical-gait wrapper (right limbs half a stride behind the left): ``symmetric.py``
-- footfall patterns and the force-profile generator that executes them: ``gait_generator.py``
+- footfall patterns (symmetrical and of any gait), the force-profile generator that executes
+  them, its stance force shapes, and the stride a pattern describes without the env:
+  ``gait_generator.py``
+- what an action of the footfall envs means (entries, units, ranges) as data:
+  ``action_layout.py``
 - the footfall-pattern env (one action = one stride): ``footfall_v0.py``
+- its variant for any gait (per-limb phases and duty factors): ``footfall_asymmetric_v0.py``
+- the gait templates (walk, trot, pace, bound, gallops) and their duty factor rule:
+  ``gait_templates.py``
 - a trajectory's actions replayed through the env's rules: ``open_loop.py``
 - the env's periodic orbits of such replays and their Floquet multipliers: ``periodic.py``
 - a trajectory's forces imposed on the bare MuJoCo model (a check of Eq 6): ``force_replay.py``
@@ -44,14 +53,18 @@ __all__ = ["ENV_IDS", "register_envs"]
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
 
 #: Episode length of every family: 20 strides (50 env steps per stride by default, one env
-#: step per stride for the footfall-pattern env).
+#: step per stride for the footfall-pattern envs).
 STRIDES_PER_EPISODE = 20
 #: Entry point and episode steps of each family: the full env, its symmetrical-gait wrapper,
-#: and the footfall-pattern env.
+#: the footfall-pattern env and its variant for any gait.
 _FAMILIES = {
     "Quadruped": ("quadgym.envs.quadruped_v0:QuadrupedEnv", 50 * STRIDES_PER_EPISODE),
     "QuadrupedSymmetric": ("quadgym.envs.symmetric:make_symmetric", 50 * STRIDES_PER_EPISODE),
     "Footfall": ("quadgym.envs.footfall_v0:FootfallEnv", STRIDES_PER_EPISODE),
+    "FootfallAsymmetric": (
+        "quadgym.envs.footfall_asymmetric_v0:FootfallAsymmetricEnv",
+        STRIDES_PER_EPISODE,
+    ),
 }
 
 

@@ -18,36 +18,42 @@ from quadgym.envs.observation import (
 from quadgym.envs.quadruped_v0 import QuadrupedEnv
 from quadgym.trajectory import Trajectory
 
-__all__ = ["FOOTFALL_EXTRAS", "FootfallEnv"]
+__all__ = ["FOOTFALL_EXTRAS", "FootfallEnv", "footfall_extras"]
 
-_FIELDS = tuple(f.name for f in fields(FootfallPattern))
 
-#: What FootfallEnv appends to QuadrupedEnv's observation; the last block ("speed") only when
-#: the env is speed-conditioned (``speed_range``).
-FOOTFALL_EXTRAS = ObservationStructure(
-    (
-        ObservationBlock(
-            "previous_action",
-            len(_FIELDS),
-            "previous stride's action (0 before first)",
-            "1",
-            1.0,
-            signed=True,
-        ),
-        ObservationBlock(
-            "previous_speed", 1, "its mean fore-aft speed / D' (1 before first)", "1", 3.0
-        ),
-        ObservationBlock(
-            "touchdown_trim",
-            1,
-            "the generator's touchdown trim",
-            "l_B",
-            ForceProfileGenerator.TRIM_MAX,
-            signed=True,
-        ),
-        ObservationBlock("speed", 1, "target speed U'_H (Eq 28; speed_range only)", "1", 10.0),
+def footfall_extras(action_size: int) -> ObservationStructure:
+    """What a footfall env with actions of ``action_size`` components appends to
+    QuadrupedEnv's observation; the last block ("speed") only when the env is
+    speed-conditioned (``speed_range``)."""
+    return ObservationStructure(
+        (
+            ObservationBlock(
+                "previous_action",
+                action_size,
+                "previous stride's action (0 before first)",
+                "1",
+                1.0,
+                signed=True,
+            ),
+            ObservationBlock(
+                "previous_speed", 1, "its mean fore-aft speed / D' (1 before first)", "1", 3.0
+            ),
+            ObservationBlock(
+                "touchdown_trim",
+                1,
+                "the generator's touchdown trim",
+                "l_B",
+                ForceProfileGenerator.TRIM_MAX,
+                signed=True,
+            ),
+            ObservationBlock("speed", 1, "target speed U'_H (Eq 28; speed_range only)", "1", 10.0),
+        )
     )
-)
+
+
+#: What FootfallEnv appends to QuadrupedEnv's observation (:func:`footfall_extras` of its
+#: 7-component action).
+FOOTFALL_EXTRAS = footfall_extras(len(fields(FootfallPattern)))
 
 
 class FootfallEnv(gym.Env):
@@ -155,6 +161,9 @@ class FootfallEnv(gym.Env):
 
     #: ``render_fps`` is each env's own, 1 / T (see Rendering).
     metadata = {"render_modes": ["rgb_array"]}
+    #: The pattern an action stands for (``from_action``, ``as_array``; a dataclass whose
+    #: fields are the action's components) and that the generator runs.
+    pattern_type = FootfallPattern
 
     def __init__(
         self,
@@ -181,8 +190,9 @@ class FootfallEnv(gym.Env):
         self._base_kwargs = {"preset": preset, "render_mode": render_mode, **quadruped_kwargs}
         # the fastest speed first: its observation bounds (10 D') contain the slower ones'
         self._build(None if self.speed_range is None else self.speed_range[1])
-        self.action_space = spaces.Box(-1.0, 1.0, (len(_FIELDS),), np.float32)
-        extras = FOOTFALL_EXTRAS.blocks
+        self._fields = tuple(f.name for f in fields(self.pattern_type))
+        self.action_space = spaces.Box(-1.0, 1.0, (len(self._fields),), np.float32)
+        extras = footfall_extras(len(self._fields)).blocks
         if self.speed_range is None:  # the target speed is observed only when it varies
             extras = tuple(b for b in extras if b.name != "speed")
         self._extras = ObservationStructure(extras)
@@ -194,10 +204,10 @@ class FootfallEnv(gym.Env):
             np.concatenate([base.high, self._extra_high]),
             dtype=np.float64,
         )
-        self._previous = np.zeros(len(_FIELDS))
+        self._previous = np.zeros(len(self._fields))
         self._speed, self._first = 1.0, True
-        #: The pattern whose stride the reset state is the start of: the middle of each range.
-        self.reset_pattern = FootfallPattern.from_action(self._previous)
+        #: The pattern whose stride the reset state is the start of: that of action 0.
+        self.reset_pattern = self.pattern_type.from_action(self._previous)
 
     def _build(self, speed: float | None) -> None:
         """(Re)build the QuadrupedEnv and its generator at target speed ``speed`` (U'_H)."""
@@ -231,16 +241,16 @@ class FootfallEnv(gym.Env):
             options = self.generator.start_state(self.reset_pattern, noise)
         obs, info = self.base.reset(seed=seed, options=options)
         self.generator.reset()
-        self._previous, self._speed, self._first = np.zeros(len(_FIELDS)), 1.0, True
+        self._previous, self._speed, self._first = np.zeros(len(self._fields)), 1.0, True
         return self._get_obs(obs), info
 
     def _sanitise(self, action) -> np.ndarray:
-        a = action_array(action, len(_FIELDS))
+        a = action_array(action, len(self._fields))
         return np.clip(np.nan_to_num(a, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
 
     def step(self, action):
         a = self._sanitise(action)
-        pattern = FootfallPattern.from_action(a)
+        pattern = self.pattern_type.from_action(a)
         base, generator = self.base, self.generator
         start_time, start_x = base.time, base.trunk_state()[0]
         generator.plan(pattern, start_time, None if self._first else self._speed)
@@ -263,7 +273,7 @@ class FootfallEnv(gym.Env):
         info = {
             **{k: v for k, v in info.items() if k.startswith("stride_")},
             **terms,
-            "pattern": dict(zip(_FIELDS, pattern.as_array(), strict=True)),
+            "pattern": dict(zip(self._fields, pattern.as_array(), strict=True)),
             "x_position": info["x_position"],
             "time": info["time"],
         }

@@ -19,7 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ObservationBlock", "ObservationStructure", "QUADRUPED_OBSERVATION", "SCALES"]
+__all__ = [
+    "ObservationBlock",
+    "ObservationStructure",
+    "QUADRUPED_OBSERVATION",
+    "SCALES",
+    "markdown_table",
+]
 
 #: What a block's bound may be a multiple of: name -> the keyword of
 #: :meth:`ObservationStructure.bounds` that gives its value (None: a constant).
@@ -124,14 +130,19 @@ class ObservationStructure:
             num = str(start) if b.size == 1 else f"{start}-{start + b.size - 1}"
             rows.append((num, b.name, b.meaning, b.unit, b.bound_text))
             start += b.size
-        header = ("Num", "Name", "Observation", "Unit", "Bound")
-        widths = [max(len(r[j]) for r in (header, *rows)) for j in range(len(header))]
+        return markdown_table(("Num", "Name", "Observation", "Unit", "Bound"), rows)
 
-        def line(cells):
-            return "| " + " | ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)) + " |"
 
-        rule = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
-        return "\n".join([line(header), rule, *(line(r) for r in rows)])
+def markdown_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> str:
+    """A Markdown table with columns padded to their widest cell, as the env docstrings write
+    their observation and action tables."""
+    widths = [max(len(r[j]) for r in (header, *rows)) for j in range(len(header))]
+
+    def line(cells):
+        return "| " + " | ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)) + " |"
+
+    rule = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
+    return "\n".join([line(header), rule, *(line(r) for r in rows)])
 
 
 #: QuadrupedEnv's observation (the trunk's fore-aft position x' is left out).
