@@ -5,16 +5,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from guess_checks import assert_conventions, assert_within_bounds
 
 from quadgym.cost import cost_of_transport
 from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
-from quadgym.optim.equations import FORCE_IS_LEADING, N_FORCES, N_TRUNK
+from quadgym.optim.equations import N_FORCES, N_TRUNK
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import WARM_STAGES, SolverSettings, solve_stride
 from quadgym.optim.stride_trajectory import limb_forces, to_trajectory
-from quadgym.optim.transcription import Bounds, NLPStructure, build_nlp
 from quadgym.trajectory import Trajectory
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
@@ -41,28 +41,9 @@ def _shifted(stride: Trajectory, shift: float) -> Trajectory:
 
 
 def test_guess_follows_the_optimiser_conventions_and_bounds(trot):
-    d = trot.condition.stride_length
     guess = guess_from_trajectory(_shifted(trot, 0.37))
-    forces = guess.states[N_TRUNK : N_TRUNK + N_FORCES]
-    assert guess.states[0, 0] == 0.0 and guess.states[0, -1] == pytest.approx(d)
-    assert forces[0, 0] == forces[0, -1] == 0.0  # left hind in swing at both ends
-    assert np.all(forces[FORCE_IS_LEADING, 0] == 0.0)  # leading contacts start unloaded
-    assert np.all(forces[~FORCE_IS_LEADING, -1] <= 0.01)  # trailing contacts end unloaded
-    _assert_within_bounds(guess, trot)
-
-
-def _assert_within_bounds(guess, stride: Trajectory) -> None:
-    """Every state, control and footfall of ``guess`` lies in the optimiser's bounds."""
-    m = stride.morphology
-    transcription = build_nlp(NLPStructure(2, 1, relaxed=True))
-    lbw, ubw = transcription.variable_bounds(
-        stride.condition.stride_length, (m.hind_leg_length, m.fore_leg_length), Bounds()
-    )
-    lo_x, lo_u, lo_f = transcription.unpack(lbw)
-    hi_x, hi_u, hi_f = transcription.unpack(ubw)
-    assert np.all(guess.states >= lo_x[:, [1]]) and np.all(guess.states <= hi_x[:, [1]])
-    assert np.all(guess.controls >= lo_u[:, [0]]) and np.all(guess.controls <= hi_u[:, [0]])
-    assert np.all(guess.footfalls >= lo_f) and np.all(guess.footfalls <= hi_f)
+    assert_conventions(guess, trot.condition.stride_length)
+    assert_within_bounds(guess, trot)
 
 
 class _WalkPolicy:
@@ -94,7 +75,7 @@ def test_warm_starts_are_the_mean_stride_then_sampled_strides_within_bounds():
     for p in proposals:
         assert p.stride.time[0] == 0.0 and p.stride.time[-1] == pytest.approx(1.0)
         assert p.guess.states[N_TRUNK, 0] == 0.0  # left hind touches down at t' = 0
-        _assert_within_bounds(p.guess, p.stride)
+        assert_within_bounds(p.guess, p.stride)
 
 
 def test_guess_does_not_depend_on_the_phase_origin(trot):

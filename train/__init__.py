@@ -9,6 +9,8 @@ To change ..., open:
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
 - warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess: ``propose.py``
+- warm starts from the gait templates: template -> pattern -> built stride -> guess:
+  ``templates.py``
 - warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``
 - the shipped policies, one folder per preset: ``policies/``
 """
