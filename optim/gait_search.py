@@ -30,7 +30,7 @@ from quadgym.optim.summary import gait_table
 from quadgym.optim.validate import Tolerances
 from quadgym.trajectory import Trajectory
 
-__all__ = ["GaitSearch", "find_optimal_gait"]
+__all__ = ["GaitSearch", "check_counts", "find_optimal_gait", "problem_job"]
 
 
 @dataclass(frozen=True)
@@ -123,30 +123,50 @@ def find_optimal_gait(
         contact_threshold: force above which a limb is in contact, for the gait readout [m g].
         progress: show progress bars.
     """
+    check_counts(
+        guesses=(guesses, 1),
+        polish=(polish, 0),
+        polish_intervals=(polish_intervals, 2),
+        seed=(seed, 0),
+    )
+    job = problem_job(morphology, condition, out, settings, tolerances, contact_threshold, seed)
+    morphology, condition = job.morphology, job.condition
+    jobs = jobs or os.cpu_count() or 1
+    multistart(job, guesses, first_seed=seed, jobs=jobs, progress=progress)
+    polish_store(job, top=polish, intervals=polish_intervals, jobs=jobs, progress=progress)
+    summary = write_summary(ResultStore(out))
+    return GaitSearch(morphology, condition, Path(out), summary, contact_threshold)
+
+
+def check_counts(**counts: tuple[object, int]) -> None:
+    """Refuse any ``name=(value, low)`` whose value is not an integer >= low (ValueError)."""
+    for name, (value, low) in counts.items():
+        if not (isinstance(value, int) and value >= low):
+            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+
+
+def problem_job(
+    morphology: Morphology | str,
+    condition: Condition | None,
+    store: str | Path,
+    settings: SolverSettings | None = None,
+    tolerances: Tolerances | None = None,
+    contact_threshold: float = 0.01,
+    seed: int = 0,
+) -> Job:
+    """The job template of a problem given as a preset name (its measured condition unless
+    ``condition`` is given) or as a :class:`Morphology` with its :class:`Condition`."""
     if isinstance(morphology, str):
         case = preset(morphology)
         morphology, condition = case.morphology, condition or case.condition()
     elif condition is None:
         raise ValueError("condition is required with a custom Morphology (speed, stride length)")
-    for name, value, low in (
-        ("guesses", guesses, 1),
-        ("polish", polish, 0),
-        ("polish_intervals", polish_intervals, 2),
-        ("seed", seed, 0),
-    ):
-        if not (isinstance(value, int) and value >= low):
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    jobs = jobs or os.cpu_count() or 1
-    job = Job(
+    return Job(
         morphology,
         condition,
         seed=seed,
-        store=str(out),
+        store=str(store),
         settings=settings or SolverSettings(),
         tolerances=tolerances or Tolerances(),
         contact_threshold=contact_threshold,
     )
-    multistart(job, guesses, first_seed=seed, jobs=jobs, progress=progress)
-    polish_store(job, top=polish, intervals=polish_intervals, jobs=jobs, progress=progress)
-    summary = write_summary(ResultStore(out))
-    return GaitSearch(morphology, condition, Path(out), summary, contact_threshold)

@@ -24,7 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from quadgym.morphology import Condition, Morphology, preset
+from quadgym.morphology import Condition, Morphology
+from quadgym.optim.gait_search import check_counts, problem_job
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best
@@ -284,17 +285,17 @@ def compare_warm_starts(
     from quadgym.train.ppo import load_policy
     from quadgym.train.propose import warm_starts
 
-    for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
-        if not (isinstance(value, int) and value >= low):
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    check_counts(random=(random, 1), warm=(warm, 1), polish=(polish, 0))
     if isinstance(morphology, str):
-        case = preset(morphology)
         folder = Path(policy) if policy is not None else shipped_policy(morphology)
-        morphology, condition = case.morphology, condition or case.condition()
-    elif condition is None or policy is None:
+    elif policy is None:
         raise ValueError("a custom Morphology needs both a condition and a policy folder")
     else:
         folder = Path(policy)
+    template = problem_job(
+        morphology, condition, Path(out) / "random", settings, tolerances, contact_threshold
+    )
+    morphology, condition = template.morphology, template.condition
     model, normalize, config = load_policy(folder)
     env = env_at(config.env_id, config.env_kwargs, morphology, condition)
     proposals = warm_starts(model, env, warm, normalize=normalize)
@@ -302,15 +303,6 @@ def compare_warm_starts(
         raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
     mean_actions = [p.rollout for p in proposals if p.deterministic]
     policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
-    template = Job(
-        morphology,
-        condition,
-        seed=0,
-        store=str(Path(out) / "random"),
-        settings=settings or SolverSettings(),
-        tolerances=tolerances or Tolerances(),
-        contact_threshold=contact_threshold,
-    )
     results = compare(
         template,
         proposals,
