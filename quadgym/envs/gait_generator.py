@@ -431,7 +431,9 @@ class ForceProfileGenerator:
         self._next_duty = np.ones(4)
         self._hump = np.zeros(4)
         self._next_hump = np.zeros(4)
-        self._pattern = None
+        self._soonest = math.inf  # [T] earliest of the next touchdowns
+        self._amplitude = stance_amplitude(self._pair_mass, self._duty)  # [m g] A_i
+        self._held = self._touchdown_offset = None  # the stride's held heights, offsets
 
     def plan(
         self,
@@ -451,14 +453,17 @@ class ForceProfileGenerator:
         if speed_ratio is not None:
             trim = self.trim - self.gains.trim * (1.0 - speed_ratio)
             self.trim = min(max(trim, -self.TRIM_MAX), self.TRIM_MAX)
-        if self._pattern is None:
+        if self._held is None:
             self._start = stride_start + pattern.touchdown_phases() - 1.0
             self._duty = pattern.duty_factors()
             self._hump = pattern.hump_weights()
-        self._pattern = pattern
+            self._amplitude = stance_amplitude(self._pair_mass, self._duty)
+        self._held = pattern.heights() * self._max_length  # [l_B]
+        self._touchdown_offset = pattern.offsets()  # [l_B]
         self._next = stride_start + pattern.touchdown_phases()
         self._next_duty = pattern.duty_factors()
         self._next_hump = pattern.hump_weights()
+        self._soonest = float(self._next.min())
 
     def start_state(
         self, pattern: FootfallPattern | AsymmetricFootfallPattern, noise: np.ndarray
@@ -482,29 +487,40 @@ class ForceProfileGenerator:
         stance, force = _feedforward(pattern, self._pair_mass, 0.0)
         return {"trunk": trunk, "foot": foot, "force": force, "contact": stance}
 
-    def command(self, time: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """(forces [m g], touchdown offsets [l_B]) for the env step from ``time`` to
-        ``time + dt`` [T]: forces are the targets at the step's end."""
-        env, g, p = self.env, self.gains, self._pattern
-        end = time + dt
+    def _begin_stances(self, end: float) -> None:
+        """Start the scheduled stances whose touchdown is at or before ``end`` [T]."""
         begin = self._next <= end + 1e-9
         self._start = np.where(begin, self._next, self._start)
         self._duty = np.where(begin, self._next_duty, self._duty)
         self._hump = np.where(begin, self._next_hump, self._hump)
         self._next = np.where(begin, np.inf, self._next)
-        tau = (end - self._start) / self._duty
-        shape = np.where(tau < 1.0, stance_shape(math.pi * np.clip(tau, 0.0, 1.0), self._hump), 0.0)
+        self._soonest = float(self._next.min())
+        self._amplitude = stance_amplitude(self._pair_mass, self._duty)
 
-        trunk = env.trunk_state()
+    def command(self, time: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """(forces [m g], touchdown offsets [l_B]) for the env step from ``time`` to
+        ``time + dt`` [T]: forces are the targets at the step's end."""
+        env, g = self.env, self.gains
+        end = time + dt
+        if self._soonest <= end + 1e-9:
+            self._begin_stances(end)
+        tau = (end - self._start) / self._duty
+        unit_tau = np.minimum(np.maximum(tau, 0.0), 1.0)  # np.clip, without its wrapper
+        shape = np.where(tau < 1.0, stance_shape(math.pi * unit_tau, self._hump), 0.0)
+
+        _, _, theta, speed, climb_y, spin = env.trunk_state().tolist()
         height = env.attachment_y()
-        climb = trunk[4] + self._offset * math.cos(trunk[2]) * trunk[5]
+        climb = climb_y + self._offset * math.cos(theta) * spin
         lmax, d = self._max_length, env.condition.stride_length
-        support = 1.0 + g.height * (p.heights() * lmax - height) / lmax - g.damping * climb / lmax
-        amplitude = stance_amplitude(self._pair_mass, self._duty)
-        lean = (
-            np.clip((env.attachment_x() - env.foot_positions()) / lmax, -1.0, 1.0) * env.contacts()
+        support = 1.0 + g.height * (self._held - height) / lmax - g.damping * climb / lmax
+        lean = (env.attachment_x() - env.foot_positions()) / lmax
+        lean = np.minimum(np.maximum(lean, -1.0), 1.0) * env.contacts()
+        speed_error = (d - speed) / d
+        force = (
+            self._amplitude * np.maximum(support, 0.0) * shape
+            + g.speed * shape * lean * speed_error
         )
-        speed_error = (d - trunk[3]) / d
-        force = amplitude * np.maximum(support, 0.0) * shape + g.speed * shape * lean * speed_error
-        offset = trunk[3] * self._duty / 2 + p.offsets() + self.trim + g.placement * (trunk[3] - d)
+        offset = (
+            speed * self._duty / 2 + self._touchdown_offset + self.trim + g.placement * (speed - d)
+        )
         return np.maximum(force, 0.0), offset
