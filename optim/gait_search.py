@@ -19,6 +19,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from quadgym.checks import check_count
 from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
@@ -30,7 +31,7 @@ from quadgym.optim.summary import gait_table
 from quadgym.optim.validate import Tolerances
 from quadgym.trajectory import Trajectory
 
-__all__ = ["GaitSearch", "check_counts", "find_optimal_gait", "problem_job"]
+__all__ = ["GaitSearch", "find_optimal_gait", "problem_job"]
 
 
 @dataclass(frozen=True)
@@ -123,12 +124,13 @@ def find_optimal_gait(
         contact_threshold: force above which a limb is in contact, for the gait readout [m g].
         progress: show progress bars.
     """
-    check_counts(
-        guesses=(guesses, 1),
-        polish=(polish, 0),
-        polish_intervals=(polish_intervals, 2),
-        seed=(seed, 0),
-    )
+    for name, value, low in (
+        ("guesses", guesses, 1),
+        ("polish", polish, 0),
+        ("polish_intervals", polish_intervals, 2),
+        ("seed", seed, 0),
+    ):
+        check_count(name, value, low)
     job = problem_job(morphology, condition, out, settings, tolerances, contact_threshold, seed)
     morphology, condition = job.morphology, job.condition
     jobs = jobs or os.cpu_count() or 1
@@ -136,13 +138,6 @@ def find_optimal_gait(
     polish_store(job, top=polish, intervals=polish_intervals, jobs=jobs, progress=progress)
     summary = write_summary(ResultStore(out))
     return GaitSearch(morphology, condition, Path(out), summary, contact_threshold)
-
-
-def check_counts(**counts: tuple[object, int]) -> None:
-    """Refuse any ``name=(value, low)`` whose value is not an integer >= low (ValueError)."""
-    for name, (value, low) in counts.items():
-        if not (isinstance(value, int) and value >= low):
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
 
 
 def problem_job(

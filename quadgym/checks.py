@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import numbers
 
-__all__ = ["check_range"]
+__all__ = ["check_count", "check_range"]
 
 
 def check_range(
@@ -30,3 +30,9 @@ def check_range(
     ok_high = value < high if open_high else value <= high
     if not (ok_low and ok_high):
         raise ValueError(f"{name} must lie in {allowed}, got {value!r}")
+
+
+def check_count(name: str, value, low: int) -> None:
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is an integer >= ``low``."""
+    if not (isinstance(value, int) and value >= low):
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")

@@ -303,3 +303,12 @@ def test_unknown_preset_names_the_valid_ones(name):
         r".*'malinois'.*'ridgeback_mix'\], got",
     ):
         preset(name)
+
+
+@pytest.mark.parametrize(("value", "shown"), [(0, "0"), (1.5, "1.5"), ("3", "'3'")])
+def test_check_count_names_the_parameter_and_the_bound(value, shown):
+    from quadgym.checks import check_count
+
+    with pytest.raises(ValueError, match=f"guesses must be an integer >= 1, got {shown}"):
+        check_count("guesses", value, 1)
+    check_count("guesses", 1, 1)

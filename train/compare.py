@@ -24,8 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+from quadgym.checks import check_count
 from quadgym.morphology import Condition, Morphology
-from quadgym.optim.gait_search import check_counts, problem_job
+from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best
@@ -285,7 +286,8 @@ def compare_warm_starts(
     from quadgym.train.ppo import load_policy
     from quadgym.train.propose import warm_starts
 
-    check_counts(random=(random, 1), warm=(warm, 1), polish=(polish, 0))
+    for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
+        check_count(name, value, low)
     if isinstance(morphology, str):
         folder = Path(policy) if policy is not None else shipped_policy(morphology)
     elif policy is None:

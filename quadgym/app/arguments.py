@@ -189,7 +189,7 @@ def problem(args):
 
 def check_solve_arguments(args) -> None:
     """Reject bad counts and thresholds before anything is imported or solved."""
-    from quadgym.checks import check_range
+    from quadgym.checks import check_count, check_range
 
     for flag, value, low in (
         ("--polish", args.polish, 0),
@@ -198,7 +198,6 @@ def check_solve_arguments(args) -> None:
         ("--jobs", args.jobs, 1),
         ("--seed", args.seed, 0),
     ):
-        if value < low:
-            raise ValueError(f"{flag} must be an integer >= {low}, got {value}")
+        check_count(flag, value, low)
     check_range("--threshold (contact force, m g)", args.threshold, 0.0, 10.0)
     check_range("--mesh-tolerance", args.mesh_tolerance, 0.0, 1.0)
