@@ -15,6 +15,7 @@ from quadgym.optim.solution_file import save_solution
 from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
 from quadgym.optim.store import ResultStore
 from quadgym.optim.stride_trajectory import ContactOverlapError, to_trajectory
+from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import Tolerances, validate
 
 __all__ = ["Job", "run_job", "store_solution"]
@@ -41,6 +42,10 @@ class Job:
     tolerances: Tolerances = field(default_factory=Tolerances)
     contact_threshold: float = 0.01
     guess: Guess | None = None
+
+    def structures(self) -> tuple[NLPStructure, ...]:
+        """The NLP structures this job's solve builds (for :func:`pool_map` to build first)."""
+        return self.settings.structures()
 
 
 def run_job(job: Job) -> SolveRecord:

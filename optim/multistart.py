@@ -1,11 +1,13 @@
 """Random multistart on all local cores, resumable, with a progress bar.
 
-Each worker process builds its CasADi problems once (``build_nlp`` is cached per process) and
-solves guesses one at a time; each finished solve is written to the results store by the worker
-itself, so a solve survives its parent being killed. On Linux, workers die with their parent
-(``PR_SET_PDEATHSIG``): after a kill no orphan goes on solving a guess that the restarted run
-would solve again. A restart skips the seeds already in the store, so every guess is solved
-exactly once.
+Before the workers start, this process builds the CasADi problems the tasks solve (their
+``structures()``; ``build_nlp`` is cached per process) and, on Linux, forks the workers from
+itself, so they inherit the built problems and start solving at once; elsewhere workers are
+spawned and build their own. Each worker solves guesses one at a time and writes each finished
+solve to the results store itself, so a solve survives its parent being killed. On Linux,
+workers die with their parent (``PR_SET_PDEATHSIG``): after a kill no orphan goes on solving a
+guess that the restarted run would solve again. A restart skips the seeds already in the
+store, so every guess is solved exactly once.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from quadgym.optim.job import Job, run_job
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
+from quadgym.optim.transcription import prebuild
 
 __all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 
@@ -49,9 +52,13 @@ def pool_map(
 ) -> None:
     """Run ``function`` on each task, in this process (``jobs`` = 1) or in ``jobs`` workers.
 
-    Workers are spawned fresh, die with their parent and use one BLAS thread each (they
-    already fill the cores; MUMPS inside IPOPT would otherwise start a thread per core in
-    every worker). ``on_result`` sees each result as it completes.
+    Tasks that have a ``structures()`` method (:class:`quadgym.optim.job.Job`,
+    :class:`quadgym.optim.polish.PolishJob`) get those NLPs built here first; on Linux the
+    workers are forked from this process and inherit them (measured: a spawned worker spent
+    2-4 s building the four stage NLPs before its first solve). Workers die with their parent
+    and use one BLAS thread each (they already fill the cores; MUMPS inside IPOPT would
+    otherwise start a thread per core in every worker). ``on_result`` sees each result as it
+    completes.
     """
     handle = on_result or (lambda result: None)
     if jobs == 1 or len(tasks) <= 1:
@@ -60,10 +67,19 @@ def pool_map(
         return
     for variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ.setdefault(variable, "1")  # inherited by the workers
-    context = mp.get_context("spawn")
+    fork = sys.platform.startswith("linux")
+    if fork:
+        prebuild(dict.fromkeys(s for task in tasks for s in _structures(task)))
+    context = mp.get_context("fork" if fork else "spawn")
     with ProcessPoolExecutor(jobs, mp_context=context, initializer=_die_with_parent) as pool:
         for future in as_completed([pool.submit(function, task) for task in tasks]):
             handle(future.result())
+
+
+def _structures(task) -> tuple:
+    """The NLP structures ``task`` will solve, if it says."""
+    structures = getattr(task, "structures", None)
+    return tuple(structures()) if callable(structures) else ()
 
 
 def multistart(

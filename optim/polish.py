@@ -22,9 +22,10 @@ from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution_file import load_stride
 from quadgym.optim.solve import refine
 from quadgym.optim.store import ResultStore
+from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import validate
 
-__all__ = ["PolishJob", "polish", "polish_jobs", "run_polish"]
+__all__ = ["PolishJob", "polish", "polish_jobs", "polish_seeds", "run_polish", "top_polishable"]
 
 REFINED = "refined"
 
@@ -42,6 +43,10 @@ class PolishJob:
     job: Job
     intervals: int = 48
     max_intervals: int = 96
+
+    def structures(self) -> tuple[NLPStructure, ...]:
+        """The NLP structure of the first re-solve (for :func:`pool_map` to build first)."""
+        return (self.job.settings.refine_structure(self.intervals),)
 
 
 def run_polish(task: PolishJob) -> SolveRecord:
@@ -76,6 +81,21 @@ def polish(
     return sorted((done[s] for s in _top_seeds(template, top)), key=_cost)
 
 
+def polish_seeds(
+    template: Job, seeds, intervals: int = 48, jobs: int = 1
+) -> dict[int, SolveRecord]:
+    """Refine the stored solves of ``seeds`` in ``template.store`` that are not yet refined.
+
+    Returns the refined records of ``seeds`` (stored in ``refined/``), keyed by seed.
+    """
+    wanted = set(seeds)
+    refined = ResultStore(template.store, REFINED).completed()
+    todo = [PolishJob(replace(template, seed=s), intervals) for s in sorted(wanted - refined)]
+    pool_map(run_polish, todo, jobs)
+    done = ResultStore(template.store, REFINED).records_by_seed()
+    return {s: r for s, r in done.items() if s in wanted}
+
+
 def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[PolishJob]:
     """The re-solves :func:`polish` runs: the ``top`` best polishable seeds not yet refined."""
     refined = ResultStore(template.store, REFINED).completed()
@@ -102,7 +122,11 @@ def _top_seeds(template: Job, top: int) -> list[int]:
     """Seeds of the ``top`` polishable solves of lowest J_tot in ``template.store``."""
     if not (isinstance(top, int) and top >= 0):
         raise ValueError(f"top must be an integer >= 0, got {top!r}")
-    records = ResultStore(template.store).records()
+    return top_polishable(ResultStore(template.store).records(), top)
+
+
+def top_polishable(records: list[SolveRecord], top: int) -> list[int]:
+    """Seeds of the ``top`` :func:`polishable` ``records`` of lowest J_tot (ties: seed order)."""
     candidates = sorted(filter(polishable, records), key=_cost)
     return [r.seed for r in candidates[:top]]
 

@@ -19,6 +19,7 @@ The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the
     cost_of_transport   J_tot, Eq 19                         (repeats validity.cost's)
     validity            quadgym.optim.validate.Validity: solver_success, mesh_error,
                         constraint, reach, order, ventral, pq, overlap, cost_gap,
+                        overlength (absent before it was reported: read as NaN),
                         cost {work, force_rate, positive_work, negative_work,
                         cost_of_transport, force_rate_share}, nlp_cost, valid, reasons
     gait                quadgym.gait.GaitSummary, null for a stride with no trajectory
@@ -201,9 +202,10 @@ class SolveRecord:
     def entry(self) -> dict:
         """The record's headline values, keyed by the vocabulary (summary.json's ``best``).
 
-        Cost parts are per body weight and distance (Eq 17-19), lags and duty factors
-        fractions of the stride, stiffness k' and contact threshold in m g. Non-finite values
-        are None; :func:`flatten` gives the table row (:data:`ENTRY_COLUMNS`).
+        Cost parts are per body weight and distance (Eq 17-19), ``overlength`` the largest
+        l'/l'_max - 1 of a loaded leg (:class:`~quadgym.optim.validate.Validity`), lags and
+        duty factors fractions of the stride, stiffness k' and contact threshold in m g.
+        Non-finite values are None; :func:`flatten` gives the table row (:data:`ENTRY_COLUMNS`).
 
         Raises:
             ValueError: for a record without a gait readout (never a valid one).
@@ -221,6 +223,7 @@ class SolveRecord:
                 "work": cost.work,
                 "force_rate": cost.force_rate,
                 "force_rate_share": cost.force_rate_share,
+                "overlength": self.validity.overlength,
                 **{key: gait[key] for key in _GAIT_ENTRY},
             }
         )
@@ -311,6 +314,7 @@ def _read(data: dict) -> SolveRecord:
     validity = Validity(
         solver_success=bool(v["solver_success"]),
         **{name: _float(v[name]) for name in _FIGURES},
+        overlength=_float(v.get("overlength")),
         cost=CostOfTransport(
             *(_float(cost[k]) for k in ("work", "force_rate", "positive_work", "negative_work"))
         ),
@@ -367,6 +371,7 @@ ENTRY_COLUMNS = (
     "work",
     "force_rate",
     "force_rate_share",
+    "overlength",
     *(
         column
         for key in _GAIT_ENTRY

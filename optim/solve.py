@@ -117,6 +117,22 @@ class SolverSettings:
         ("warm_start_mult_bound_push", 1e-6),
     )
 
+    def structures(self) -> tuple[NLPStructure, ...]:
+        """Every NLP structure a solve with these settings builds, in stage order: each stage's,
+        and before a relaxed stage the unrelaxed one that gives its relaxation parameters a
+        start (``_with_relaxation``)."""
+        found: list[NLPStructure] = []
+        for stage in self.stages:
+            structure = stage.structure(self.degree)
+            if structure.relaxed:
+                found.append(replace(structure, relaxed=False, complementarity="penalty"))
+            found.append(structure)
+        return tuple(dict.fromkeys(found))
+
+    def refine_structure(self, intervals: int) -> NLPStructure:
+        """The NLP structure of :func:`refine` on ``intervals`` mesh intervals."""
+        return replace(self.stages[-1].structure(self.degree), intervals=intervals)
+
     def warm(self) -> SolverSettings:
         """These settings for a warm start: every stage but the first (see WARM_STAGES)."""
         return replace(self, stages=self.stages[1:])

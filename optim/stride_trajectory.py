@@ -23,14 +23,16 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.equations import FORCE_IS_LEADING, FORCE_LIMB, N_FORCES, N_TRUNK, PAIRS
 from quadgym.optim.transcription import control_rows
-from quadgym.trajectory import Trajectory
+from quadgym.trajectory import HIND, Trajectory
 
 __all__ = [
     "OVERLAP_TOLERANCE",
+    "OVERLENGTH_FORCE",
     "ContactOverlapError",
     "contact_overlap",
     "contact_trajectories",
     "limb_forces",
+    "loaded_overlength",
     "sample_contacts",
     "stride_cost",
     "to_trajectory",
@@ -39,6 +41,9 @@ __all__ = [
 #: Largest force [m g] that a limb's trailing and leading contacts may carry at the same time
 #: for the stride to count as one foot per limb: a tenth of the gait analysis' contact threshold.
 OVERLAP_TOLERANCE = 1e-3
+
+#: Force above which a leg's length is checked against l'_max [m g] (the contact threshold).
+OVERLENGTH_FORCE = 0.01
 
 #: Samples per mesh interval of the dense sampling that costs and trajectories are built on.
 PER_INTERVAL = 16
@@ -97,6 +102,26 @@ def sample_contacts(stride: CollocatedStride, per_interval: int = PER_INTERVAL):
     rates = stride.sample_controls(t)[control_rows(False)["force_rate"]]
     contact = np.clip(states[N_TRUNK : N_TRUNK + N_FORCES], 0.0, None)
     return t, states[:N_TRUNK].T, contact, rates
+
+
+def loaded_overlength(
+    stride: CollocatedStride,
+    morphology: Morphology,
+    condition: Condition,
+    force: float = OVERLENGTH_FORCE,
+    per_interval: int = PER_INTERVAL,
+) -> float:
+    """Eq 7 judged on the length itself: the largest l'/l'_max - 1 of any contact while it
+    carries at least ``force`` [m g] (0 when no loaded leg is longer than standing).
+
+    The NLP and the product figure of Eq 7 bound (l' - l'_max) F', which admits a leg some
+    per cent too long while it carries little force (deviation 10)."""
+    max_length = np.where(HIND, morphology.hind_leg_length, morphology.fore_leg_length)
+    worst = 0.0
+    for part in contact_trajectories(stride, morphology, condition, per_interval):
+        excess = part.leg_length / max_length - 1.0
+        worst = max(worst, float(np.max(excess[part.force >= force], initial=0.0)))
+    return worst
 
 
 def to_trajectory(

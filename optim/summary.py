@@ -79,6 +79,7 @@ def gait_table(summary: dict) -> str:
         ("grf_humps_fore / grf_humps_hind", f"{best['grf_humps_fore']} / {best['grf_humps_hind']}"),
         joined(("stiffness_fore", "stiffness_hind")),
         ("contact_threshold [m g]", f"{best['contact_threshold']}"),
+        ("overlength (l'/l'_max - 1 while loaded, Eq 7; reported)", fmt(best.get("overlength"))),
         ("seed / folder", f"{best['seed']} / {best['folder']}"),
     ]
     lines = ["| quantity | value |", "| --- | --- |"] + [f"| {a} | {b} |" for a, b in rows]

@@ -42,6 +42,7 @@ __all__ = [
     "StrideParameters",
     "Transcription",
     "build_nlp",
+    "prebuild",
 ]
 
 
@@ -321,6 +322,13 @@ def _point_function(relaxed: bool) -> ca.Function:
     return ca.Function(
         "point", [x, u, f, p], list(outputs.values()), ["x", "u", "f", "p"], list(outputs.keys())
     )
+
+
+def prebuild(structures) -> None:
+    """Build the NLPs of ``structures`` and load their derivative functions in this process, so
+    that worker processes forked from it start solving at once (they inherit them)."""
+    for structure in structures:
+        build_nlp(structure).derivatives  # noqa: B018 (a cached property: loading is the point)
 
 
 @cache

@@ -29,6 +29,7 @@ from quadgym.optim.solve import StrideSolution
 from quadgym.optim.stride_trajectory import (
     OVERLAP_TOLERANCE,
     contact_overlap,
+    loaded_overlength,
     sample_contacts,
     stride_cost,
 )
@@ -76,7 +77,14 @@ class Tolerances:
 
 @dataclass(frozen=True)
 class Validity:
-    """Validation figures of one solution; ``valid`` is the verdict, ``reasons`` why not."""
+    """Validation figures of one solution; ``valid`` is the verdict, ``reasons`` why not.
+
+    ``overlength`` (Eq 7 on the length itself: the largest l'/l'_max - 1 of a leg carrying at
+    least 0.01 m g, :func:`quadgym.optim.stride_trajectory.loaded_overlength`) is reported,
+    not judged: the relaxed Eq 7 of the NLP (Eq 22) admits a few per cent on every running
+    optimum measured, as the paper's formulation does (deviation 10). NaN in records written
+    before it was reported.
+    """
 
     solver_success: bool
     mesh_error: float
@@ -87,6 +95,7 @@ class Validity:
     pq: float
     overlap: float
     cost_gap: float
+    overlength: float
     cost: CostOfTransport
     nlp_cost: float
     valid: bool
@@ -147,6 +156,7 @@ def validate(
     return Validity(
         solver_success=solution.success,
         **figures,
+        overlength=loaded_overlength(stride, morphology, condition),
         cost=cost,
         nlp_cost=nlp_total,
         valid=not reasons,

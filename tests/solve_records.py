@@ -71,6 +71,7 @@ def solve_record(
     validity = Validity(
         solver_success=True,
         **figures,
+        overlength=0.0,
         cost=CostOfTransport(work, rate, work / 2, work / 2),
         nlp_cost=cost,
         valid=valid,

@@ -1,0 +1,59 @@
+"""The worker pool: NLPs built once in the parent and inherited by forked workers."""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+
+import pytest
+
+from quadgym.optim.multistart import pool_map
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.transcription import NLPStructure, build_nlp
+
+TINY = NLPStructure(2, 2, "penalty", False)
+
+
+@dataclass(frozen=True)
+class BuildProbe:
+    """A task that reports whether its NLP was already built when the worker got it."""
+
+    structure: NLPStructure
+
+    def structures(self) -> tuple[NLPStructure, ...]:
+        return (self.structure,)
+
+
+def was_built(task: BuildProbe) -> tuple[int, bool]:
+    before = build_nlp.cache_info()
+    build_nlp(task.structure)
+    return os.getpid(), build_nlp.cache_info().hits > before.hits
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers fork on Linux only")
+def test_forked_workers_inherit_the_nlps_their_tasks_name():
+    build_nlp.cache_clear()
+    results: list[tuple[int, bool]] = []
+    pool_map(was_built, [BuildProbe(TINY)] * 4, jobs=2, on_result=results.append)
+    assert len(results) == 4
+    assert all(pid != os.getpid() for pid, _ in results)  # solved in workers
+    assert all(hit for _, hit in results)  # and each found the NLP built
+
+
+def test_one_job_runs_in_this_process():
+    results: list[tuple[int, bool]] = []
+    pool_map(was_built, [BuildProbe(TINY)], jobs=2, on_result=results.append)
+    assert [pid for pid, _ in results] == [os.getpid()]
+
+
+def test_settings_name_every_structure_a_solve_builds():
+    settings = SolverSettings()
+    structures = settings.structures()
+    stages = [stage.structure(settings.degree) for stage in settings.stages]
+    assert set(stages) <= set(structures)
+    assert len(set(structures)) == len(structures)
+    # the relaxed stages start from the unrelaxed 8-interval structure of stage 1
+    assert NLPStructure(8, settings.degree, "penalty", False) in structures
+    assert settings.warm().structures()[0] == NLPStructure(8, settings.degree, "penalty", False)
+    assert settings.refine_structure(48) == NLPStructure(48, settings.degree, "penalty", True)
