@@ -10,9 +10,10 @@ transport and the gait analysis. The main job is one call::
     print(search.table())
 
 The other main jobs are ``quadgym.run_sweep(quadgym.SweepSpec(quadgym.grid(...)), out)``
-(:mod:`quadgym.optim.sweep`) and ``quadgym.compare_warm_starts(...)``
-(:mod:`quadgym.train.compare`). They are imported on first use, so that ``import quadgym``
-stays light.
+(:mod:`quadgym.optim.sweep`), ``quadgym.compare_warm_starts(...)``
+(:mod:`quadgym.train.compare`) and ``quadgym.compare_sweep(...)``
+(:mod:`quadgym.train.sweep_comparison`). They are imported on first use, so that
+``import quadgym`` stays light.
 """
 
 import importlib
@@ -31,6 +32,7 @@ __all__ = [
     "StrideRelation",
     "Trajectory",
     "cost_of_transport",
+    "compare_sweep",
     "compare_warm_starts",
     "find_optimal_gait",
     "grid",
@@ -47,6 +49,7 @@ _LAZY = {
     "SweepSpec": "quadgym.optim.sweep",
     "grid": "quadgym.optim.sweep",
     "compare_warm_starts": "quadgym.train.compare",
+    "compare_sweep": "quadgym.train.sweep_comparison",
 }
 
 

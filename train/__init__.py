@@ -12,5 +12,9 @@ To change ..., open:
 - warm starts from the gait templates: template -> pattern -> built stride -> guess:
   ``templates.py``
 - warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``
+- the same over a speed sweep, with continuation and the gait templates as baselines:
+  ``sweep_comparison.py``; its table and figure: ``sweep_table.py``; continuation's guesses
+  from a neighbouring speed's optima: ``continuation.py``; a stored random study read as
+  its random side: ``reference_study.py``
 - the shipped policies, one folder per preset: ``policies/``
 """

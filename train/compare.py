@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -27,6 +28,7 @@ import numpy as np
 from quadgym.checks import check_count
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.gait_search import problem_job
+from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import polish as polish_best
@@ -35,7 +37,17 @@ from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
 
-__all__ = ["Comparison", "MethodResult", "anytime", "compare", "compare_warm_starts"]
+__all__ = [
+    "Comparison",
+    "MethodResult",
+    "PolicyWarmStarts",
+    "anytime",
+    "compare",
+    "compare_warm_starts",
+    "policy_warm_starts",
+    "solve_guesses",
+    "write_table",
+]
 
 #: How close to the best found by either method counts as "reached" (relative).
 WITHIN = 0.01
@@ -54,8 +66,8 @@ class MethodResult:
         guesses_to_best, seconds_to_best: guesses (seed order) and summed solver seconds until
             its running best came within :data:`WITHIN` of the best of either method.
         policy_cost_of_transport: the policy's own mean cost of transport in simulation.
-        polished_cost_of_transport, polished_gait, polished_pair_lag: the same of its best
-            valid re-solve on the finer mesh.
+        polished_cost_of_transport, polished_gait, polished_pair_lag, polished_hind_lag,
+            polished_fore_lag: the same of its best valid re-solve on the finer mesh.
     """
 
     method: str
@@ -72,6 +84,8 @@ class MethodResult:
     polished_cost_of_transport: float = math.nan
     polished_gait: str = "none"
     polished_pair_lag: float = math.nan
+    polished_hind_lag: float = math.nan
+    polished_fore_lag: float = math.nan
 
 
 def anytime(records: list[SolveRecord]) -> tuple[np.ndarray, np.ndarray]:
@@ -106,13 +120,20 @@ def _summarise(method: str, records: list[SolveRecord], target: float, policy_co
     )
 
 
-def _solve_warm(template: Job, guesses: list, jobs: int) -> None:
-    store = ResultStore(Path(template.store))
-    done = store.completed()
+def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:
+    """Solve each ``seed: guess`` not yet in ``template.store``, resumably.
+
+    A given guess is a warm start: solved with ``template.settings.warm()`` (no first
+    continuation stage); ``None`` is the seeded random guess of that seed, solved with every
+    stage.
+    """
+    done = ResultStore(Path(template.store)).completed()
     tasks = [
-        replace(template, seed=i, guess=g, settings=template.settings.warm())
-        for i, g in enumerate(guesses)
-        if i not in done
+        replace(template, seed=seed, guess=guess)
+        if guess is None
+        else replace(template, seed=seed, guess=guess, settings=template.settings.warm())
+        for seed, guess in guesses.items()
+        if seed not in done
     ]
     pool_map(run_job, tasks, jobs)
 
@@ -146,7 +167,7 @@ def compare(
     multistart(random_job, random, first_seed=0, jobs=jobs, progress=progress)
     warm_job = replace(template, store=str(out / "warm"))
     ResultStore(out / "warm").check_run({"warm_starts": len(proposals)})
-    _solve_warm(warm_job, [p.guess for p in proposals], jobs)
+    solve_guesses(warm_job, {i: p.guess for i, p in enumerate(proposals)}, jobs)
     random_records = ResultStore(out / "random").records()[:random]
     warm_records = ResultStore(out / "warm").records()[: len(proposals)]
     overall = best(random_records + warm_records)
@@ -174,6 +195,8 @@ def _with_polished(result: MethodResult, refined: list[SolveRecord]) -> MethodRe
         polished_cost_of_transport=top.cost_of_transport,
         polished_gait=top.gait.gait,
         polished_pair_lag=top.gait.pair_lag,
+        polished_hind_lag=top.gait.hind_lag,
+        polished_fore_lag=top.gait.fore_lag,
     )
 
 
@@ -182,18 +205,23 @@ def _cell(value) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
-def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter
-
-    rows = [asdict(r) for r in results]
-    with (out / "comparison.csv").open("w", newline="") as fh:
+def write_table(out: Path, stem: str, rows: list[dict], notes: str = "") -> None:
+    """``rows`` (dicts with the same keys, at least one) as ``out/stem.csv`` and
+    ``out/stem.md`` (a Markdown table, numbers to 4 significant digits, then ``notes``)."""
+    with (out / f"{stem}.csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
     lines = ["| " + " | ".join(rows[0]) + " |", "|" + " --- |" * len(rows[0])]
     lines += ["| " + " | ".join(map(_cell, row.values())) + " |" for row in rows]
-    (out / "comparison.md").write_text("\n".join(lines) + "\n")
+    (out / f"{stem}.md").write_text("\n".join(lines) + "\n" + (f"\n{notes}\n" if notes else ""))
+
+
+def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
+
+    write_table(out, "comparison", [asdict(r) for r in results])
     fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for records, r in zip((random_records, warm_records), results, strict=True):
         running, seconds = anytime(records)
@@ -281,10 +309,7 @@ def compare_warm_starts(
         ValueError: on a bad count, a custom morphology without ``policy``, or a policy that
             completes no usable stride at the condition.
     """
-    from quadgym.train.evaluate import env_at
     from quadgym.train.policies import shipped_policy
-    from quadgym.train.ppo import load_policy
-    from quadgym.train.propose import warm_starts
 
     for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
         check_count(name, value, low)
@@ -298,28 +323,70 @@ def compare_warm_starts(
         morphology, condition, Path(out) / "random", settings, tolerances, contact_threshold
     )
     morphology, condition = template.morphology, template.condition
-    model, normalize, config = load_policy(folder)
-    env = env_at(config.env_id, config.env_kwargs, morphology, condition)
-    proposals = warm_starts(model, env, warm, normalize=normalize)
-    if not proposals:
-        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
-    mean_actions = [p.rollout for p in proposals if p.deterministic]
-    policy_cot = mean_actions[0].cost_of_transport if mean_actions else math.nan
+    policy_starts = policy_warm_starts(folder, morphology, condition, warm)
     results = compare(
         template,
-        proposals,
+        policy_starts.proposals,
         random,
         out,
         jobs or os.cpu_count() or 1,
         progress,
-        policy_cot,
+        policy_starts.policy_cost_of_transport,
         polish=polish,
     )
     return Comparison(
         results,
         folder,
-        policy_cot,
-        mean_actions[0].gait if mean_actions else "none",
-        sorted(p.rollout.gait for p in proposals),
+        policy_starts.policy_cost_of_transport,
+        policy_starts.policy_gait,
+        sorted(p.rollout.gait for p in policy_starts.proposals),
         Path(out),
+    )
+
+
+@dataclass(frozen=True)
+class PolicyWarmStarts:
+    """A policy's proposals at one condition (:func:`policy_warm_starts`).
+
+    Attributes:
+        proposals: :class:`quadgym.train.propose.Proposal` objects, at least one.
+        policy_cost_of_transport, policy_gait: the policy's mean actions in simulation (J_tot
+            of its stride, Eq 19; gait class); NaN and "none" if no mean-action stride came.
+    """
+
+    proposals: list
+    policy_cost_of_transport: float
+    policy_gait: str
+
+
+def policy_warm_starts(
+    folder: str | Path, morphology: Morphology, condition: Condition, count: int, loaded=None
+) -> PolicyWarmStarts:
+    """``count`` warm starts (:func:`~quadgym.train.propose.warm_starts`) of a trained policy.
+
+    Args:
+        folder: the policy folder (policy.zip, vecnormalize.pkl, config.yml).
+        morphology, condition: the problem.
+        count: proposals wanted, >= 1.
+        loaded: what :func:`quadgym.train.ppo.load_policy` returned for ``folder`` (to load a
+            policy once for many conditions); None: load it.
+
+    Raises:
+        ValueError: if the condition's speed lies outside a speed-conditioned policy's range,
+            or the policy completes no usable stride there.
+    """
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import warm_starts
+
+    model, normalize, config = loaded or load_policy(folder)
+    env = env_at(config.env_id, config.env_kwargs, morphology, condition)
+    proposals = warm_starts(model, env, count, normalize=normalize)
+    if not proposals:
+        raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
+    mean_actions = [p.rollout for p in proposals if p.deterministic]
+    return PolicyWarmStarts(
+        proposals,
+        mean_actions[0].cost_of_transport if mean_actions else math.nan,
+        mean_actions[0].gait if mean_actions else "none",
     )

@@ -20,15 +20,28 @@ would make the source of a template's guess depend on the generator's tuning; th
 has the template's lags and duty factors exactly (to the contact threshold's crossing, under
 0.01 T) at any condition, and reaches the optimiser through the same
 :func:`~quadgym.optim.guess.guess_from_trajectory` as a policy's stride.
+
+:func:`suited_templates` orders the library for a condition, for a method given fewer solves
+than there are templates: the distinct planar gaits first (the pace is the trot and the rotary
+gallop the transverse gallop with the forelimbs relabelled, the same optimiser problem), the
+singlefoot walk leading them where the condition's duty factor (the templates' own rule,
+:func:`~quadgym.envs.gait_templates.duty_factor`) is that of a walk (above 0.5: some limb is
+always in stance beside another), last among them otherwise.
 """
 
 from __future__ import annotations
 
-from quadgym.envs.gait_templates import gait_template
+from quadgym.envs.gait_templates import duty_factor, gait_template
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, guess_from_trajectory
 
-__all__ = ["template_guess"]
+__all__ = ["suited_templates", "template_guess"]
+
+#: The running templates in order of preference, then the relabelled twins (module docstring).
+_RUNS = ("trot", "transverse_gallop", "bound")
+_TWINS = ("pace", "rotary_gallop")
+#: Duty factors above this are walks (Hildebrand).
+WALKING_DUTY_FACTOR = 0.5
 
 
 def template_guess(
@@ -46,3 +59,11 @@ def template_guess(
     """
     stride = gait_template(name).stride(morphology, condition)
     return guess_from_trajectory(stride, threshold=threshold)
+
+
+def suited_templates(morphology: Morphology, condition: Condition) -> list[str]:
+    """Every template name, those best suited to the condition first (module docstring)."""
+    walk = ["singlefoot_walk"]
+    if duty_factor(morphology, condition) > WALKING_DUTY_FACTOR:
+        return [*walk, *_RUNS, *_TWINS]
+    return [*_RUNS, *walk, *_TWINS]

@@ -1,5 +1,6 @@
 """The training subcommands: ``quadgym train`` trains a PPO policy, ``quadgym compare`` compares
-a policy's warm starts with random multistart, ``quadgym evaluate`` runs a policy over speeds."""
+a policy's warm starts with random multistart (at one condition, or with the cheap baselines
+over a speed sweep), ``quadgym evaluate`` runs a policy over speeds."""
 
 from __future__ import annotations
 
@@ -71,10 +72,28 @@ def _compare_parser(sub) -> None:
             "rollouts (quadgym.train.propose) at one condition; write DIR/comparison.csv, "
             "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
             "lags, the policy's own cost of transport in simulation, and the solves and solver "
-            "time each needed to come within 1 % of the best found by either."
+            "time each needed to come within 1 % of the best found by either. With --speeds: "
+            "at each speed, N random guesses, and K solves each of the policy's proposals, "
+            "continuation from the neighbouring speeds' optima (sweeping up and down) and the "
+            "gait templates; DIR/sweep_comparison.csv, .md and .png give per speed the "
+            "reference J_tot (the best polished optimum of all methods) and each method's best "
+            "polished J_tot, gait, lags, and solves and seconds to within 1 % of the reference."
         ),
     )
     arguments.problem_arguments(p, "labrador")
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="compare over these U'_H values instead of at one --speed: a comma list or "
+        "start:stop:step with stop included (0.3:2.8:0.25 gives 11 speeds)",
+    )
+    p.add_argument(
+        "--reference",
+        type=Path,
+        default=None,
+        help="with --speeds: a `quadgym sweep` folder of the same preset and settings whose "
+        "random solves are read, not solved again (only the seeds it lacks are solved)",
+    )
     p.add_argument("--random", type=int, default=50, help="random guesses N")
     p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
     p.add_argument(
@@ -102,6 +121,10 @@ def _compare(args) -> int:
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--polish", args.polish, 0, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
+    if args.speeds is not None:
+        return _compare_sweep(args)
+    if args.reference is not None:
+        raise ValueError("--reference needs --speeds (a stored sweep over speeds)")
     from quadgym.train.compare import compare_warm_starts
     from quadgym.train.policies import shipped_policy
 
@@ -126,6 +149,39 @@ def _compare(args) -> int:
     )
     print(comparison.table())
     return 0 if all(r.valid_guesses for r in comparison.results) else 1
+
+
+def _compare_sweep(args) -> int:
+    """``quadgym compare --speeds``: the methods over speeds (quadgym.train.sweep_comparison)."""
+    for flag, value in (("--speed", args.speed), ("--stride", args.stride), ("--c1", args.c1)):
+        if value is not None:
+            raise ValueError(
+                f"{flag} applies to one condition; with --speeds each speed's stride length "
+                "is the preset's D'(U'_H) and c'_1 follows --c1d"
+            )
+    from quadgym.optim.sweep import parse_speeds
+    from quadgym.train.sweep_comparison import compare_sweep
+
+    comparison = compare_sweep(
+        args.preset,
+        parse_speeds(args.speeds, "--speeds"),
+        random=args.random,
+        warm=args.warm,
+        polish=args.polish,
+        policy=args.policy,
+        reference=args.reference,
+        out=args.out,
+        force_rate_coefficient_dalmatian=args.c1d,
+        morphology=arguments.morphology_overrides(args),
+        jobs=args.jobs,
+        progress=not args.no_progress,
+        **arguments.solver_options(args),
+    )
+    if args.reference is not None:
+        print(f"random solves read from {args.reference}: {sum(comparison.reused)}")
+    print(comparison.table())
+    print(f"table and figure: {args.out}/sweep_comparison.csv, .md, .png")
+    return 0 if all(row["reference_cost_of_transport"] > 0 for row in comparison.rows) else 1
 
 
 def _evaluate_parser(sub) -> None:

@@ -1,0 +1,285 @@
+"""The warm-start comparison over speeds: a tiny end-to-end run (2 Malinois speeds, the policy
+available at one), its table, resume, a stored random study read not re-solved, the
+continuation order, the 1 % count, bad input (quadgym.train.sweep_comparison)."""
+
+import csv
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from guess_checks import assert_conventions
+from solve_records import solve_record
+
+from quadgym.morphology import Condition, preset
+from quadgym.optim.guess import guess_from_trajectory
+from quadgym.optim.job import run_job
+from quadgym.optim.solution_file import load_trajectory
+from quadgym.optim.solve import SolverSettings
+from quadgym.optim.sweep import SweepSpec, grid
+from quadgym.optim.validate import Tolerances
+from quadgym.train import sweep_comparison
+from quadgym.train.continuation import continuation_seeds, stretched
+from quadgym.train.sweep_comparison import compare_sweep
+from quadgym.train.sweep_table import METHOD_COLUMNS, METHODS, method_at_speed, next_to_polish
+
+TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
+#: Two speeds: the shipped Malinois policy (U'_H 0.4-1.2) applies at the first only.
+SPEEDS = (1.0, 1.5)
+KEYS = ("malinois/U1.000_c1D3.0e-03", "malinois/U1.500_c1D3.0e-03")
+SETTINGS = SolverSettings().with_mesh((4, 4, 6, 8))  # tiny meshes: seconds per solve
+TOLERANCES = Tolerances(mesh_error=1e-2, cost_gap=5e-2)
+SIZE = {"random": 2, "warm": 2, "polish": 1, "polish_intervals": 8}
+OPTIONS = {**SIZE, "jobs": 1, "settings": SETTINGS, "tolerances": TOLERANCES, "progress": False}
+
+
+def _files(out: Path) -> list[Path]:
+    return sorted(out.glob("conditions/**/guess_*.json"))
+
+
+def _equal_rows(rows, other, skip=("seconds",)):
+    for row, again in zip(rows, other, strict=True):
+        assert list(row) == list(again)
+        for column, value in row.items():
+            if any(word in column for word in skip):
+                continue
+            assert value == again[column] or (
+                isinstance(value, float) and math.isnan(value) and math.isnan(again[column])
+            ), column
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """The comparison at 2 speeds, N = 2, K = 2, recording continuation's sources."""
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path_factory.mktemp("sweep-comparison")
+    calls = []
+    real = sweep_comparison.continuation_guess
+
+    def recording(solution, condition, *args, **kwargs):
+        calls.append((Path(solution), condition.speed))
+        return real(solution, condition, *args, **kwargs)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(sweep_comparison, "continuation_guess", recording)
+        result = compare_sweep("malinois", SPEEDS, out=out, **OPTIONS)
+    return out, result, calls
+
+
+def _no_solving(patch):
+    """Make any solve or re-solve fail the test."""
+
+    def fail(task):
+        raise AssertionError(f"solved {task}")
+
+    patch.setattr("quadgym.train.compare.run_job", fail)
+    patch.setattr("quadgym.optim.polish.run_polish", fail)
+
+
+def test_the_table_has_a_row_per_speed_and_a_column_set_per_method(run):
+    out, result, _ = run
+    rows = list(csv.DictReader((out / "sweep_comparison.csv").open()))
+    expected = ["speed", "stride_length", "reference_cost_of_transport"]
+    expected += [f"{m}_{c}" for m in METHODS for c in METHOD_COLUMNS]
+    assert list(rows[0]) == [*expected, "policy_cost_of_transport"]
+    assert [float(r["speed"]) for r in rows] == list(SPEEDS)
+    markdown = (out / "sweep_comparison.md").read_text().splitlines()
+    assert markdown[0] == "| " + " | ".join(rows[0]) + " |" and len(markdown) >= 4
+    assert (out / "sweep_comparison.png").stat().st_size > 10_000
+    slow, fast = result.rows
+    # the policy applies at U'_H 1.0 only, and says why not at 1.5
+    assert slow["policy_guesses"] == 2 and math.isfinite(slow["policy_cost_of_transport"])
+    assert fast["policy_guesses"] == 0 and fast["policy_polished_gait"] == "not available"
+    assert result.notes == [
+        "policy not available at U'_H = 1.5: speed U'_H = 1.5 is outside the policy's "
+        "trained speed_range [0.4, 1.2]"
+    ]
+    assert "- policy not available at U'_H = 1.5" in markdown[-1]
+    for row in result.rows:
+        assert row["random_guesses"] == 2 and row["random_k_guesses"] == 2
+        assert row["continuation_guesses"] == 2 and row["templates_guesses"] == 2
+        costs = [row[f"{m}_polished_cost_of_transport"] for m in METHODS]
+        assert row["reference_cost_of_transport"] == np.nanmin(costs)  # the best of all
+        for method in METHODS:  # reached: its polished best within 1 % of the reference
+            if math.isfinite(row[f"{method}_guesses_to_reference"]):
+                assert row[f"{method}_polished_cost_of_transport"] <= (
+                    row["reference_cost_of_transport"] * 1.01
+                )
+                assert 1 <= row[f"{method}_guesses_to_reference"] <= row[f"{method}_guesses"]
+                assert row[f"{method}_seconds_to_reference"] > 0
+        assert any(row[f"{m}_guesses_to_reference"] >= 1 for m in METHODS)
+
+
+def test_continuation_sweeps_up_from_the_speed_below_then_down_from_the_one_above(run):
+    out, _, calls = run
+    assert continuation_seeds(5, True) == [0, 2, 4] and continuation_seeds(5, False) == [1, 3]
+    (up, to_fast), (down, to_slow) = calls  # one warm guess each way
+    assert (to_fast, to_slow) == SPEEDS[::-1]
+    assert up.relative_to(out / "conditions" / KEYS[0] / "continuation").parts[0] == "refined"
+    assert down.relative_to(out / "conditions" / KEYS[1] / "continuation").parts[0] == "refined"
+    guesses = {
+        key: [
+            json.loads(p.read_text())["guess"]
+            for p in sorted((out / "conditions" / key / "continuation" / "solves").glob("*.json"))
+        ]
+        for key in KEYS
+    }
+    # the lowest speed starts the upward sweep, the highest the downward one, from random guesses
+    assert guesses == {KEYS[0]: ["random", "given"], KEYS[1]: ["given", "random"]}
+
+
+def test_a_rerun_solves_nothing(run, monkeypatch):
+    out, result, _ = run
+    before = _files(out)
+    _no_solving(monkeypatch)
+    again = compare_sweep("malinois", SPEEDS, out=out, **OPTIONS)
+    assert _files(out) == before
+    _equal_rows(result.rows, again.rows, skip=())
+
+
+def test_a_stored_random_study_is_read_and_only_its_missing_seeds_solved(run, tmp_path):
+    out, result, _ = run
+    study = tmp_path / "study"  # a quadgym sweep folder holding seed 0 of each speed
+    spec = SweepSpec(
+        grid(["malinois"], SPEEDS),
+        guesses=1,
+        settings=SETTINGS,
+        polish=1,
+        polish_intervals=SIZE["polish_intervals"],
+        tolerances=TOLERANCES,
+    )
+    study.mkdir()
+    (study / "sweep.json").write_text(json.dumps(spec.as_dict()))
+    for key in KEYS:
+        shutil.copytree(out / "conditions" / key / "random", study / "conditions" / key)
+        for path in (study / "conditions" / key).glob("*/guess_000001.*"):
+            path.unlink()
+    fresh = tmp_path / "comparison"  # the other methods stored, the random side not
+    shutil.copytree(out, fresh)
+    for key in KEYS:
+        shutil.rmtree(fresh / "conditions" / key / "random")
+    solved = []
+    real = run_job
+
+    def recording(job):
+        solved.append((Path(job.store).parent.name, job.seed))
+        return real(job)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("quadgym.train.compare.run_job", recording)
+        again = compare_sweep("malinois", SPEEDS, out=fresh, reference=study, **OPTIONS)
+    assert again.reused == [1, 1]
+    assert solved == [("U1.000_c1D3.0e-03", 1), ("U1.500_c1D3.0e-03", 1)]
+    for key in KEYS:
+        name = "solves/guess_000000.json"
+        copied = fresh / "conditions" / key / "random" / name
+        assert copied.read_bytes() == (study / "conditions" / key / name).read_bytes()
+    _equal_rows(result.rows, again.rows)
+
+
+def test_a_study_of_other_settings_is_refused(run, tmp_path):
+    from quadgym.train.reference_study import reuse_study
+
+    out, _, _ = run
+    study = tmp_path / "study"
+    shutil.copytree(out / "conditions" / KEYS[0] / "random", study / "conditions" / KEYS[0])
+    point = grid(["malinois"], SPEEDS[:1])[0]
+    job = SweepSpec((point,), settings=SETTINGS, tolerances=Tolerances()).job(point, tmp_path)
+    with pytest.raises(ValueError, match="not a quadgym sweep folder"):
+        reuse_study(study, KEYS[0], job, range(2), 8)
+    (study / "sweep.json").write_text("{}")
+    with pytest.raises(ValueError, match="solved with another tolerances than this comparison"):
+        reuse_study(study, KEYS[0], job, range(2), 8)
+    assert reuse_study(study, "malinois/U9.000_c1D3.0e-03", job, range(2), 8) == 0
+
+
+def test_solves_count_until_the_best_so_far_polished_is_within_one_percent():
+    records = [
+        solve_record(0, 0.50, seconds=1.0),
+        solve_record(1, 0.45, valid=False, seconds=2.0),
+        solve_record(2, 0.42, seconds=3.0),
+        solve_record(3, 0.43, seconds=4.0),  # no better than seed 2: never polished
+        solve_record(4, 0.40, seconds=5.0),
+    ]
+    polished = {s: solve_record(s, c, refined_from=0.5) for s, c in ((0, 0.49), (2, 0.41))}
+    assert next_to_polish(records, {}, 0.404) == 0
+    assert next_to_polish(records, {0: polished[0]}, 0.404) == 2
+    assert next_to_polish(records, polished, 0.404) == 4  # 0.41 > 1.01 x 0.404
+    assert next_to_polish(records, polished, 0.406) is None  # 0.41 <= 1.01 x 0.406
+    cells = method_at_speed(records, polished, 0.406)
+    assert (cells.guesses_to_reference, cells.seconds_to_reference) == (3.0, 6.0)
+    assert cells.polished_cost_of_transport == 0.41 and cells.valid_guesses == 4
+    polished[4] = solve_record(4, 0.404, refined_from=0.40)
+    cells = method_at_speed(records, polished, 0.404)
+    assert (cells.guesses_to_reference, cells.seconds_to_reference) == (5.0, 15.0)
+    assert cells.polished_gait == "walk" and cells.polished_pair_lag == 0.25
+    none = method_at_speed([solve_record(0, 0.5, valid=False)], {}, math.inf)
+    assert none.polished_gait == "none" and math.isnan(none.guesses_to_reference)
+
+
+def test_a_neighbour_stride_is_stretched_to_the_new_stride_length():
+    trot = load_trajectory(TROT)
+    condition = Condition(speed=1.5, stride_length=2 * trot.condition.stride_length)
+    longer = stretched(trot, condition)
+    assert longer.condition == condition and longer.distance == pytest.approx(2 * trot.distance)
+    np.testing.assert_array_equal(longer.foot, 2 * trot.foot)
+    np.testing.assert_array_equal(longer.force, trot.force)
+    np.testing.assert_array_equal(longer.trunk[:, [1, 2, 4, 5]], trot.trunk[:, [1, 2, 4, 5]])
+    assert_conventions(guess_from_trajectory(longer), condition.stride_length)
+
+
+def test_the_templates_best_suited_to_a_speed_come_first():
+    pytest.importorskip("mujoco")
+    from quadgym.envs.gait_templates import GAIT_TEMPLATES
+    from quadgym.train.templates import suited_templates
+
+    case = preset("malinois")
+    slow, fast = (suited_templates(case.morphology, case.condition(u)) for u in (0.3, 2.8))
+    assert slow[0] == "singlefoot_walk" and fast[:3] == ["trot", "transverse_gallop", "bound"]
+    assert sorted(slow) == sorted(fast) == sorted(GAIT_TEMPLATES)
+    assert slow[-2:] == fast[-2:] == ["pace", "rotary_gallop"]  # relabelled twins last
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"speeds": [0.3, -1.0]}, r"speeds \(U'_H\) must lie in \(0.0, 10.0\], got -1.0"),
+        ({"speeds": [0.3, 0.3]}, "speeds must be distinct"),
+        ({"speeds": []}, "speeds must hold at least one"),
+        ({"random": 2, "warm": 3}, r"warm must lie in \[1, random\] = \[1, 2\]"),
+        ({"polish": 0}, "polish must be an integer >= 1, got 0"),
+        ({"reference": "nowhere"}, "reference nowhere is not a quadgym sweep folder"),
+    ],
+)
+def test_bad_input_names_the_parameter_and_its_range(tmp_path, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        compare_sweep(**{"out": tmp_path, "progress": False, **kwargs})
+    assert not any(tmp_path.iterdir())  # refused before anything is solved
+
+
+def test_the_command_refuses_one_condition_flags_with_speeds(capsys):
+    from quadgym.app.cli import main
+
+    for extra, flag in ((["--speed", "1.0"], "--speed"), (["--stride", "2"], "--stride")):
+        with pytest.raises(SystemExit):
+            main(["compare", "--preset", "malinois", "--speeds", "0.3:2.8:0.25", *extra])
+        assert f"{flag} applies to one condition" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["compare", "--preset", "malinois", "--reference", "runs/x"])
+    assert "--reference needs --speeds" in capsys.readouterr().err
+
+
+def test_the_files_are_written_when_no_method_has_a_valid_solve(tmp_path):
+    from quadgym.train.sweep_table import MethodAtSpeed, sweep_rows, write_sweep_comparison
+
+    empty = {m: MethodAtSpeed(guesses=1, polished_gait="none") for m in METHODS[:2]}
+    rows = sweep_rows([1.0, 1.5], [2.4, 3.08], [math.inf, math.inf], [empty, {}], [math.nan] * 2)
+    write_sweep_comparison(tmp_path, rows, ["policy not available at U'_H = 1.5: no policy"])
+    assert math.isnan(rows[0]["reference_cost_of_transport"])
+    assert rows[1]["random_polished_gait"] == "not available"
+    table = (tmp_path / "sweep_comparison.md").read_text()
+    assert "\n| 1 | 2.4 | nan | 1 | 0 | nan | none | nan | nan | nan | nan | nan |" in table
+    assert table.endswith("- policy not available at U'_H = 1.5: no policy\n")
+    assert (tmp_path / "sweep_comparison.png").stat().st_size > 10_000
