@@ -5,8 +5,8 @@ this process as it completes (completion order). The functions run this way
 (:func:`quadgym.optim.job.run_job`, :func:`quadgym.optim.polish.run_polish`) write their results to
 the results store themselves, so a finished solve survives the process that asked for it.
 
-- ``local`` (default): :func:`quadgym.optim.multistart.pool_map`, ``jobs`` spawned worker processes
-  that die with their parent.
+- ``local`` (default): :func:`quadgym.optim.multistart.pool_map`, ``jobs`` worker processes
+  (forked on Linux after the parent built the NLPs) that die with their parent.
 - ``ray``: one Ray task per solve (1 CPU each), results taken as they complete
   (``ray.wait``). With ``address`` it connects to a running cluster (``ray start --head`` on
   the head node, ``ray start --address=HEAD:6379`` on the others) and uses all of its CPUs;

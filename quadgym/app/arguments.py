@@ -117,7 +117,7 @@ def solver_arguments(p) -> None:
         "--jobs",
         type=int,
         default=os.cpu_count() or 1,
-        help="worker processes (each builds its own CasADi problem)",
+        help="worker processes (on Linux forked after this process built the CasADi problems)",
     )
     p.add_argument(
         "--mesh",
