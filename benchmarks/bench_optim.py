@@ -11,9 +11,11 @@ guess (all stages, validation included), IPOPT iterations, the fraction of valid
 NLP size of each stage and the ratio of multistart throughput on all cores to one core. The
 one-core pass pays the NLP build once, as every multistart worker does.
 
-It also times, side by side, what a fresh worker process pays to build the solvers of every
-stage: with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
-build) and without it (``QUADGYM_CACHE=off``, as before the cache existed).
+It also times, side by side, what a fresh process pays to build the solvers of every stage:
+with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
+build) and without it (``QUADGYM_CACHE=off``, as before the cache existed); a multistart pays
+this once, in the parent, before it forks its workers. What a forked worker pays before its
+first solve is timed as well (the same builds, found already done).
 """
 
 from __future__ import annotations
@@ -24,13 +26,13 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
-from quadgym.optim.multistart import multistart
+from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.record import best
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.transcription import build_nlp
@@ -67,6 +69,30 @@ def worker_build_seconds(cache: bool) -> float:
     return float(out.stdout.split()[-1])
 
 
+@dataclass(frozen=True)
+class _BuildProbe:
+    """A task for the pool: build every structure of ``settings`` and time it in the worker."""
+
+    settings: SolverSettings
+
+    def structures(self):
+        return self.settings.structures()
+
+
+def _time_builds(task: _BuildProbe) -> float:
+    start = time.perf_counter()
+    for structure in task.settings.structures():
+        build_nlp(structure).solver()
+    return time.perf_counter() - start
+
+
+def forked_worker_build_seconds(jobs: int) -> float:
+    """Largest time a pool worker spends building its solvers before its first solve."""
+    seconds: list[float] = []
+    pool_map(_time_builds, [_BuildProbe(SolverSettings())] * max(jobs, 2), jobs, seconds.append)
+    return max(seconds)
+
+
 def bench(name: str, guesses: int, jobs: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
@@ -101,6 +127,7 @@ def main() -> None:
     args = parser.parse_args()
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
+    builds["forked"] = forked_worker_build_seconds(args.jobs)
     rows = [
         bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian", "labrador"]
     ]
@@ -125,7 +152,8 @@ def main() -> None:
     print(
         f"Solvers of every stage built in a fresh worker process: {builds['cache']:.2f} s with "
         f"the derivative cache, {builds['no cache']:.2f} s without "
-        f"({builds['no cache'] / builds['cache']:.1f}x)"
+        f"({builds['no cache'] / builds['cache']:.1f}x); a worker forked by the multistart "
+        f"spends {builds['forked']:.3f} s on them before its first solve"
     )
 
 
