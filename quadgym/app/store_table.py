@@ -106,8 +106,10 @@ class Optimum:
             force_rate_coefficient_dalmatian (c'_1D): of that condition.
         seed, folder ("refined" or "solves": the record used), mesh_intervals, cost_of_transport
             (J_tot, Eq 19), work and force_rate (its parts, Eq 17, 18), force_rate_share (of
-            J_tot), gait (Hildebrand class), mechanics ("walk" or "run"), hind_lag, pair_lag,
-            fore_lag (HL, PL, FL after the left/right transformation), forelimbs_swapped,
+            J_tot), overlength (the largest l'/l'_max - 1 of a loaded leg, Eq 7; None for a
+            record written before it was reported), gait (Hildebrand class), mechanics ("walk"
+            or "run"), hind_lag, pair_lag, fore_lag (HL, PL, FL after the left/right
+            transformation), forelimbs_swapped,
             duty_factor_<limb>, grf_humps_fore/_hind, stiffness_fore/_hind (k' [m g]) and
             contact_threshold [m g]: the record's :meth:`~quadgym.optim.record.SolveRecord.entry`.
         relative_cost_of_transport: J_tot / J_tot of the condition's best;
@@ -132,6 +134,7 @@ class Optimum:
     work: float
     force_rate: float
     force_rate_share: float
+    overlength: float | None
     gait: str
     mechanics: str
     hind_lag: float | None
