@@ -1,4 +1,5 @@
-"""A multistart killed with SIGKILL and restarted solves every guess exactly once."""
+"""A multistart or a comparison over speeds killed with SIGKILL and restarted solves every
+guess exactly once."""
 
 import json
 import os
@@ -99,3 +100,46 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
             assert not record.valid and np.all(np.isfinite(load_stride(path).states))
             continue
         assert np.all(np.isfinite(load_trajectory(path).trunk))
+
+
+def compare_command(out: Path) -> list[str]:
+    return [
+        *(sys.executable, "-m", "quadgym.app.cli", "compare", "--preset", "malinois"),
+        *("--speeds", "1.0,1.5", "--random", "2", "--warm", "2", "--polish", "1"),
+        *("--jobs", "2", "--mesh", "4,4,6,8", "--mesh-tolerance", "1e-2"),
+        *("--no-progress", "--out", str(out)),
+    ]
+
+
+def test_a_killed_comparison_over_speeds_resumes_without_solving_again(tmp_path):
+    out = tmp_path / "compare"
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    proc = subprocess.Popen(
+        compare_command(out), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    solves = "conditions/**/solves/guess_*.json"
+    deadline = time.time() + 300
+    while len(list(out.glob(solves))) < 3:
+        assert proc.poll() is None, "the comparison ended before it could be killed"
+        assert time.time() < deadline, "no solve completed in time"
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    time.sleep(2.0)
+    before = {p: p.read_bytes() for p in out.glob(solves)}
+    assert not (out / "sweep_comparison.csv").exists()
+
+    # exit status 1: a speed without any valid solve on these tiny meshes (U'_H 1.5)
+    rerun = subprocess.run(
+        compare_command(out), env=env, capture_output=True, text=True, timeout=600
+    )
+    assert rerun.returncode in (0, 1), rerun.stderr
+    assert "Traceback" not in rerun.stderr
+    for path, content in before.items():  # solved before the kill: not solved again
+        assert path.read_bytes() == content
+    for speed in ("U1.000", "U1.500"):
+        stores = {p.parent.name: p for p in out.glob(f"conditions/**/{speed}_*/*/solves")}
+        assert len(list(stores["random"].glob("guess_*.json"))) == 2
+        assert len(list(stores["templates"].glob("guess_*.json"))) == 2
+    rows = (out / "sweep_comparison.csv").read_text().splitlines()
+    assert len(rows) == 3  # header and a row per speed
