@@ -105,20 +105,18 @@ def sample_contacts(stride: CollocatedStride, per_interval: int = PER_INTERVAL):
 
 
 def loaded_overlength(
-    stride: CollocatedStride,
-    morphology: Morphology,
-    condition: Condition,
-    force: float = OVERLENGTH_FORCE,
-    per_interval: int = PER_INTERVAL,
+    contacts: tuple[Trajectory, Trajectory], force: float = OVERLENGTH_FORCE
 ) -> float:
-    """Eq 7 judged on the length itself: the largest l'/l'_max - 1 of any contact while it
-    carries at least ``force`` [m g] (0 when no loaded leg is longer than standing).
+    """Eq 7 judged on the length itself: the largest l'/l'_max - 1 of any contact of a
+    stride's :func:`contact_trajectories` while it carries at least ``force`` [m g] (0 when
+    no loaded leg is longer than standing).
 
     The NLP and the product figure of Eq 7 bound (l' - l'_max) F', which admits a leg some
     per cent too long while it carries little force (deviation 10)."""
-    max_length = np.where(HIND, morphology.hind_leg_length, morphology.fore_leg_length)
     worst = 0.0
-    for part in contact_trajectories(stride, morphology, condition, per_interval):
+    for part in contacts:
+        m = part.morphology
+        max_length = np.where(HIND, m.hind_leg_length, m.fore_leg_length)
         excess = part.leg_length / max_length - 1.0
         worst = max(worst, float(np.max(excess[part.force >= force], initial=0.0)))
     return worst
@@ -164,14 +162,9 @@ def contact_trajectories(
     return parts[0], parts[1]
 
 
-def stride_cost(
-    stride: CollocatedStride,
-    morphology: Morphology,
-    condition: Condition,
-    per_interval: int = PER_INTERVAL,
-) -> CostOfTransport:
-    """J_tot of ``stride`` per contact (Eq 17-19): the shared cost function on each of its
+def stride_cost(contacts: tuple[Trajectory, Trajectory]) -> CostOfTransport:
+    """J_tot of a stride per contact (Eq 17-19): the shared cost function on each of its
     :func:`contact_trajectories`, summed, over the distance D'."""
-    trailing, leading = contact_trajectories(stride, morphology, condition, per_interval)
-    d = condition.stride_length
+    trailing, leading = contacts
+    d = trailing.condition.stride_length
     return cost_of_transport(trailing, distance=d) + cost_of_transport(leading, distance=d)

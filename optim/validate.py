@@ -29,6 +29,7 @@ from quadgym.optim.solve import StrideSolution
 from quadgym.optim.stride_trajectory import (
     OVERLAP_TOLERANCE,
     contact_overlap,
+    contact_trajectories,
     loaded_overlength,
     sample_contacts,
     stride_cost,
@@ -142,7 +143,8 @@ def validate(
         "overlap": contact_overlap(sample_contacts(stride)[2]),
     }
     nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
-    cost = stride_cost(stride, morphology, condition)
+    contacts = contact_trajectories(stride, morphology, condition)
+    cost = stride_cost(contacts)
     nlp_total = nlp_work + nlp_rate
     figures["cost_gap"] = abs(cost.total - nlp_total) / abs(nlp_total) if nlp_total else math.inf
     reasons = [] if solution.success else [f"solver: {solution.reports[-1].status}"]
@@ -156,7 +158,7 @@ def validate(
     return Validity(
         solver_success=solution.success,
         **figures,
-        overlength=loaded_overlength(stride, morphology, condition),
+        overlength=loaded_overlength(contacts),
         cost=cost,
         nlp_cost=nlp_total,
         valid=not reasons,

@@ -15,6 +15,7 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.stride_trajectory import (
     ContactOverlapError,
     contact_overlap,
+    contact_trajectories,
     stride_cost,
     to_trajectory,
 )
@@ -97,7 +98,7 @@ def test_cost_of_overlapping_contacts_is_summed_per_contact(walk):
     merged_rates = np.delete(rates, lead, axis=0)
     merged_rates[trail] += rates[lead]
     merged = c.force_rate_coefficient(m) * np.sum(w * merged_rates**2) / c.stride_length
-    cost = stride_cost(stride, m, c)
+    cost = stride_cost(contact_trajectories(stride, m, c))
     assert cost.force_rate == pytest.approx(per_contact, rel=2e-3)
     assert merged < per_contact  # merging lets the hand-over's rates cancel
 

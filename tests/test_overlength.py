@@ -8,7 +8,12 @@ import pytest
 from quadgym import Condition, Morphology
 from quadgym.optim.equations import FORCE_IS_LEADING, FORCE_LIMB, N_TRUNK
 from quadgym.optim.solution_file import load_stride, read_metadata
-from quadgym.optim.stride_trajectory import OVERLENGTH_FORCE, PER_INTERVAL, loaded_overlength
+from quadgym.optim.stride_trajectory import (
+    OVERLENGTH_FORCE,
+    PER_INTERVAL,
+    contact_trajectories,
+    loaded_overlength,
+)
 
 DATA = Path(__file__).parent / "data"
 
@@ -43,7 +48,7 @@ def _by_hand(stride, morphology: Morphology, condition: Condition, force: float)
 @pytest.mark.parametrize("name", ["dalmatian_singlefoot.npz", "labrador_trot.npz"])
 def test_overlength_agrees_with_a_hand_computation(name):
     stride, morphology, condition = _problem(name)
-    figure = loaded_overlength(stride, morphology, condition)
+    figure = loaded_overlength(contact_trajectories(stride, morphology, condition))
     assert figure == pytest.approx(_by_hand(stride, morphology, condition, OVERLENGTH_FORCE))
     assert figure > 0.0  # both stored optima push a little while over length
 
@@ -51,14 +56,14 @@ def test_overlength_agrees_with_a_hand_computation(name):
 def test_the_running_optimum_is_over_length_at_low_force_and_not_under_load():
     """The relaxed Eq 7 lets a leg push a little while too long only where it carries little."""
     stride, morphology, condition = _problem("labrador_trot.npz")
-    assert loaded_overlength(stride, morphology, condition) > 1e-3
-    assert loaded_overlength(stride, morphology, condition, force=0.5) == 0.0
+    assert loaded_overlength(contact_trajectories(stride, morphology, condition)) > 1e-3
+    assert loaded_overlength(contact_trajectories(stride, morphology, condition), force=0.5) == 0.0
 
 
 def test_a_stretched_body_raises_the_overlength():
     stride, morphology, condition = _problem("dalmatian_singlefoot.npz")
-    base = loaded_overlength(stride, morphology, condition)
+    base = loaded_overlength(contact_trajectories(stride, morphology, condition))
     shorter = Morphology(
         morphology.fore_mass, 0.9 * morphology.hind_leg_length, 0.9 * morphology.fore_leg_length
     )
-    assert loaded_overlength(stride, shorter, condition) > base + 0.05
+    assert loaded_overlength(contact_trajectories(stride, shorter, condition)) > base + 0.05
