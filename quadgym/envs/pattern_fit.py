@@ -15,9 +15,10 @@ linear least squares in (a, b), whose hump weight is w = b / a
 crosses the threshold a little after its touchdown and before its lift-off (measured at
 0.01 m g on the templates' strides: by the crossings alone the duty factors read 0.0014 to
 0.0098 short, most for the lighter hind pair in slow trots): the touchdown and duty factor
-are the model's, placed so that its threshold crossings are the observed ones. So a stride built from a pattern reads back as that pattern, and on an optimum the
-touchdowns are :mod:`quadgym.gait`'s, moved earlier by the fitted model's onset (measured on
-the stored trot and walk optima: at most 0.004 T, the duty factors 0.007 longer).
+are the model's, placed so that its threshold crossings are the observed ones. So a stride
+built from a pattern reads back as that pattern, and on an optimum the touchdowns are
+:mod:`quadgym.gait`'s, moved earlier by the fitted model's onset (measured on the stored
+trot and walk optima: at most 0.004 T, the duty factors 0.007 longer).
 
 Every value is clipped into its :data:`~quadgym.envs.gait_generator.ASYMMETRIC_ACTION`
 range (lags wrapped into [0, 1)), as an optimum can lie outside the ranges the env's actions
