@@ -7,7 +7,8 @@ of the symmetrical-gait variant, ``quadgym/QuadrupedSymmetric-v0`` and
 ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env (one step per
 stride), ``quadgym/Footfall-v0`` and ``quadgym/Footfall-<Preset>-v0``, and of its variant for
 any gait (per-limb phases and duty factors), ``quadgym/FootfallAsymmetric-v0`` and
-``quadgym/FootfallAsymmetric-<Preset>-v0``. Entry points are
+``quadgym/FootfallAsymmetric-<Preset>-v0``, and its variant on a body drawn per episode,
+``quadgym/FootfallMorphology-v0`` (one id: each reset draws the morphology). Entry points are
 strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
 stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``:
 Gymnasium imports ``quadgym`` first, which registers the ids.
@@ -33,6 +34,7 @@ To change ..., open:
   ``action_layout.py``
 - the footfall-pattern env (one action = one stride): ``footfall_v0.py``
 - its variant for any gait (per-limb phases and duty factors): ``footfall_asymmetric_v0.py``
+- that variant on a morphology and speed drawn per episode: ``footfall_morphology_v0.py``
 - the gait templates (walk, trot, pace, bound, gallops) and their duty factor rule:
   ``gait_templates.py``
 - a trajectory's actions replayed through the env's rules: ``open_loop.py``
@@ -77,6 +79,17 @@ _SPECS = [
     (_env_id(family, name), entry, steps, {} if name is None else {"preset": name})
     for family, (entry, steps) in _FAMILIES.items()
     for name in (None, *PRESETS)
+]
+#: Families whose reset draws the body: one id each, no per-preset ids.
+_DRAWN_BODY_FAMILIES = {
+    "FootfallMorphology": (
+        "quadgym.envs.footfall_morphology_v0:FootfallMorphologyEnv",
+        STRIDES_PER_EPISODE,
+    ),
+}
+_SPECS += [
+    (_env_id(family, None), entry, steps, {})
+    for family, (entry, steps) in _DRAWN_BODY_FAMILIES.items()
 ]
 ENV_IDS = tuple(spec[0] for spec in _SPECS)
 
