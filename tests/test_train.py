@@ -117,12 +117,13 @@ TINY_ONLY_QUADGYM = {k: TINY[k] for k in ("eval_freq", "checkpoint_freq", "n_eva
 
 
 def test_the_zoo_file_resolves_to_the_configurations_of_the_file_it_replaced():
-    """Each env id of train/hyperparams/ppo.yml resolves to what the nested file before it
-    gave (tests/data/ppo_nested.yml: the same settings, keyed default / footfall / ppo)."""
+    """Each env id of the nested file that train/hyperparams/ppo.yml replaced
+    (tests/data/ppo_nested.yml: the same settings, keyed default / footfall / ppo) is in the
+    zoo file and resolves to what the nested file gave; ids added since need not be there."""
     nested = yaml.safe_load((DATA / "ppo_nested.yml").read_text())
     zoo = yaml.safe_load(DEFAULT_HYPERPARAMS.read_text())
     ids = sorted(k for k in nested if k.startswith("quadgym/"))
-    assert ids == sorted(k for k in zoo if k != QUADGYM_SECTION)
+    assert set(ids) <= {k for k in zoo if k != QUADGYM_SECTION}
     for env_id in ids:
         assert load_config(env_id) == TrainConfig(env_id=env_id, **nested[env_id]), env_id
 

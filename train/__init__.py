@@ -8,7 +8,10 @@ To change ..., open:
   their parsing: ``config.py``
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
-- warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess: ``propose.py``
+- warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess, or a pattern
+  policy's patterns -> built strides -> guesses: ``propose.py``
+- a pattern policy cloned from a stored study's optima (demonstrations, regression):
+  ``clone.py``
 - warm starts from the gait templates: template -> pattern -> built stride -> guess:
   ``templates.py``
 - warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``

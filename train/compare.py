@@ -362,7 +362,9 @@ class PolicyWarmStarts:
 def policy_warm_starts(
     folder: str | Path, morphology: Morphology, condition: Condition, count: int, loaded=None
 ) -> PolicyWarmStarts:
-    """``count`` warm starts (:func:`~quadgym.train.propose.warm_starts`) of a trained policy.
+    """``count`` warm starts of a trained policy: its patterns
+    (:func:`~quadgym.train.propose.pattern_warm_starts`) for a policy of 13-entry patterns of any
+    gait, strides of its rollouts (:func:`~quadgym.train.propose.warm_starts`) otherwise.
 
     Args:
         folder: the policy folder (policy.zip, vecnormalize.pkl, config.yml).
@@ -375,13 +377,17 @@ def policy_warm_starts(
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range,
             or the policy completes no usable stride there.
     """
+    from quadgym.envs.gait_generator import AsymmetricFootfallPattern
     from quadgym.train.evaluate import env_at
     from quadgym.train.ppo import load_policy
-    from quadgym.train.propose import warm_starts
+    from quadgym.train.propose import pattern_warm_starts, warm_starts
 
     model, normalize, config = loaded or load_policy(folder)
     env = env_at(config.env_id, config.env_kwargs, morphology, condition)
-    proposals = warm_starts(model, env, count, normalize=normalize)
+    if getattr(env.unwrapped, "pattern_type", None) is AsymmetricFootfallPattern:
+        proposals = pattern_warm_starts(model, env, count, normalize=normalize)
+    else:
+        proposals = warm_starts(model, env, count, normalize=normalize)
     if not proposals:
         raise ValueError(f"the policy in {folder} completed no usable stride at this condition")
     mean_actions = [p.rollout for p in proposals if p.deterministic]

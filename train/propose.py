@@ -8,6 +8,13 @@ optimiser's convention, and turns each into a :class:`quadgym.optim.guess.Guess`
 profiles). Several proposals per condition come from rollout seeds, from the different strides of
 each rollout and, as perturbations, from rollouts that sample the policy's action distribution
 (its exploration noise) instead of taking its mean action.
+
+A policy of 13-entry patterns of any gait (``quadgym/FootfallAsymmetric-v0``) proposes its
+patterns themselves instead (:func:`pattern_warm_starts`): its action at the condition's reset
+observation, as a stride built from the pattern
+(:func:`quadgym.envs.gait_generator.feedforward_stride`), the path the gait templates take
+(:mod:`quadgym.train.templates`), because the env's generator does not hold the gallops and the
+bound that such a policy may propose: their rollouts fall within the first stride.
 """
 
 from __future__ import annotations
@@ -21,7 +28,7 @@ from quadgym.optim.guess import Guess, guess_from_trajectory
 from quadgym.train.evaluate import PolicyRollout, rollout
 from quadgym.trajectory import Trajectory
 
-__all__ = ["Proposal", "propose", "stride_windows", "warm_starts"]
+__all__ = ["Proposal", "pattern_warm_starts", "propose", "stride_windows", "warm_starts"]
 
 
 @dataclass(frozen=True)
@@ -116,6 +123,36 @@ def warm_starts(policy, env, count: int, normalize=None, threshold: float = 0.01
             deterministic=seed == 0,
         )
     return proposals[:count]
+
+
+def pattern_warm_starts(
+    policy, env, count: int, normalize=None, threshold: float = 0.01
+) -> list[Proposal]:
+    """``count`` proposals of a footfall-pattern policy as the strides its patterns describe.
+
+    Proposal k takes the policy's action at ``env.reset(seed=k)``: its mean action for k = 0, a
+    sample of its action distribution (seeded by k) otherwise; the action's pattern becomes a
+    stride by :func:`~quadgym.envs.gait_generator.feedforward_stride` at the env's morphology
+    and condition, and the stride a guess. Each proposal's ``rollout`` is the mean-action
+    episode under seed 0: the policy's own cost of transport in simulation.
+    """
+    from quadgym.envs.gait_generator import feedforward_stride
+
+    summary, _ = rollout(policy, env, 0, normalize=normalize)
+    unwrapped = env.unwrapped
+    proposals = []
+    for seed in range(count):
+        deterministic = seed == 0
+        obs, _ = env.reset(seed=seed)
+        if not deterministic:
+            policy.set_random_seed(seed)
+        x = normalize.normalize_obs(obs[None])[0] if normalize is not None else obs
+        action, _ = policy.predict(x, deterministic=deterministic)
+        pattern = unwrapped.pattern_type.from_action(np.clip(action, -1.0, 1.0))
+        stride = feedforward_stride(pattern, unwrapped.morphology, unwrapped.condition)
+        guess = guess_from_trajectory(stride, threshold=threshold)
+        proposals.append(Proposal(guess, stride, summary, seed, 0.0, deterministic))
+    return proposals
 
 
 def _resample_window(trajectory: Trajectory, start: float) -> Trajectory:

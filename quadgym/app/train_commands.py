@@ -1,4 +1,5 @@
-"""The training subcommands: ``quadgym train`` trains a PPO policy, ``quadgym compare`` compares
+"""The training subcommands: ``quadgym train`` trains a PPO policy, ``quadgym clone`` clones one
+from a stored study's optima, ``quadgym compare`` compares
 a policy's warm starts with random multistart (at one condition, or with the cheap baselines
 over a speed sweep), ``quadgym evaluate`` runs a policy over speeds."""
 
@@ -59,6 +60,70 @@ def _train(args) -> int:
 
     train(config, args.out, resume=args.resume, progress=not args.no_progress)
     print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
+    return 0
+
+
+def _clone_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "clone",
+        help="clone a footfall-pattern policy from the optima of a stored study",
+        description=(
+            "Behaviour cloning (quadgym.train.clone): each condition's pseudo-global optimum in a "
+            "`quadgym sweep` folder, read as the footfall pattern it shows, becomes the label of "
+            "every observation of the env stepped at that condition with that pattern plus "
+            "noise; a PPO MlpPolicy's mean is fitted to the labels. Writes policy.zip, "
+            "vecnormalize.pkl, config.yml and demonstrations.csv to --out, a policy folder that "
+            "`quadgym compare --policy` and `quadgym evaluate` take."
+        ),
+    )
+    p.add_argument("--study", type=Path, required=True, help="a `quadgym sweep` folder")
+    p.add_argument(
+        "--speeds",
+        default=None,
+        help="clone from the study's optima at these U'_H only (comma list or start:stop:step; "
+        "default: every condition)",
+    )
+    p.add_argument(
+        "--env",
+        default="quadgym/FootfallAsymmetric-Malinois-v0",
+        help="env id of 13-entry footfall patterns; its hyperparameter entry gives the network",
+    )
+    p.add_argument("--hyperparams", type=Path, default=None, help="hyperparameter file")
+    p.add_argument("--episodes", type=int, default=4, help="env episodes per optimum")
+    p.add_argument(
+        "--noise", type=float, default=0.1, help="action noise of the episodes [action units]"
+    )
+    p.add_argument("--epochs", type=int, default=2000, help="full-batch Adam steps")
+    p.add_argument(
+        "--proposal-std",
+        type=float,
+        default=0.1,
+        help="the cloned policy's action standard deviation [action units]",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the episodes and the network")
+    p.add_argument("--out", type=Path, default=Path("runs/clone/malinois"), help="policy folder")
+    p.set_defaults(func=_clone)
+
+
+def _clone(args) -> int:
+    from quadgym.optim.sweep import parse_speeds
+    from quadgym.train.clone import CloneSettings, clone, demonstrations
+    from quadgym.train.config import DEFAULT_HYPERPARAMS, load_config
+
+    settings = CloneSettings(
+        episodes=args.episodes,
+        action_noise=args.noise,
+        epochs=args.epochs,
+        proposal_std=args.proposal_std,
+        seed=args.seed,
+    )
+    config = load_config(args.env, args.hyperparams or DEFAULT_HYPERPARAMS, seed=args.seed)
+    speeds = None if args.speeds is None else parse_speeds(args.speeds)
+    demos = demonstrations(args.study, speeds)
+    _, _, error = clone(config, demos, args.out, settings)
+    print(f"cloned from {len(demos)} optima; mean squared error of the fit {error:.2e}")
+    print(f"policy: {args.out}; its demonstrations: {args.out / 'demonstrations.csv'}")
     return 0
 
 
@@ -249,7 +314,8 @@ def _evaluate(args) -> int:
 
 
 def add_commands(sub) -> None:
-    """Add train, compare and evaluate to the subparsers ``sub``."""
+    """Add train, clone, compare and evaluate to the subparsers ``sub``."""
     _train_parser(sub)
+    _clone_parser(sub)
     _compare_parser(sub)
     _evaluate_parser(sub)

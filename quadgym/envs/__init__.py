@@ -37,6 +37,8 @@ To change ..., open:
 - that variant on a morphology and speed drawn per episode: ``footfall_morphology_v0.py``
 - the gait templates (walk, trot, pace, bound, gallops) and their duty factor rule:
   ``gait_templates.py``
+- the footfall pattern a stride trajectory shows (the inverse of the built stride):
+  ``pattern_fit.py``
 - a trajectory's actions replayed through the env's rules: ``open_loop.py``
 - the env's periodic orbits of such replays and their Floquet multipliers: ``periodic.py``
 - a trajectory's forces imposed on the bare MuJoCo model (a check of Eq 6): ``force_replay.py``

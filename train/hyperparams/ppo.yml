@@ -78,6 +78,16 @@ quadgym/Footfall-Malinois-v0:
     speed_weight: 30.0
     speed_range: [0.4, 1.2]
 
+# The footfall env of any gait (13-entry patterns: free lags, per-limb duty factors, one- or
+# two-hump stance forces), speed-conditioned over the whole Malinois study range.
+quadgym/FootfallAsymmetric-Malinois-v0:
+  <<: *footfall
+  n_timesteps: 300000
+  env_kwargs:
+    healthy_reward: 3.0
+    speed_weight: 30.0
+    speed_range: [0.3, 2.8]
+
 # Only for `quadgym train`, per env id: evaluate every eval_freq env steps (summed over the
 # envs) on n_eval_episodes episodes, checkpoint every checkpoint_freq env steps. The zoo's
 # equivalents are its flags --eval-freq, --eval-episodes and --save-freq.
@@ -97,3 +107,4 @@ quadgym_train:
     checkpoint_freq: 10000
   quadgym/Footfall-Dalmatian-v0: *footfall_only
   quadgym/Footfall-Malinois-v0: *footfall_only
+  quadgym/FootfallAsymmetric-Malinois-v0: *footfall_only

@@ -1,0 +1,113 @@
+"""Behaviour cloning of stored optima (quadgym.train.clone): demonstrations read from a study,
+a cloned policy that reproduces their patterns, and its proposals."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from solve_records import solve_record  # noqa: E402
+
+from quadgym.envs.pattern_fit import pattern_from_trajectory  # noqa: E402
+from quadgym.gait import analyse_gait  # noqa: E402
+from quadgym.optim.solution_file import load_trajectory  # noqa: E402
+from quadgym.optim.store import ResultStore  # noqa: E402
+from quadgym.train.clone import CloneSettings, clone, demonstrations  # noqa: E402
+from quadgym.train.config import load_config  # noqa: E402
+
+DATA = Path(__file__).parent / "data"
+ENV = "quadgym/FootfallAsymmetric-Malinois-v0"
+
+
+def _study(root: Path) -> Path:
+    """A two-condition study: at each, a valid optimum with its solution file and a cheaper
+    invalid solve that the demonstrations must pass over."""
+    for key, name in (("dog/a", "dalmatian_singlefoot"), ("dog/b", "labrador_trot")):
+        store = ResultStore(root / "conditions" / key)
+        store.solves.mkdir(parents=True)
+        (store.root / "run.json").write_text("{}")
+        store.write(solve_record(3, 0.4, valid=True))
+        shutil.copyfile(DATA / f"{name}.npz", store.solution_path(3))
+        store.write(solve_record(5, 0.1, valid=False))
+    return root
+
+
+@pytest.fixture(scope="module")
+def cloned(tmp_path_factory):
+    root = tmp_path_factory.mktemp("clone")
+    demos = demonstrations(_study(root / "study"))
+    config = load_config(ENV, seed=0)
+    settings = CloneSettings(episodes=1, epochs=400, learning_rate=3e-3)
+    model, normalize, error = clone(config, demos, root / "policy", settings)
+    return root, demos, config, model, normalize, error
+
+
+def test_demonstrations_take_each_conditions_valid_optimum(tmp_path):
+    demos = demonstrations(_study(tmp_path))
+    assert [d.key for d in demos] == ["dog/a", "dog/b"]  # by speed: Dalmatian 0.39, Labrador
+    for demo, name in zip(demos, ("dalmatian_singlefoot", "labrador_trot"), strict=True):
+        assert demo.seed == 3 and demo.cost_of_transport == pytest.approx(0.4)
+        trajectory = load_trajectory(DATA / f"{name}.npz")
+        fitted = pattern_from_trajectory(trajectory)
+        lags = analyse_gait(trajectory)
+        # labelled as the paper's transformation labels the gait (lateral sequence, trot)
+        assert demo.pattern.pair_lag == pytest.approx(lags.pair_lag, abs=0.01)
+        assert demo.pattern.fore_lag == pytest.approx(lags.fore_lag, abs=0.01)
+        assert demo.pattern.hind_lag == fitted.hind_lag
+        swapped = lags.forelimbs_swapped
+        assert demo.pattern.duty_LF == (fitted.duty_RF if swapped else fitted.duty_LF)
+        assert demo.pattern.hump_fore == fitted.hump_fore
+        assert demo.speed == pytest.approx(demo.trajectory.condition.speed)
+
+
+def test_demonstrations_refuse_a_speed_without_optimum(tmp_path):
+    with pytest.raises(ValueError, match="no valid optimum at speeds"):
+        demonstrations(_study(tmp_path), speeds=[2.0])
+    with pytest.raises(ValueError, match="holds no condition"):
+        demonstrations(tmp_path / "empty")
+
+
+def test_cloned_policy_proposes_the_optima_patterns(cloned):
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import pattern_warm_starts
+
+    root, demos, config, _, _, error = cloned
+    assert error < 1e-3
+    model, normalize, loaded_config = load_policy(root / "policy")
+    assert loaded_config == config
+    for demo in demos:
+        t = demo.trajectory
+        env = env_at(config.env_id, config.env_kwargs, t.morphology, t.condition)
+        proposals = pattern_warm_starts(model, env, 3, normalize=normalize)
+        assert len(proposals) == 3 and proposals[0].deterministic
+        mean = pattern_from_trajectory(proposals[0].stride)
+        assert abs(mean.pair_lag - demo.pattern.pair_lag) < 0.05
+        np.testing.assert_allclose(mean.duty_factors(), demo.pattern.duty_factors(), atol=0.05)
+        # the sampled proposals differ from the mean one, by the proposal spread
+        assert proposals[1].stride.force.tobytes() != proposals[0].stride.force.tobytes()
+        rollout = proposals[0].rollout  # the policy's own episode in simulation
+        assert np.isfinite(rollout.cost_of_transport) or rollout.strides < 2
+
+
+def test_clone_writes_a_policy_folder_and_refuses_to_overwrite(cloned):
+    root, demos, config, *_ = cloned
+    folder = root / "policy"
+    for name in ("policy.zip", "vecnormalize.pkl", "config.yml", "demonstrations.csv"):
+        assert (folder / name).is_file()
+    rows = (folder / "demonstrations.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(demos) and rows[0].startswith("condition,seed,speed")
+    with pytest.raises(ValueError, match="already holds a run"):
+        clone(config, demos, folder, CloneSettings(episodes=1, epochs=1))
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("episodes", 0), ("epochs", 0), ("action_noise", -0.1), ("proposal_std", 0.0)],
+)
+def test_clone_settings_refuse_bad_values(field, value):
+    with pytest.raises(ValueError, match=field):
+        CloneSettings(**{field: value})

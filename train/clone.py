@@ -1,0 +1,287 @@
+"""Behaviour cloning of the optimiser's optima: a proposer whose patterns are theirs.
+
+A footfall-pattern policy trained by PPO alone learns what is cheap in the env's simulation,
+whose force-profile generator and feedback are not the optimiser's free forces: the shipped
+speed-conditioned policy walks in diagonal couplets where the optimum is a lateral-sequence
+walk. Cloning puts the optimiser's answers into the policy instead:
+
+1. **Demonstrations** (:func:`demonstrations`): at each condition of a stored study (a
+   ``quadgym sweep`` folder) its pseudo-global optimum (:func:`quadgym.optim.record.best`: the
+   valid polished re-solve of lowest J_tot, else the valid multistart solve), read as the
+   footfall pattern it shows (:func:`quadgym.envs.pattern_fit.pattern_from_trajectory`) and so
+   as the env's action, its forelimbs labelled by the paper's left/right transformation
+   (:func:`quadgym.gait.phase_lags`: a running stride, by :func:`quadgym.gait.mechanics`,
+   labelled nearer a trot, a walking one as lateral sequence). The planar model cannot tell
+   left from right, so the relabelled pattern is the same gait; labelling every optimum alike
+   keeps neighbouring speeds' actions close, where the optimiser's own labels would put a
+   walk's Pair Lag at 0.23 at one speed and 0.73 at the next.
+2. **Observations** (:func:`demonstration_data`): the env at each demonstration's condition,
+   stepped with that action perturbed by Gaussian noise (a DART-style spread of the states the
+   policy will meet), every observation labelled with the unperturbed action.
+3. **Regression** (:func:`clone`): the mean of an SB3 PPO ``MlpPolicy`` fitted to the labels by
+   mean squared error on normalised observations (Adam, full-batch epochs), its log standard
+   deviation then set to :attr:`CloneSettings.proposal_std`, the spread of the proposals that
+   sample it. The run folder holds ``policy.zip``, ``vecnormalize.pkl`` (the observation
+   statistics of the data) and ``config.yml``, as ``quadgym train`` writes them, so the policy
+   loads, proposes, rolls out and fine-tunes like any other.
+
+A policy cloned from a study's conditions is judged at conditions it did not see: clone from
+some speeds of a sweep and compare at others (``quadgym clone --speeds``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from quadgym.checks import check_count
+from quadgym.gait import mechanics, phase_lags
+from quadgym.optim.polish import REFINED
+from quadgym.optim.record import best
+from quadgym.optim.solution_file import load_trajectory
+from quadgym.optim.store import ResultStore
+from quadgym.optim.sweep import CONDITIONS
+from quadgym.train.config import TrainConfig, git_revision
+
+__all__ = ["CloneSettings", "Demonstration", "clone", "demonstration_data", "demonstrations"]
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """One optimum as an action of the footfall-pattern env.
+
+    Attributes:
+        key: the condition's key in its study; seed: the optimum's seed there.
+        speed: U'_H (Eq 28); cost_of_transport: its J_tot (Eq 19).
+        trajectory: its dense stride (:class:`quadgym.trajectory.Trajectory`).
+        pattern: the footfall pattern it shows (:class:`AsymmetricFootfallPattern`).
+    """
+
+    key: str
+    seed: int
+    speed: float
+    cost_of_transport: float
+    trajectory: object
+    pattern: object
+
+    def action(self) -> np.ndarray:
+        """(13,) the pattern as an action of ``quadgym/FootfallAsymmetric-v0``."""
+        return self.pattern.action()
+
+
+def _close(a: float, b: float) -> bool:
+    return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-6)
+
+
+def demonstrations(study: str | Path, speeds=None, threshold: float = 0.01):
+    """The pseudo-global optimum of each condition of ``study`` as a :class:`Demonstration`.
+
+    Args:
+        study: a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``refined``).
+        speeds: only the conditions at these U'_H (None: every condition).
+        threshold: contact threshold of the pattern's footfalls [m g].
+
+    Raises:
+        ValueError: if ``study`` holds no condition, or a wanted speed has no valid optimum.
+    """
+    from quadgym.envs.pattern_fit import pattern_from_trajectory
+
+    roots = sorted(p.parent for p in (Path(study) / CONDITIONS).glob("**/run.json"))
+    if not roots:
+        raise ValueError(f"study {study} holds no condition (no {CONDITIONS}/**/run.json)")
+    found = []
+    for root in roots:
+        solves, refined = ResultStore(root), ResultStore(root, REFINED)
+        polished = refined.records()
+        optimum = best(solves.records(), polished)
+        if optimum is None:
+            continue
+        store = refined if any(r is optimum for r in polished) else solves
+        trajectory = load_trajectory(store.solution_path(optimum.seed))
+        speed = trajectory.condition.speed
+        if speeds is not None and not any(_close(speed, s) for s in speeds):
+            continue
+        pattern = pattern_from_trajectory(trajectory, threshold=threshold)
+        pattern = _labelled(pattern, running=mechanics(trajectory) == "run")
+        key = str(root.relative_to(Path(study) / CONDITIONS))
+        found.append(
+            Demonstration(key, optimum.seed, speed, optimum.cost_of_transport, trajectory, pattern)
+        )
+    if speeds is not None:
+        missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
+        if missing:
+            raise ValueError(f"study {study} has no valid optimum at speeds {missing}")
+    return sorted(found, key=lambda d: d.speed)
+
+
+def _labelled(pattern, running: bool):
+    """``pattern`` with its forelimbs labelled by the paper's transformation (module
+    docstring): LF and RF swapped where :func:`quadgym.gait.phase_lags` swaps them, for a
+    ``running`` stride the labelling nearer a trot."""
+    lags = phase_lags(pattern.touchdown_phases(), running=running)
+    if not lags.forelimbs_swapped:
+        return pattern
+    return replace(
+        pattern,
+        pair_lag=lags.pair,
+        fore_lag=lags.fore,
+        duty_LF=pattern.duty_RF,
+        duty_RF=pattern.duty_LF,
+    )
+
+
+@dataclass(frozen=True)
+class CloneSettings:
+    """How a policy is cloned from demonstrations (module docstring).
+
+    Attributes:
+        episodes: env episodes per demonstration (reset seeds 0, 1, ...), >= 1.
+        action_noise: standard deviation of the perturbation of the executed actions, in action
+            units (the action space is [-1, 1] per entry), >= 0.
+        epochs: full-batch Adam steps on the mean squared error, >= 1.
+        learning_rate: Adam's step size.
+        proposal_std: standard deviation of the cloned policy's action distribution, in action
+            units (> 0): the spread of proposals that sample the policy.
+        seed: seeds the perturbations, the network's initialisation and the env resets' order.
+    """
+
+    episodes: int = 4
+    action_noise: float = 0.1
+    epochs: int = 2000
+    learning_rate: float = 1e-3
+    proposal_std: float = 0.1
+    seed: int = 0
+
+    def __post_init__(self):
+        check_count("episodes", self.episodes, 1)
+        check_count("epochs", self.epochs, 1)
+        if not (math.isfinite(self.action_noise) and self.action_noise >= 0):
+            raise ValueError(f"action_noise must be >= 0, got {self.action_noise}")
+        for name in ("learning_rate", "proposal_std"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be > 0, got {value}")
+
+
+def demonstration_data(config: TrainConfig, demos, settings: CloneSettings):
+    """(observations, labels): every observation of the env of ``config`` stepped at each
+    demonstration's condition with its action plus noise, labelled with its action.
+
+    Raises:
+        ValueError: if the env is not a footfall env of 13-entry patterns, or a demonstration's
+            speed lies outside the policy's speed_range.
+    """
+    from quadgym.envs.gait_generator import AsymmetricFootfallPattern
+    from quadgym.train.evaluate import env_at
+
+    rng = np.random.default_rng(settings.seed)
+    observations, labels = [], []
+    for demo in demos:
+        env = env_at(
+            config.env_id,
+            config.env_kwargs,
+            demo.trajectory.morphology,
+            demo.trajectory.condition,
+        )
+        if getattr(env.unwrapped, "pattern_type", None) is not AsymmetricFootfallPattern:
+            raise ValueError(f"{config.env_id} does not take AsymmetricFootfallPattern actions")
+        target = demo.action()
+        for episode in range(settings.episodes):
+            obs, _ = env.reset(seed=settings.seed + episode)
+            done = False
+            while not done:
+                observations.append(obs)
+                labels.append(target)
+                noise = rng.normal(0.0, settings.action_noise, target.shape)
+                obs, _, terminated, truncated, _ = env.step(np.clip(target + noise, -1, 1))
+                done = terminated or truncated
+        env.close()
+    return np.asarray(observations), np.asarray(labels, dtype=np.float32)
+
+
+def clone(config: TrainConfig, demos, folder: str | Path, settings: CloneSettings | None = None):
+    """Clone a policy of ``config``'s env and network from ``demos`` into ``folder``.
+
+    Returns:
+        (model, normalize, mean squared error of the fitted mean on the data).
+
+    Raises:
+        ValueError: if ``folder`` already holds a run, or ``demos`` is empty.
+    """
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    settings = settings or CloneSettings()
+    folder = Path(folder)
+    if (folder / "config.yml").exists():
+        raise ValueError(f"{folder} already holds a run: choose another folder")
+    if not demos:
+        raise ValueError("demos is empty: clone needs at least one demonstration")
+    observations, labels = demonstration_data(config, demos, settings)
+
+    venv = VecNormalize(
+        make_vec_env(config.env_id, n_envs=1, seed=settings.seed, env_kwargs=config.env_kwargs),
+        **config.normalize,
+    )
+    venv.obs_rms.mean = observations.mean(axis=0)
+    venv.obs_rms.var = observations.var(axis=0)
+    venv.obs_rms.count = float(len(observations))
+    venv.training = False
+    model = PPO("MlpPolicy", venv, seed=settings.seed, verbose=0, **config.ppo_kwargs())
+    policy = model.policy
+    x = torch.as_tensor(venv.normalize_obs(observations), dtype=torch.float32)
+    y = torch.as_tensor(labels)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=settings.learning_rate)
+    for _ in range(settings.epochs):
+        optimiser.zero_grad()
+        loss = torch.mean((policy.get_distribution(x).distribution.mean - y) ** 2)
+        loss.backward()
+        optimiser.step()
+    with torch.no_grad():
+        policy.log_std.fill_(math.log(settings.proposal_std))
+        error = float(torch.mean((policy.get_distribution(x).distribution.mean - y) ** 2))
+
+    config.write(
+        folder / "config.yml",
+        git_revision=git_revision(),
+        cloned_from=[
+            {
+                "key": d.key,
+                "seed": d.seed,
+                "speed": d.speed,
+                "cost_of_transport": d.cost_of_transport,
+            }
+            for d in demos
+        ],
+        clone_settings=asdict(settings),
+        clone_mean_squared_error=error,
+        clone_samples=len(observations),
+    )
+    model.save(folder / "policy.zip")
+    venv.save(str(folder / "vecnormalize.pkl"))
+    _write_demonstrations(folder / "demonstrations.csv", demos)
+    return model, venv, error
+
+
+def _write_demonstrations(path: Path, demos) -> None:
+    """One row per demonstration: its condition, seed, J_tot and pattern entries."""
+    rows = [
+        {
+            "condition": d.key,
+            "seed": d.seed,
+            "speed": d.speed,
+            "cost_of_transport": d.cost_of_transport,
+            **asdict(d.pattern),
+        }
+        for d in demos
+    ]
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
