@@ -121,9 +121,9 @@ def make_xml(
   </option>
   <visual><global offwidth="640" offheight="480"/></visual>
   <asset>
-    <texture name="sky" type="skybox" builtin="gradient" width="512" height="3072"
+    <texture name="sky" type="skybox" builtin="gradient" width="64" height="384"
              rgb1="0.45 0.65 0.9" rgb2="0.9 0.95 1"/>
-    <texture name="grid" type="2d" builtin="checker" width="512" height="512"
+    <texture name="grid" type="2d" builtin="checker" width="128" height="128"
              rgb1="0.75 0.72 0.62" rgb2="0.5 0.47 0.4" mark="edge" markrgb="0.3 0.3 0.3"/>
     <material name="grid" texture="grid" texrepeat="{1 / lb:.9g} {1 / lb:.9g}"
               texuniform="true"/>
