@@ -12,6 +12,8 @@ To change ..., open:
   policy's patterns -> built strides -> guesses: ``propose.py``
 - a pattern policy cloned from a stored study's optima (demonstrations, regression):
   ``clone.py``
+- rounds of a policy's proposals, their solves and a policy cloned from the training
+  conditions' optima, over a family of morphologies, judged at held-out ones: ``loop.py``
 - warm starts from the gait templates: template -> pattern -> built stride -> guess:
   ``templates.py``
 - warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``

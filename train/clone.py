@@ -14,7 +14,9 @@ walk. Cloning puts the optimiser's answers into the policy instead:
    labelled nearer a trot, a walking one as lateral sequence). The planar model cannot tell
    left from right, so the relabelled pattern is the same gait; labelling every optimum alike
    keeps neighbouring speeds' actions close, where the optimiser's own labels would put a
-   walk's Pair Lag at 0.23 at one speed and 0.73 at the next.
+   walk's Pair Lag at 0.23 at one speed and 0.73 at the next. Any stored solve of any
+   results store is a demonstration too (:func:`demonstration_from_record`), at its own
+   morphology and condition.
 2. **Observations** (:func:`demonstration_data`): the env at each demonstration's condition,
    stepped with that action perturbed by Gaussian noise (a DART-style spread of the states the
    policy will meet), every observation labelled with the unperturbed action.
@@ -47,7 +49,14 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import CONDITIONS
 from quadgym.train.config import TrainConfig, git_revision
 
-__all__ = ["CloneSettings", "Demonstration", "clone", "demonstration_data", "demonstrations"]
+__all__ = [
+    "CloneSettings",
+    "Demonstration",
+    "clone",
+    "demonstration_data",
+    "demonstration_from_record",
+    "demonstrations",
+]
 
 
 @dataclass(frozen=True)
@@ -57,7 +66,8 @@ class Demonstration:
     Attributes:
         key: the condition's key in its study; seed: the optimum's seed there.
         speed: U'_H (Eq 28); cost_of_transport: its J_tot (Eq 19).
-        trajectory: its dense stride (:class:`quadgym.trajectory.Trajectory`).
+        trajectory: its dense stride (:class:`quadgym.trajectory.Trajectory`), with the
+            morphology and condition it solves: the env is stepped at those.
         pattern: the footfall pattern it shows (:class:`AsymmetricFootfallPattern`).
     """
 
@@ -88,34 +98,52 @@ def demonstrations(study: str | Path, speeds=None, threshold: float = 0.01):
     Raises:
         ValueError: if ``study`` holds no condition, or a wanted speed has no valid optimum.
     """
-    from quadgym.envs.pattern_fit import pattern_from_trajectory
-
     roots = sorted(p.parent for p in (Path(study) / CONDITIONS).glob("**/run.json"))
     if not roots:
         raise ValueError(f"study {study} holds no condition (no {CONDITIONS}/**/run.json)")
     found = []
     for root in roots:
-        solves, refined = ResultStore(root), ResultStore(root, REFINED)
-        polished = refined.records()
-        optimum = best(solves.records(), polished)
+        optimum = best(ResultStore(root).records(), ResultStore(root, REFINED).records())
         if optimum is None:
             continue
-        store = refined if any(r is optimum for r in polished) else solves
-        trajectory = load_trajectory(store.solution_path(optimum.seed))
-        speed = trajectory.condition.speed
-        if speeds is not None and not any(_close(speed, s) for s in speeds):
-            continue
-        pattern = pattern_from_trajectory(trajectory, threshold=threshold)
-        pattern = _labelled(pattern, running=mechanics(trajectory) == "run")
         key = str(root.relative_to(Path(study) / CONDITIONS))
-        found.append(
-            Demonstration(key, optimum.seed, speed, optimum.cost_of_transport, trajectory, pattern)
-        )
+        demo = demonstration_from_record(root, optimum, key, threshold)
+        if speeds is not None and not any(_close(demo.speed, s) for s in speeds):
+            continue
+        found.append(demo)
     if speeds is not None:
         missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
         if missing:
             raise ValueError(f"study {study} has no valid optimum at speeds {missing}")
     return sorted(found, key=lambda d: d.speed)
+
+
+def demonstration_from_record(
+    store_root: str | Path, record, key: str | None = None, threshold: float = 0.01
+) -> Demonstration:
+    """One stored solve of a results store as a :class:`Demonstration`, at its own
+    morphology and condition (those of its solution file).
+
+    Args:
+        store_root: the results store (``solves/``, ``refined/``) that holds ``record``.
+        record: a :class:`~quadgym.optim.record.SolveRecord` of it, read from its folder
+            (``record.folder``: ``refined/`` for a polishing re-solve, else ``solves/``).
+        key: the demonstration's condition key (default: ``store_root``).
+        threshold: contact threshold of the pattern's footfalls [m g].
+    """
+    from quadgym.envs.pattern_fit import pattern_from_trajectory
+
+    trajectory = load_trajectory(ResultStore(store_root, record.folder).solution_path(record.seed))
+    pattern = pattern_from_trajectory(trajectory, threshold=threshold)
+    pattern = _labelled(pattern, running=mechanics(trajectory) == "run")
+    return Demonstration(
+        str(store_root) if key is None else key,
+        record.seed,
+        trajectory.condition.speed,
+        record.cost_of_transport,
+        trajectory,
+        pattern,
+    )
 
 
 def _labelled(pattern, running: bool):

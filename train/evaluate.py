@@ -55,12 +55,19 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
     """The env ``env_id`` (made with a policy's training ``env_kwargs``) at one condition.
 
     A speed-conditioned env (``speed_range`` in ``env_kwargs``) is pinned to the condition's
-    speed by a one-point range, so the policy sees the observation it was trained on. The
+    speed by a one-point range, so the policy sees the observation it was trained on. An env
+    that draws the body per episode (``quadgym/FootfallMorphology-v0``) has every range pinned
+    to the condition's morphology and speed, and its body length set to the morphology's. The
     env's c'_1 is the condition's, so its cost of transport is the optimiser's J_tot there.
 
     Raises:
-        ValueError: if the condition's speed lies outside a speed-conditioned policy's range.
+        ValueError: if the condition's speed lies outside a speed-conditioned policy's range;
+            for an env that draws the body, if a body value or the speed lies outside the
+            policy's trained range, or the condition's stride length is not the env's
+            D'(U'_H) (:data:`~quadgym.envs.footfall_morphology_v0.STRIDE_RELATION`).
     """
+    if _draws_body(env_id):
+        return _drawn_body_env_at(env_id, env_kwargs, morphology, condition)
     kwargs = {
         **env_kwargs,
         "morphology": morphology,
@@ -77,6 +84,52 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
                 f"speed U'_H = {u} is outside the policy's trained speed_range [{low}, {high}]"
             )
         kwargs["speed_range"] = (u, u)
+    return gym.make(env_id, **kwargs)
+
+
+def _draws_body(env_id: str) -> bool:
+    """Whether ``env_id`` draws its body per episode (a FootfallMorphologyEnv)."""
+    from gymnasium.envs.registration import load_env_creator
+
+    from quadgym.envs.footfall_morphology_v0 import FootfallMorphologyEnv
+
+    creator = gym.spec(env_id).entry_point
+    creator = load_env_creator(creator) if isinstance(creator, str) else creator
+    return isinstance(creator, type) and issubclass(creator, FootfallMorphologyEnv)
+
+
+def _drawn_body_env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
+    """:func:`env_at` for an env that draws the body: every range pinned (a, a)."""
+    import inspect
+
+    from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION, FootfallMorphologyEnv
+
+    u = condition.speed
+    expected = STRIDE_RELATION(u)
+    if not math.isclose(condition.stride_length, expected, rel_tol=0.0, abs_tol=1e-9):
+        raise ValueError(
+            f"stride_length D' = {condition.stride_length} differs from {env_id}'s "
+            f"D'(U'_H) = {STRIDE_RELATION.intercept} + {STRIDE_RELATION.slope} U'_H = "
+            f"{expected} at U'_H = {u}: that env strides only by its relation"
+        )
+    defaults = inspect.signature(FootfallMorphologyEnv).parameters
+    kwargs = {
+        **env_kwargs,
+        "body_length": morphology.body_length,
+        "force_rate_coefficient": condition.force_rate_coefficient(morphology),
+    }
+    for name, label, value in (
+        ("fore_mass_range", "fore_mass m'_F", morphology.fore_mass),
+        ("hind_leg_range", "hind_leg_length l'_Hmax", morphology.hind_leg_length),
+        ("fore_leg_range", "fore_leg_length l'_Fmax", morphology.fore_leg_length),
+        ("speed_range", "speed U'_H", u),
+    ):
+        low, high = env_kwargs.get(name) or defaults[name].default
+        if not low <= value <= high:
+            raise ValueError(
+                f"{label} = {value} is outside the policy's trained {name} [{low}, {high}]"
+            )
+        kwargs[name] = (value, value)
     return gym.make(env_id, **kwargs)
 
 

@@ -1,5 +1,6 @@
 """The training subcommands: ``quadgym train`` trains a PPO policy, ``quadgym clone`` clones one
-from a stored study's optima, ``quadgym compare`` compares
+from a stored study's optima, ``quadgym loop`` alternates proposing, solving and cloning over a
+family of morphologies, ``quadgym compare`` compares
 a policy's warm starts with random multistart (at one condition, or with the cheap baselines
 over a speed sweep), ``quadgym evaluate`` runs a policy over speeds."""
 
@@ -124,6 +125,174 @@ def _clone(args) -> int:
     _, _, error = clone(config, demos, args.out, settings)
     print(f"cloned from {len(demos)} optima; mean squared error of the fit {error:.2e}")
     print(f"policy: {args.out}; its demonstrations: {args.out / 'demonstrations.csv'}")
+    return 0
+
+
+def _loop_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "loop",
+        help="rounds of policy proposals, solves and cloning over a family of morphologies",
+        description=(
+            "The optimiser teaching the proposer (quadgym.train.loop): each round the current "
+            "footfall-pattern policy proposes K warm starts at every training and held-out "
+            "condition, they are solved and polished, and a new policy is cloned from the best "
+            "valid optimum found so far at each training condition (never a held-out one). "
+            "Training conditions: --train-morphologies bodies by a seeded Latin hypercube over "
+            "m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, each at every "
+            "--train-speeds U'_H; all conditions stride by D' = 1.04 + 1.36 U'_H. Writes "
+            "DIR/loop.csv, .md and .png (per round and held-out condition: the best polished "
+            "warm J_tot, its relative gap to the reference, the solves to within 1 % of it), "
+            "TensorBoard scalars under DIR/tb, and DIR/round_<r>/ (stores, policies); a rerun "
+            "resumes."
+        ),
+    )
+    p.add_argument(
+        "--policy",
+        type=Path,
+        required=True,
+        help="round-0 policy folder (policy.zip, vecnormalize.pkl, config.yml) of 13-entry "
+        "footfall patterns, e.g. one trained or cloned on quadgym/FootfallMorphology-v0; its "
+        "env and network are the clones'",
+    )
+    p.add_argument("--rounds", type=int, default=3, help="rounds R")
+    p.add_argument("--warm", type=int, default=5, help="proposals K per condition and round")
+    p.add_argument(
+        "--polish",
+        type=int,
+        default=1,
+        help="re-solve this many of each condition's best solves per round (0: none; held-out "
+        "conditions also re-solve what their count to the reference needs)",
+    )
+    p.add_argument(
+        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+    )
+    p.add_argument(
+        "--train-morphologies", type=int, default=8, help="training bodies N (Latin hypercube)"
+    )
+    p.add_argument(
+        "--train-speeds", default="0.5,1.8", help="U'_H of every training body (comma list)"
+    )
+    p.add_argument(
+        "--heldout",
+        required=True,
+        help="held-out conditions, a semicolon list of mF,lH,lF,U (m'_F, l'_Hmax, l'_Fmax "
+        "[l_B], U'_H), e.g. '0.63,1.01,0.92,1.0;0.61,0.89,0.79,0.5'",
+    )
+    p.add_argument(
+        "--reference",
+        required=True,
+        help="reference J_tot per held-out condition, a semicolon list in --heldout's order, "
+        "each a number or a `quadgym solve` store or `quadgym compare` folder of that "
+        "condition (its best valid optimum, polished first)",
+    )
+    p.add_argument("--c1d", type=float, default=3e-3, help="c'_1D of every condition")
+    p.add_argument("--seed", type=int, default=0, help="seed of the Latin hypercube and clones")
+    p.add_argument("--episodes", type=int, default=4, help="clone: env episodes per optimum")
+    p.add_argument("--noise", type=float, default=0.1, help="clone: action noise [action units]")
+    p.add_argument("--epochs", type=int, default=2000, help="clone: full-batch Adam steps")
+    p.add_argument(
+        "--proposal-std",
+        type=float,
+        default=0.1,
+        help="clone: the policy's action standard deviation [action units]",
+    )
+    arguments.solver_arguments(p)
+    arguments.output_arguments(p, "runs/loop/morphologies", "loop folder")
+    p.set_defaults(func=_loop)
+
+
+def _heldout(text: str, c1d: float) -> list:
+    """--heldout as (Morphology, Condition) pairs striding by D'(U'_H) of the env."""
+    from quadgym.morphology import Morphology
+    from quadgym.train.loop import relation_condition
+
+    pairs = []
+    for item in text.split(";"):
+        try:
+            mf, lh, lf, u = (float(v) for v in item.split(","))
+        except ValueError:
+            raise ValueError(
+                f"--heldout must be a semicolon list of mF,lH,lF,U (four numbers each), got "
+                f"{item!r}"
+            ) from None
+        pairs.append((Morphology(mf, lh, lf), relation_condition(u, c1d)))
+    return pairs
+
+
+def _references(text: str, heldout: list) -> list[float]:
+    """--reference: a J_tot, or a stored study of the condition, per held-out condition."""
+    from quadgym.train.loop import store_reference
+
+    items = [item.strip() for item in text.split(";")]
+    if len(items) != len(heldout):
+        raise ValueError(
+            f"--reference must give {len(heldout)} entries (one per --heldout condition), got "
+            f"{len(items)}"
+        )
+    values = []
+    for item, (m, c) in zip(items, heldout, strict=True):
+        try:
+            values.append(float(item))
+        except ValueError:
+            if not Path(item).is_dir():
+                raise ValueError(
+                    f"--reference entries must be numbers or folders, got {item!r}"
+                ) from None
+            values.append(store_reference(item, m, c))
+    return values
+
+
+def _loop(args) -> int:
+    from quadgym.checks import check_count
+    from quadgym.optim.sweep import parse_list
+    from quadgym.train.clone import CloneSettings
+    from quadgym.train.loop import (
+        LoopSpec,
+        condition_key,
+        relation_condition,
+        run_loop,
+        training_morphologies,
+    )
+
+    for flag, value, low in (
+        ("--rounds", args.rounds, 1),
+        ("--warm", args.warm, 1),
+        ("--polish", args.polish, 0),
+        ("--polish-mesh", args.polish_mesh, 2),
+        ("--train-morphologies", args.train_morphologies, 1),
+        ("--seed", args.seed, 0),
+        ("--jobs", args.jobs, 1),
+    ):
+        check_count(flag, value, low)
+    speeds = parse_list("--train-speeds", args.train_speeds)
+    training = [
+        (m, relation_condition(u, args.c1d))
+        for m in training_morphologies(args.train_morphologies, args.seed)
+        for u in speeds
+    ]
+    heldout = _heldout(args.heldout, args.c1d)
+    references = _references(args.reference, heldout)
+    spec = LoopSpec(
+        training,
+        heldout,
+        {condition_key(m, c): j for (m, c), j in zip(heldout, references, strict=True)},
+        rounds=args.rounds,
+        warm=args.warm,
+        polish=args.polish,
+        polish_intervals=args.polish_mesh,
+        clone=CloneSettings(
+            episodes=args.episodes,
+            action_noise=args.noise,
+            epochs=args.epochs,
+            proposal_std=args.proposal_std,
+        ),
+        seed=args.seed,
+        **arguments.solver_options(args),
+    )
+    result = run_loop(spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress)
+    print(result.table())
+    print(f"table and figure: {args.out}/loop.csv, .md, .png; final policy: {result.policies[-1]}")
     return 0
 
 
@@ -314,8 +483,9 @@ def _evaluate(args) -> int:
 
 
 def add_commands(sub) -> None:
-    """Add train, clone, compare and evaluate to the subparsers ``sub``."""
+    """Add train, clone, loop, compare and evaluate to the subparsers ``sub``."""
     _train_parser(sub)
     _clone_parser(sub)
+    _loop_parser(sub)
     _compare_parser(sub)
     _evaluate_parser(sub)
