@@ -88,6 +88,15 @@ quadgym/FootfallAsymmetric-Malinois-v0:
     speed_weight: 30.0
     speed_range: [0.3, 2.8]
 
+# The same on a body drawn per episode (m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05 and
+# U'_H 0.3-2.8, the env's default ranges; D' = 1.04 + 1.36 U'_H): one proposer for any dog.
+quadgym/FootfallMorphology-v0:
+  <<: *footfall
+  n_timesteps: 300000
+  env_kwargs:
+    healthy_reward: 3.0
+    speed_weight: 30.0
+
 # Only for `quadgym train`, per env id: evaluate every eval_freq env steps (summed over the
 # envs) on n_eval_episodes episodes, checkpoint every checkpoint_freq env steps. The zoo's
 # equivalents are its flags --eval-freq, --eval-episodes and --save-freq.
@@ -108,3 +117,4 @@ quadgym_train:
   quadgym/Footfall-Dalmatian-v0: *footfall_only
   quadgym/Footfall-Malinois-v0: *footfall_only
   quadgym/FootfallAsymmetric-Malinois-v0: *footfall_only
+  quadgym/FootfallMorphology-v0: *footfall_only
