@@ -111,3 +111,32 @@ def test_clone_writes_a_policy_folder_and_refuses_to_overwrite(cloned):
 def test_clone_settings_refuse_bad_values(field, value):
     with pytest.raises(ValueError, match=field):
         CloneSettings(**{field: value})
+
+
+def test_the_shipped_clone_reproduces_its_proposals_and_its_optima_patterns():
+    """train/policies/malinois-clone (quadgym clone --study runs/malinois-study --speeds
+    0.425:2.675:0.25): proposals repeat under a seed, and its mean pattern at each speed it
+    was cloned at is that optimum's (demonstrations.csv)."""
+    import csv
+
+    from quadgym.morphology import PRESETS
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.policies import POLICIES
+    from quadgym.train.ppo import load_policy
+    from quadgym.train.propose import pattern_warm_starts
+
+    folder = POLICIES / "malinois-clone"
+    model, normalize, config = load_policy(folder)
+    case = PRESETS["malinois"]
+    rows = list(csv.DictReader((folder / "demonstrations.csv").open()))
+    assert len(rows) == 10
+    for row in rows[::3]:
+        env = env_at(
+            config.env_id, config.env_kwargs, case.morphology, case.condition(float(row["speed"]))
+        )
+        first, again = (pattern_warm_starts(model, env, 2, normalize=normalize) for _ in "ab")
+        for a, b in zip(first, again, strict=True):
+            np.testing.assert_array_equal(a.stride.force, b.stride.force)
+        mean = pattern_from_trajectory(first[0].stride)
+        for name in ("hind_lag", "pair_lag", "fore_lag", "duty_LH", "duty_RF"):
+            assert abs(getattr(mean, name) - float(row[name])) < 0.02, (row["speed"], name)

@@ -4,6 +4,14 @@ Each folder holds ``policy.zip`` (the stable-baselines3 model), ``vecnormalize.p
 observation statistics), ``config.yml`` (the resolved training configuration with the git
 revision that trained it) and ``evaluations.csv``. ``quadgym train`` retrains them. The
 Malinois policy is speed-conditioned (``speed_range`` in its config: U'_H in [0.4, 1.2]).
+
+``malinois-clone/`` is no PPO run: a policy of ``quadgym/FootfallAsymmetric-Malinois-v0``
+(footfall patterns of any gait, U'_H 0.3-2.8) cloned from the pseudo-global optima of the
+Malinois speed study at the 10 speeds 0.425, 0.675, ..., 2.675 (``quadgym clone --study
+runs/malinois-study --speeds 0.425:2.675:0.25``, :mod:`quadgym.train.clone`; its
+``demonstrations.csv`` lists them), so the 11 speeds 0.3, 0.55, ..., 2.8 of the comparison
+over speeds are ones it never saw. ``quadgym compare --policy train/policies/malinois-clone``
+uses it.
 """
 
 from __future__ import annotations
