@@ -232,6 +232,14 @@ def test_a_reference_is_read_from_a_stored_study_of_the_condition(tmp_path):
     ResultStore(store.root, "refined").write(solve_record(0, 0.305, refined_from=0.31))
     assert store_reference(tmp_path / "compare", m, c) == pytest.approx(0.305)
     assert store_reference(store.root) == pytest.approx(0.305)
+    # a stride given on the command line as 1.72 is the relation's 1.04 + 1.36 * 0.5
+    typed = ResultStore(tmp_path / "typed")
+    walk = relation_condition(0.5)
+    written = replace(walk, stride_length=1.72)
+    assert written.stride_length != walk.stride_length
+    typed.check_run(run_description(problem_job(m, written, typed.root)))
+    typed.write(solve_record(0, 0.3))
+    assert store_reference(typed.root, m, walk) == pytest.approx(0.3)
     with pytest.raises(ValueError, match="not the held-out"):
         store_reference(store.root, m, relation_condition(0.9))
     with pytest.raises(ValueError, match="holds no results store"):

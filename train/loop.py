@@ -177,7 +177,7 @@ def store_reference(
         if name == "morphology":  # l_B sets physical units only: any body length will do
             wanted.pop("body_length")
         given = {k: v for k, v in (stored.get(name) or {}).items() if k in wanted}
-        if given != wanted:
+        if given.keys() != wanted.keys() or not all(_same(given[k], wanted[k]) for k in wanted):
             raise ValueError(
                 f"reference {folder} solves {name} {stored.get(name)}, not the held-out "
                 f"condition's {wanted}"
@@ -186,6 +186,13 @@ def store_reference(
     if top is None:
         raise ValueError(f"reference {folder} has no valid solve")
     return top.cost_of_transport
+
+
+def _same(a, b) -> bool:
+    """Equal, numbers to a relative 1e-9 (a stride written as 1.72 is 1.04 + 1.36 * 0.5)."""
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+    return a == b
 
 
 def _plain(data: dict) -> dict:
