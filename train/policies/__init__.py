@@ -30,8 +30,15 @@ def shipped_policy(preset: str) -> Path:
     Raises:
         ValueError: if none is shipped for it (the message lists those that are).
     """
+    from quadgym.morphology import PRESETS
+
     folder = POLICIES / preset
-    if not (folder / "policy.zip").is_file():
+    if preset not in PRESETS or not (folder / "policy.zip").is_file():
         shipped = sorted(p.name for p in POLICIES.iterdir() if (p / "policy.zip").is_file())
-        raise ValueError(f"no policy shipped for preset {preset!r}; shipped: {shipped}")
+        presets = [name for name in shipped if name in PRESETS]
+        others = ", ".join(f"--policy {POLICIES / n}" for n in shipped if n not in PRESETS)
+        raise ValueError(
+            f"no policy shipped for preset {preset!r}; shipped: {presets}"
+            + (f" (and, where they apply: {others})" if others else "")
+        )
     return folder
