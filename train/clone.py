@@ -82,6 +82,15 @@ class Demonstration:
         """(13,) the pattern as an action of ``quadgym/FootfallAsymmetric-v0``."""
         return self.pattern.action()
 
+    def source(self) -> dict:
+        """Where it comes from: its condition (key), seed, U'_H and J_tot."""
+        return {
+            "condition": self.key,
+            "seed": self.seed,
+            "speed": self.speed,
+            "cost_of_transport": self.cost_of_transport,
+        }
+
 
 def _close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-6)
@@ -278,15 +287,7 @@ def clone(config: TrainConfig, demos, folder: str | Path, settings: CloneSetting
     config.write(
         folder / "config.yml",
         git_revision=git_revision(),
-        cloned_from=[
-            {
-                "key": d.key,
-                "seed": d.seed,
-                "speed": d.speed,
-                "cost_of_transport": d.cost_of_transport,
-            }
-            for d in demos
-        ],
+        cloned_from=[d.source() for d in demos],
         clone_settings=asdict(settings),
         clone_mean_squared_error=error,
         clone_samples=len(observations),
@@ -299,16 +300,7 @@ def clone(config: TrainConfig, demos, folder: str | Path, settings: CloneSetting
 
 def _write_demonstrations(path: Path, demos) -> None:
     """One row per demonstration: its condition, seed, J_tot and pattern entries."""
-    rows = [
-        {
-            "condition": d.key,
-            "seed": d.seed,
-            "speed": d.speed,
-            "cost_of_transport": d.cost_of_transport,
-            **asdict(d.pattern),
-        }
-        for d in demos
-    ]
+    rows = [{**d.source(), **asdict(d.pattern)} for d in demos]
     with path.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
