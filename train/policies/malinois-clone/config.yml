@@ -30,45 +30,45 @@ normalize:
 eval_freq: 4000
 n_eval_episodes: 1
 checkpoint_freq: 10000
-git_revision: 9d824be8372bdba5f7a0e112bef19eeea6080e3b
+git_revision: 202e9661360de988736cf696ef71734571343aea+dirty
 cloned_from:
-- key: malinois/U0.425_c1D3.0e-03
+- condition: malinois/U0.425_c1D3.0e-03
   seed: 1
   speed: 0.425
   cost_of_transport: 0.2253663242416854
-- key: malinois/U0.675_c1D3.0e-03
+- condition: malinois/U0.675_c1D3.0e-03
   seed: 2
   speed: 0.675
   cost_of_transport: 0.3780122672406287
-- key: malinois/U0.925_c1D3.0e-03
+- condition: malinois/U0.925_c1D3.0e-03
   seed: 23
   speed: 0.925
   cost_of_transport: 0.41142259910273105
-- key: malinois/U1.175_c1D3.0e-03
+- condition: malinois/U1.175_c1D3.0e-03
   seed: 14
   speed: 1.175
   cost_of_transport: 0.42345445564279427
-- key: malinois/U1.425_c1D3.0e-03
+- condition: malinois/U1.425_c1D3.0e-03
   seed: 18
   speed: 1.425
   cost_of_transport: 0.4405907983420132
-- key: malinois/U1.675_c1D3.0e-03
+- condition: malinois/U1.675_c1D3.0e-03
   seed: 6
   speed: 1.675
   cost_of_transport: 0.4601659675252047
-- key: malinois/U1.925_c1D3.0e-03
+- condition: malinois/U1.925_c1D3.0e-03
   seed: 2
   speed: 1.925
   cost_of_transport: 0.48315812360180344
-- key: malinois/U2.175_c1D3.0e-03
+- condition: malinois/U2.175_c1D3.0e-03
   seed: 2
   speed: 2.175
   cost_of_transport: 0.5238028142911648
-- key: malinois/U2.425_c1D3.0e-03
+- condition: malinois/U2.425_c1D3.0e-03
   seed: 9
   speed: 2.425
   cost_of_transport: 0.5493067763897128
-- key: malinois/U2.675_c1D3.0e-03
+- condition: malinois/U2.675_c1D3.0e-03
   seed: 9
   speed: 2.675
   cost_of_transport: 0.5633498596300617
