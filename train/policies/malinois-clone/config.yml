@@ -30,7 +30,7 @@ normalize:
 eval_freq: 4000
 n_eval_episodes: 1
 checkpoint_freq: 10000
-git_revision: 202e9661360de988736cf696ef71734571343aea+dirty
+git_revision: 0ba46d4e048176253928b5022472d81d74ac58d2
 cloned_from:
 - condition: malinois/U0.425_c1D3.0e-03
   seed: 1
