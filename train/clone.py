@@ -212,8 +212,8 @@ def demonstration_data(config: TrainConfig, demos, settings: CloneSettings):
         ValueError: if the env is not a footfall env of 13-entry patterns, or a demonstration's
             speed lies outside the policy's speed_range.
     """
-    from quadgym.envs.gait_generator import AsymmetricFootfallPattern
     from quadgym.train.evaluate import env_at
+    from quadgym.train.propose import proposes_patterns
 
     rng = np.random.default_rng(settings.seed)
     observations, labels = [], []
@@ -224,7 +224,7 @@ def demonstration_data(config: TrainConfig, demos, settings: CloneSettings):
             demo.trajectory.morphology,
             demo.trajectory.condition,
         )
-        if getattr(env.unwrapped, "pattern_type", None) is not AsymmetricFootfallPattern:
+        if not proposes_patterns(env):
             raise ValueError(f"{config.env_id} does not take AsymmetricFootfallPattern actions")
         target = demo.action()
         for episode in range(settings.episodes):

@@ -377,14 +377,13 @@ def policy_warm_starts(
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range,
             or the policy completes no usable stride there.
     """
-    from quadgym.envs.gait_generator import AsymmetricFootfallPattern
     from quadgym.train.evaluate import env_at
     from quadgym.train.ppo import load_policy
-    from quadgym.train.propose import pattern_warm_starts, warm_starts
+    from quadgym.train.propose import pattern_warm_starts, proposes_patterns, warm_starts
 
     model, normalize, config = loaded or load_policy(folder)
     env = env_at(config.env_id, config.env_kwargs, morphology, condition)
-    if getattr(env.unwrapped, "pattern_type", None) is AsymmetricFootfallPattern:
+    if proposes_patterns(env):
         proposals = pattern_warm_starts(model, env, count, normalize=normalize)
     else:
         proposals = warm_starts(model, env, count, normalize=normalize)

@@ -474,10 +474,10 @@ def _training_optima(spec: LoopSpec, out: Path, last: int) -> list[tuple[str, Pa
             seeds = range(json.loads(path.read_text())["proposals"])
             solves += [(root, x) for x in ResultStore(root).records() if x.seed in seeds]
             polished += [(root, x) for x in ResultStore(root, REFINED).records() if x.seed in seeds]
-        candidates = [p for p in polished if p[1].valid] or [s for s in solves if s[1].valid]
-        if candidates:
-            root, record = min(candidates, key=lambda p: p[1].cost_of_transport)
-            optima.append((key, root, record))
+        top = best([x for _, x in solves], [x for _, x in polished])
+        if top is not None:
+            root = next(root for root, x in (*polished, *solves) if x is top)
+            optima.append((key, root, top))
     return optima
 
 

@@ -28,7 +28,14 @@ from quadgym.optim.guess import Guess, guess_from_trajectory
 from quadgym.train.evaluate import PolicyRollout, rollout
 from quadgym.trajectory import Trajectory
 
-__all__ = ["Proposal", "pattern_warm_starts", "propose", "stride_windows", "warm_starts"]
+__all__ = [
+    "Proposal",
+    "pattern_warm_starts",
+    "proposes_patterns",
+    "propose",
+    "stride_windows",
+    "warm_starts",
+]
 
 
 @dataclass(frozen=True)
@@ -123,6 +130,15 @@ def warm_starts(policy, env, count: int, normalize=None, threshold: float = 0.01
             deterministic=seed == 0,
         )
     return proposals[:count]
+
+
+def proposes_patterns(env) -> bool:
+    """Whether ``env``'s actions are 13-entry footfall patterns of any gait
+    (:class:`~quadgym.envs.gait_generator.AsymmetricFootfallPattern`), which
+    :func:`pattern_warm_starts` proposes."""
+    from quadgym.envs.gait_generator import AsymmetricFootfallPattern
+
+    return getattr(env.unwrapped, "pattern_type", None) is AsymmetricFootfallPattern
 
 
 def pattern_warm_starts(
