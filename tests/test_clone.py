@@ -66,8 +66,25 @@ def test_demonstrations_take_each_conditions_valid_optimum(tmp_path):
 def test_demonstrations_refuse_a_speed_without_optimum(tmp_path):
     with pytest.raises(ValueError, match="no valid optimum at speeds"):
         demonstrations(_study(tmp_path), speeds=[2.0])
-    with pytest.raises(ValueError, match="holds no condition"):
+    with pytest.raises(ValueError, match="is no study: expected a `quadgym sweep` folder"):
         demonstrations(tmp_path / "empty")
+
+
+def test_one_results_store_is_a_study_of_its_optimum(tmp_path):
+    study = _study(tmp_path)
+    (demo,) = demonstrations(study / "conditions" / "dog" / "b")
+    sweep = {d.key: d for d in demonstrations(study)}["dog/b"]
+    assert (demo.seed, demo.cost_of_transport, demo.pattern) == (
+        sweep.seed,
+        sweep.cost_of_transport,
+        sweep.pattern,
+    )
+    empty = ResultStore(tmp_path / "empty")
+    empty.solves.mkdir(parents=True)
+    (empty.root / "run.json").write_text("{}")
+    empty.write(solve_record(0, 0.1, valid=False))
+    with pytest.raises(ValueError, match="holds no valid optimum"):
+        demonstrations(empty.root)
 
 
 def test_cloned_policy_proposes_the_optima_patterns(cloned):

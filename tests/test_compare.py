@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from solve_records import gait_summary, solve_record
 
-from quadgym.morphology import Morphology
+from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
 from quadgym.optim.solution_file import load_trajectory
@@ -118,14 +118,18 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
     assert [r.cost_of_transport for r in again] == [r.cost_of_transport for r in results]
 
 
-def test_compare_command_names_a_missing_policy(capsys):
+def test_compare_and_evaluate_name_a_missing_policy(capsys, tmp_path):
     from quadgym.app.cli import main
 
     with pytest.raises(SystemExit):
-        main(["compare", "--preset", "ridgeback_mix", "--random", "2", "--warm", "1"])
+        main(["evaluate", "--preset", "ridgeback_mix", "--out", str(tmp_path / "e")])
     err = capsys.readouterr().err
     assert "no policy shipped for preset 'ridgeback_mix'" in err
     assert "shipped: ['dalmatian', 'labrador', 'malinois']" in err
+    args = ["compare", "--random", "1", "--warm", "1", "--policy", str(tmp_path / "none")]
+    with pytest.raises(SystemExit):
+        main([*args, "--out", str(tmp_path / "c"), "--no-progress"])
+    assert "none is no policy folder: it lacks policy.zip" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err
@@ -192,8 +196,11 @@ def test_compare_warm_starts_runs_the_shipped_policy_through_the_library(tmp_pat
     [
         ({"random": 0}, "random must be an integer >= 1, got 0"),
         ({"warm": 1.5}, "warm must be an integer >= 1, got 1.5"),
-        ({"morphology": "ridgeback_mix"}, "no policy shipped for preset 'ridgeback_mix'"),
-        ({"morphology": Morphology(0.6, 0.9, 0.8)}, "needs both a condition and a policy"),
+        ({"morphology": Morphology(0.6, 0.9, 0.8)}, "condition is required with a custom"),
+        (
+            {"morphology": Morphology(0.45, 0.9, 0.8), "condition": Condition(0.5, 1.72)},
+            r"fore_mass m'_F = 0.45 is outside the policy's trained fore_mass_range",
+        ),
     ],
 )
 def test_compare_warm_starts_refuses_bad_arguments(tmp_path, kwargs, message):

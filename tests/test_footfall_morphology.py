@@ -180,6 +180,36 @@ def test_draws_stay_in_the_ranges_and_seeded_resets_repeat():
         np.testing.assert_array_equal(env.reset()[0], again.reset()[0])
 
 
+def test_a_stride_scale_range_draws_the_stride_length_about_the_relation():
+    """D' = s (1.04 + 1.36 U'_H) with s drawn in its range, observed, and the physics that of
+    the fixed-body env at that D'; the default range (1, 1) draws nothing extra."""
+    env = FootfallMorphologyEnv(stride_scale_range=(0.7, 1.1), speed_range=(0.5, 1.5))
+    scales = []
+    for seed in range(6):
+        obs, info = env.reset(seed=seed)
+        c = info["condition"]
+        scale = c["stride_length"] / STRIDE_RELATION(c["speed"])
+        assert 0.7 <= scale <= 1.1
+        assert obs[BLOCKS.slices()["stride_length"]][0] == c["stride_length"]
+        scales.append(scale)
+    assert len(set(np.round(scales, 12))) == 6
+    fixed = FootfallAsymmetricEnv(
+        morphology=env.morphology, speed=env.condition.speed, stride_length=c["stride_length"]
+    )
+    fixed.reset(seed=5)
+    np.testing.assert_array_equal(env.base.model.opt.timestep, fixed.base.model.opt.timestep)
+    action = np.linspace(-0.5, 0.5, 13).astype(np.float32)
+    a, reward_a, *_ = env.step(action)
+    b, reward_b, *_ = fixed.step(action)
+    np.testing.assert_array_equal(a[: b.size], b)
+    assert reward_a == reward_b
+    # a pinned scale of 1 is the env without the argument, draw for draw
+    plain, pinned = FootfallMorphologyEnv(), FootfallMorphologyEnv(stride_scale_range=(1, 1))
+    plain.reset(seed=3), pinned.reset(seed=3)
+    for _ in range(3):
+        np.testing.assert_array_equal(plain.reset()[0], pinned.reset()[0])
+
+
 def test_reset_options_set_the_body_and_speed():
     env = FootfallMorphologyEnv()
     dalmatian = PRESETS["dalmatian"].morphology
@@ -218,6 +248,7 @@ def test_the_id_is_registered_and_passes_check_env():
         ({"speed_range": 1.0}, r"speed_range must be a \(low, high\) pair"),
         ({"speed_range": None}, r"speed_range must be a \(low, high\) pair"),
         ({"hind_leg_range": (0.8, 0.9, 1.0)}, r"hind_leg_range must be a \(low, high\) pair"),
+        ({"stride_scale_range": (0.0, 1.0)}, r"stride_scale_range must satisfy 0 < low"),
         ({"body_length": 0.0}, r"body_length \(l_B, m\) must lie in \(0.0, 10.0\]"),
         ({"speed": 1.0}, "draws 'speed'"),
         ({"preset": "labrador"}, "draws 'preset'"),

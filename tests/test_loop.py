@@ -19,7 +19,7 @@ from solve_records import solve_record  # noqa: E402
 from quadgym.app.cli import main  # noqa: E402
 from quadgym.envs.footfall_asymmetric_v0 import FootfallAsymmetricEnv  # noqa: E402
 from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION  # noqa: E402
-from quadgym.morphology import Condition, Morphology  # noqa: E402
+from quadgym.morphology import PRESETS, Condition, Morphology  # noqa: E402
 from quadgym.optim.record import best  # noqa: E402
 from quadgym.optim.solve import SolverSettings  # noqa: E402
 from quadgym.optim.store import ResultStore  # noqa: E402
@@ -136,6 +136,17 @@ def test_the_next_policy_is_cloned_from_training_optima_only(looped):
     assert config.env_id == ENV
 
 
+def test_a_loop_folder_is_a_study_of_its_training_optima_only(looped):
+    from quadgym.train.clone import demonstrations
+
+    root, *_ = looped
+    with (root / "out" / "round_1" / "policy" / "demonstrations.csv").open() as fh:
+        cloned = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
+    demos = demonstrations(root / "out")
+    assert {d.key: d.cost_of_transport for d in demos} == pytest.approx(cloned)
+    assert HELDOUT_KEY not in {d.key for d in demos}
+
+
 def test_a_rerun_solves_and_clones_nothing(looped, monkeypatch):
     root, policy, result, _ = looped
     before = _records(root / "out")
@@ -174,10 +185,24 @@ def test_env_at_pins_a_drawn_body_to_the_condition():
     assert reward_a == reward_b
 
 
+def test_env_at_pins_a_stride_off_the_relation_within_the_trained_scale():
+    """The Dalmatian strides at 0.77 times the relation: a policy trained over stride scales
+    0.7-1.1 is pinned to its D' (1.21); one trained on the relation alone refuses it."""
+    dalmatian = PRESETS["dalmatian"]
+    condition = dalmatian.condition(dalmatian.speed)
+    env = env_at(ENV, {"stride_scale_range": (0.7, 1.1)}, dalmatian.morphology, condition)
+    obs, _ = env.reset(seed=0)
+    assert math.isclose(env.unwrapped.condition.stride_length, 1.21, rel_tol=1e-12)
+    assert math.isclose(obs[-1], 1.21, rel_tol=1e-12)
+    assert env.unwrapped.morphology == dalmatian.morphology
+    with pytest.raises(ValueError, match=r"0.77.. times .*stride_scale_range \[1.0, 1.0\]"):
+        env_at(ENV, {}, dalmatian.morphology, condition)
+
+
 @pytest.mark.parametrize(
     ("morphology", "condition", "message"),
     [
-        (Morphology(0.62, 0.9, 0.8), Condition(0.8, 2.0), "differs from .* D'\\(U'_H\\)"),
+        (Morphology(0.62, 0.9, 0.8), Condition(0.8, 2.0), r"0.9398 times .*stride_scale_range"),
         (Morphology(0.50, 0.9, 0.8), relation_condition(0.8), "fore_mass_range"),
         (Morphology(0.62, 0.9, 0.8), relation_condition(3.0), "speed_range"),
     ],
@@ -258,6 +283,8 @@ def test_run_loop_refuses_a_folder_without_a_policy(tmp_path):
         (["--heldout", "0.6,0.9,0.8"], "--heldout must be a semicolon list"),
         (["--reference", "0.3;0.4"], "--reference must give 1 entries"),
         (["--train-speeds", "fast"], "--train-speeds"),
+        (["--train-stride-scales", "0"], "--train-stride-scales"),
+        (["--heldout", "0.6,0.9,0.8,1.0,2.0,3"], "four or five numbers each"),
     ],
 )
 def test_loop_command_refuses_bad_input(tmp_path, capsys, argv, message):

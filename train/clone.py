@@ -6,7 +6,8 @@ speed-conditioned policy walks in diagonal couplets where the optimum is a later
 walk. Cloning puts the optimiser's answers into the policy instead:
 
 1. **Demonstrations** (:func:`demonstrations`): at each condition of a stored study (a
-   ``quadgym sweep`` folder) its pseudo-global optimum (:func:`quadgym.optim.record.best`: the
+   ``quadgym sweep`` folder, the training conditions of a ``quadgym loop`` folder, or one
+   ``quadgym solve`` store) its pseudo-global optimum (:func:`quadgym.optim.record.best`: the
    valid polished re-solve of lowest J_tot, else the valid multistart solve), read as the
    footfall pattern it shows (:func:`quadgym.envs.pattern_fit.pattern_from_trajectory`) and so
    as the env's action, its forelimbs labelled by the paper's left/right transformation
@@ -96,35 +97,59 @@ def _close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-6)
 
 
-def demonstrations(study: str | Path, speeds=None, threshold: float = 0.01):
-    """The pseudo-global optimum of each condition of ``study`` as a :class:`Demonstration`.
+def demonstrations(source: str | Path, speeds=None, threshold: float = 0.01):
+    """The optima of a stored study as :class:`Demonstration` objects, sorted by speed.
 
     Args:
-        study: a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``refined``).
+        source: one of
+            - a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``refined``): each
+              condition's pseudo-global optimum;
+            - a ``quadgym loop`` folder (``loop.json``): each training condition's best optimum
+              over the rounds (:func:`quadgym.train.loop.training_optima`); held-out conditions
+              never;
+            - a results store (a ``quadgym solve`` folder: ``run.json``, ``solves``,
+              ``refined``): its pseudo-global optimum.
         speeds: only the conditions at these U'_H (None: every condition).
         threshold: contact threshold of the pattern's footfalls [m g].
 
     Raises:
-        ValueError: if ``study`` holds no condition, or a wanted speed has no valid optimum.
+        ValueError: if ``source`` is none of these or holds no valid optimum, or a wanted speed
+            has no valid optimum.
     """
-    roots = sorted(p.parent for p in (Path(study) / CONDITIONS).glob("**/run.json"))
-    if not roots:
-        raise ValueError(f"study {study} holds no condition (no {CONDITIONS}/**/run.json)")
-    found = []
-    for root in roots:
-        optimum = best(ResultStore(root).records(), ResultStore(root, REFINED).records())
-        if optimum is None:
-            continue
-        key = str(root.relative_to(Path(study) / CONDITIONS))
-        demo = demonstration_from_record(root, optimum, key, threshold)
-        if speeds is not None and not any(_close(demo.speed, s) for s in speeds):
-            continue
-        found.append(demo)
+    optima = _optima(Path(source))
+    found = [demonstration_from_record(root, rec, key, threshold) for key, root, rec in optima]
     if speeds is not None:
+        found = [d for d in found if any(_close(d.speed, s) for s in speeds)]
         missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
         if missing:
-            raise ValueError(f"study {study} has no valid optimum at speeds {missing}")
+            raise ValueError(f"study {source} has no valid optimum at speeds {missing}")
+    if not found:
+        raise ValueError(f"study {source} holds no valid optimum")
     return sorted(found, key=lambda d: d.speed)
+
+
+def _optima(source: Path) -> list:
+    """(key, store, record) of each optimum of ``source`` (see :func:`demonstrations`)."""
+    if (source / "loop.json").is_file():
+        from quadgym.train.loop import training_optima
+
+        return training_optima(source)
+    roots = sorted(p.parent for p in (source / CONDITIONS).glob("**/run.json"))
+    if not roots and (source / "run.json").is_file():
+        roots, keys = [source], [str(source)]
+    else:
+        keys = [str(root.relative_to(source / CONDITIONS)) for root in roots]
+    if not roots:
+        raise ValueError(
+            f"{source} is no study: expected a `quadgym sweep` folder ({CONDITIONS}/**/run.json), "
+            "a `quadgym loop` folder (loop.json) or a results store (run.json)"
+        )
+    optima = []
+    for key, root in zip(keys, roots, strict=True):
+        optimum = best(ResultStore(root).records(), ResultStore(root, REFINED).records())
+        if optimum is not None:
+            optima.append((key, root, optimum))
+    return optima
 
 
 def demonstration_from_record(

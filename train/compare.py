@@ -299,30 +299,26 @@ def compare_warm_starts(
         condition: the condition; default: the preset's measured one (required with a custom
             ``Morphology``).
         policy: a trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default:
-            the shipped policy of the preset (``quadgym.train.policies``).
+            :func:`quadgym.train.policies.default_policy` (the preset's shipped policy where it
+            was trained at the condition, else the shipped general proposer).
         random, warm: random guesses N >= 1 and warm starts K >= 1.
         polish: re-solve this many of each method's best solves on 48 intervals (0: none).
         out, jobs, settings, tolerances, contact_threshold, progress: as for
             :func:`quadgym.optim.gait_search.find_optimal_gait`.
 
     Raises:
-        ValueError: on a bad count, a custom morphology without ``policy``, or a policy that
-            completes no usable stride at the condition.
+        ValueError: on a bad count, a condition outside the policy's trained ranges, or a
+            policy that completes no usable stride at the condition.
     """
-    from quadgym.train.policies import shipped_policy
+    from quadgym.train.policies import default_policy
 
     for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
         check_count(name, value, low)
-    if isinstance(morphology, str):
-        folder = Path(policy) if policy is not None else shipped_policy(morphology)
-    elif policy is None:
-        raise ValueError("a custom Morphology needs both a condition and a policy folder")
-    else:
-        folder = Path(policy)
     template = problem_job(
         morphology, condition, Path(out) / "random", settings, tolerances, contact_threshold
     )
     morphology, condition = template.morphology, template.condition
+    folder = Path(policy) if policy is not None else default_policy(morphology, condition)
     policy_starts = policy_warm_starts(folder, morphology, condition, warm)
     results = compare(
         template,

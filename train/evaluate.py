@@ -64,7 +64,8 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range;
             for an env that draws the body, if a body value or the speed lies outside the
             policy's trained range, or the condition's stride length is not the env's
-            D'(U'_H) (:data:`~quadgym.envs.footfall_morphology_v0.STRIDE_RELATION`).
+            D'(U'_H) (:data:`~quadgym.envs.footfall_morphology_v0.STRIDE_RELATION`) times a
+            stride scale in the policy's trained ``stride_scale_range``.
     """
     if _draws_body(env_id):
         return _drawn_body_env_at(env_id, env_kwargs, morphology, condition)
@@ -105,16 +106,19 @@ def _drawn_body_env_at(env_id: str, env_kwargs: dict, morphology, condition) -> 
     from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION, FootfallMorphologyEnv
 
     u = condition.speed
-    expected = STRIDE_RELATION(u)
-    if not math.isclose(condition.stride_length, expected, rel_tol=0.0, abs_tol=1e-9):
-        raise ValueError(
-            f"stride_length D' = {condition.stride_length} differs from {env_id}'s "
-            f"D'(U'_H) = {STRIDE_RELATION.intercept} + {STRIDE_RELATION.slope} U'_H = "
-            f"{expected} at U'_H = {u}: that env strides only by its relation"
-        )
     defaults = inspect.signature(FootfallMorphologyEnv).parameters
+    scale = condition.stride_length / STRIDE_RELATION(u)
+    low, high = env_kwargs.get("stride_scale_range") or defaults["stride_scale_range"].default
+    if not low - 1e-9 <= scale <= high + 1e-9:
+        raise ValueError(
+            f"stride_length D' = {condition.stride_length} is {scale:.4g} times {env_id}'s "
+            f"relation D'(U'_H) = {STRIDE_RELATION.intercept} + {STRIDE_RELATION.slope} U'_H = "
+            f"{STRIDE_RELATION(u):.4g} at U'_H = {u}, outside the policy's trained "
+            f"stride_scale_range [{low}, {high}]"
+        )
     kwargs = {
         **env_kwargs,
+        "stride_scale_range": (scale, scale),
         "body_length": morphology.body_length,
         "force_rate_coefficient": condition.force_rate_coefficient(morphology),
     }

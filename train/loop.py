@@ -80,6 +80,7 @@ __all__ = [
     "run_loop",
     "store_reference",
     "training_morphologies",
+    "training_optima",
 ]
 
 #: The ranges training morphologies are drawn from (those of quadgym/FootfallMorphology-v0's
@@ -100,12 +101,17 @@ def _stride_relation():
 
 
 def relation_condition(
-    speed: float, force_rate_coefficient_dalmatian: float = DALMATIAN_FORCE_RATE_COEFFICIENT
+    speed: float,
+    force_rate_coefficient_dalmatian: float = DALMATIAN_FORCE_RATE_COEFFICIENT,
+    stride_scale: float = 1.0,
 ) -> Condition:
-    """The condition at U'_H = ``speed`` striding by D' = 1.04 + 1.36 U'_H [l_B], the relation
-    of ``quadgym/FootfallMorphology-v0``, with c'_1D = ``force_rate_coefficient_dalmatian``."""
+    """The condition at U'_H = ``speed`` striding by ``stride_scale`` times D' = 1.04 + 1.36
+    U'_H [l_B], the relation of ``quadgym/FootfallMorphology-v0``, with c'_1D =
+    ``force_rate_coefficient_dalmatian``."""
+    if not (math.isfinite(stride_scale) and stride_scale > 0):
+        raise ValueError(f"stride_scale must be > 0, got {stride_scale}")
     relation = _stride_relation()
-    return Condition(speed, relation(speed), force_rate_coefficient_dalmatian)
+    return Condition(speed, stride_scale * relation(speed), force_rate_coefficient_dalmatian)
 
 
 def training_morphologies(
@@ -460,11 +466,29 @@ def _polish(spec: LoopSpec, job: Job, records, reference: float | None, jobs: in
     return {s: r for s, r in refined.items() if s in seeds}
 
 
-def _training_optima(spec: LoopSpec, out: Path, last: int) -> list[tuple[str, Path, SolveRecord]]:
+def training_optima(
+    out: str | Path, keys: Sequence[str] | None = None, last: int | None = None
+) -> list[tuple[str, Path, SolveRecord]]:
     """(key, store, record) of each training condition's best valid optimum in rounds
-    0 .. ``last`` (polished re-solves first, as :func:`best`; ties: the earlier round)."""
+    0 .. ``last`` of the loop in ``out`` (polished re-solves first, as :func:`best`; ties: the
+    earlier round); conditions without a valid optimum are left out.
+
+    Args:
+        out: a ``quadgym loop`` folder.
+        keys: the training conditions' keys (default: those of ``out/loop.json``); held-out
+            conditions are never among them.
+        last: the last round read (default: every round stored).
+    """
+    out = Path(out)
+    if keys is None:
+        path = out / "loop.json"
+        if not path.is_file():
+            raise ValueError(f"{out} is no loop folder (no loop.json)")
+        keys = [pair["key"] for pair in json.loads(path.read_text())["training"]]
+    if last is None:
+        last = max((int(p.name.split("_")[1]) for p in out.glob("round_*")), default=-1)
     optima = []
-    for key in spec.training_keys():
+    for key in keys:
         solves, polished = [], []
         for r in range(last + 1):
             root = out / f"round_{r}" / key
@@ -665,7 +689,7 @@ def run_loop(
                     bar.set_postfix_str(f"condition {i + 1}/{len(points)}")
                     outcomes.append(_round_at(spec, out, r, policies[-1], point, loader, jobs))
                 bar.set_postfix_str("cloning")
-                optima = _training_optima(spec, out, r)
+                optima = training_optima(out, spec.training_keys(), r)
                 policies.append(_clone_next(spec, out, r, config, optima))
                 mine = [replace(o.row, demonstrations=len(optima)) for o in outcomes if o.row]
                 rows += mine

@@ -176,8 +176,16 @@ def load_policy(folder: str | Path):
     Returns:
         (model, normalize, config): use ``normalize.normalize_obs`` on observations, or pass it
         to :func:`quadgym.train.evaluate.rollout`.
+
+    Raises:
+        ValueError: if ``folder`` lacks one of policy.zip, vecnormalize.pkl and config.yml.
     """
     folder = Path(folder)
+    missing = [
+        n for n in ("policy.zip", "vecnormalize.pkl", "config.yml") if not (folder / n).is_file()
+    ]
+    if missing:
+        raise ValueError(f"{folder} is no policy folder: it lacks {', '.join(missing)}")
     config = TrainConfig.read(folder / "config.yml")
     env = make_vec_env(config.env_id, n_envs=1, env_kwargs=config.env_kwargs)
     normalize = VecNormalize.load(str(folder / "vecnormalize.pkl"), env)

@@ -88,7 +88,8 @@ class SweepComparisonSpec:
             (``sweep.guesses``, seeds 0 ..), polishing count and mesh, solver settings,
             tolerances and contact threshold (:class:`quadgym.optim.sweep.SweepSpec`).
         warm: solves K of every method per speed, >= 1 (at most N).
-        policy: trained policy folder; None: the preset's shipped policy, if any.
+        policy: trained policy folder; None: :func:`quadgym.train.policies.default_policy` of the
+            sweep's morphology (the preset's shipped policy, else the general proposer).
         reference: a ``quadgym sweep`` folder to read random solves from; None: none.
     """
 
@@ -186,11 +187,11 @@ def _random(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
 
 
 def _policy_folder(spec: SweepComparisonSpec) -> Path:
-    from quadgym.train.policies import shipped_policy
+    from quadgym.train.policies import default_policy
 
     if spec.policy is not None:
         return Path(spec.policy).resolve()
-    return shipped_policy(spec.points[0].preset)
+    return default_policy(spec.points[0].morphology)
 
 
 def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None:
@@ -426,7 +427,8 @@ def compare_sweep(
         warm: solves K per speed of every other method, in [1, N].
         polish: re-solve at least this many of each method's best solves, >= 1, on
             ``polish_intervals`` mesh intervals (>= 2).
-        policy: trained policy folder; default: the preset's shipped policy.
+        policy: trained policy folder; default: the preset's shipped policy for a preset's body,
+            else the shipped general proposer (:func:`quadgym.train.policies.default_policy`).
         reference: a ``quadgym sweep`` folder of the same problem and settings whose random
             solves are read instead of solved.
         out: the comparison folder; a rerun resumes.

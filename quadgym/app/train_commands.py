@@ -68,22 +68,29 @@ def _clone_parser(sub) -> None:
     p = arguments.command(
         sub,
         "clone",
-        help="clone a footfall-pattern policy from the optima of a stored study",
+        help="clone a footfall-pattern policy from the optima of stored studies",
         description=(
-            "Behaviour cloning (quadgym.train.clone): each condition's pseudo-global optimum in a "
-            "`quadgym sweep` folder, read as the footfall pattern it shows, becomes the label of "
+            "Behaviour cloning (quadgym.train.clone): each condition's pseudo-global optimum in "
+            "the studies, read as the footfall pattern it shows, becomes the label of "
             "every observation of the env stepped at that condition with that pattern plus "
             "noise; a PPO MlpPolicy's mean is fitted to the labels. Writes policy.zip, "
             "vecnormalize.pkl, config.yml and demonstrations.csv to --out, a policy folder that "
             "`quadgym compare --policy` and `quadgym evaluate` take."
         ),
     )
-    p.add_argument("--study", type=Path, required=True, help="a `quadgym sweep` folder")
+    p.add_argument(
+        "--study",
+        type=Path,
+        nargs="+",
+        required=True,
+        help="one or more studies: `quadgym sweep` folders (each condition), `quadgym loop` "
+        "folders (each training condition, never a held-out one) or `quadgym solve` folders",
+    )
     p.add_argument(
         "--speeds",
         default=None,
-        help="clone from the study's optima at these U'_H only (comma list or start:stop:step; "
-        "default: every condition)",
+        help="clone from the studies' optima at these U'_H only (comma list or start:stop:step; "
+        "default: every condition; each study must hold each speed)",
     )
     p.add_argument(
         "--env",
@@ -121,7 +128,7 @@ def _clone(args) -> int:
     )
     config = load_config(args.env, args.hyperparams or DEFAULT_HYPERPARAMS, seed=args.seed)
     speeds = None if args.speeds is None else parse_speeds(args.speeds)
-    demos = demonstrations(args.study, speeds)
+    demos = [d for study in args.study for d in demonstrations(study, speeds)]
     _, _, error = clone(config, demos, args.out, settings)
     print(f"cloned from {len(demos)} optima; mean squared error of the fit {error:.2e}")
     print(f"policy: {args.out}; its demonstrations: {args.out / 'demonstrations.csv'}")
@@ -174,10 +181,17 @@ def _loop_parser(sub) -> None:
         "--train-speeds", default="0.5,1.8", help="U'_H of every training body (comma list)"
     )
     p.add_argument(
+        "--train-stride-scales",
+        default="1",
+        help="stride scales s of every training body and speed, D' = s (1.04 + 1.36 U'_H) "
+        "(comma list; the round-0 policy's stride_scale_range must hold them)",
+    )
+    p.add_argument(
         "--heldout",
         required=True,
         help="held-out conditions, a semicolon list of mF,lH,lF,U (m'_F, l'_Hmax, l'_Fmax "
-        "[l_B], U'_H), e.g. '0.63,1.01,0.92,1.0;0.61,0.89,0.79,0.5'",
+        "[l_B], U'_H) striding by the relation, or mF,lH,lF,U,D with the stride length D' "
+        "[l_B], e.g. '0.63,1.01,0.92,1.0;0.61,0.89,0.79,0.39,1.21'",
     )
     p.add_argument(
         "--reference",
@@ -203,20 +217,25 @@ def _loop_parser(sub) -> None:
 
 
 def _heldout(text: str, c1d: float) -> list:
-    """--heldout as (Morphology, Condition) pairs striding by D'(U'_H) of the env."""
-    from quadgym.morphology import Morphology
+    """--heldout as (Morphology, Condition) pairs, striding by D'(U'_H) of the env unless a
+    fifth number gives D'."""
+    from quadgym.morphology import Condition, Morphology
     from quadgym.train.loop import relation_condition
 
     pairs = []
     for item in text.split(";"):
         try:
-            mf, lh, lf, u = (float(v) for v in item.split(","))
+            values = [float(v) for v in item.split(",")]
+            if len(values) not in (4, 5):
+                raise ValueError
         except ValueError:
             raise ValueError(
-                f"--heldout must be a semicolon list of mF,lH,lF,U (four numbers each), got "
-                f"{item!r}"
+                f"--heldout must be a semicolon list of mF,lH,lF,U or mF,lH,lF,U,D (four or "
+                f"five numbers each), got {item!r}"
             ) from None
-        pairs.append((Morphology(mf, lh, lf), relation_condition(u, c1d)))
+        mf, lh, lf, u = values[:4]
+        condition = relation_condition(u, c1d) if len(values) == 4 else Condition(u, values[4], c1d)
+        pairs.append((Morphology(mf, lh, lf), condition))
     return pairs
 
 
@@ -244,7 +263,7 @@ def _references(text: str, heldout: list) -> list[float]:
 
 
 def _loop(args) -> int:
-    from quadgym.checks import check_count
+    from quadgym.checks import check_count, check_range
     from quadgym.optim.sweep import parse_list
     from quadgym.train.clone import CloneSettings
     from quadgym.train.loop import (
@@ -266,10 +285,14 @@ def _loop(args) -> int:
     ):
         check_count(flag, value, low)
     speeds = parse_list("--train-speeds", args.train_speeds)
+    scales = parse_list("--train-stride-scales", args.train_stride_scales)
+    for scale in scales:
+        check_range("--train-stride-scales", scale, 0.0, 5.0)
     training = [
-        (m, relation_condition(u, args.c1d))
+        (m, relation_condition(u, args.c1d, s))
         for m in training_morphologies(args.train_morphologies, args.seed)
         for u in speeds
+        for s in scales
     ]
     heldout = _heldout(args.heldout, args.c1d)
     references = _references(args.reference, heldout)
@@ -341,7 +364,10 @@ def _compare_parser(sub) -> None:
         type=Path,
         default=None,
         help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default: the "
-        "shipped policy of the preset, train/policies/<preset>",
+        "preset's shipped policy, train/policies/<preset>, where it was trained at the "
+        "condition, else the shipped general proposer, train/policies/general (any body in "
+        "m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, "
+        "D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
     )
     arguments.solver_arguments(p)
     arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
@@ -360,13 +386,12 @@ def _compare(args) -> int:
     if args.reference is not None:
         raise ValueError("--reference needs --speeds (a stored sweep over speeds)")
     from quadgym.train.compare import compare_warm_starts
-    from quadgym.train.policies import shipped_policy
 
     morph, cond = arguments.problem(args)
     comparison = compare_warm_starts(
         morph,
         cond,
-        policy=args.policy or shipped_policy(args.preset),
+        policy=args.policy,
         random=args.random,
         warm=args.warm,
         polish=args.polish,

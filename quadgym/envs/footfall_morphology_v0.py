@@ -19,7 +19,8 @@ from quadgym.morphology import PRESETS, Morphology
 __all__ = ["MORPHOLOGY_EXTRAS", "STRIDE_RELATION", "FootfallMorphologyEnv"]
 
 #: D'(U'_H) = 1.04 + 1.36 U'_H [l_B], the Belgian Malinois's stride relation (Table 2), the
-#: one relation the study gives as a function of speed: every drawn body strides by it.
+#: one relation the study gives as a function of speed: every drawn body strides by it, times
+#: the episode's stride scale (``stride_scale_range``, default 1).
 STRIDE_RELATION = PRESETS["malinois"].stride
 
 #: What FootfallMorphologyEnv appends to FootfallAsymmetricEnv's speed-conditioned observation:
@@ -30,7 +31,9 @@ MORPHOLOGY_EXTRAS = ObservationStructure(
         ObservationBlock("fore_mass", 1, "fore mass fraction m'_F", "1", 1.0),
         ObservationBlock("hind_leg_length", 1, "hind leg length l'_Hmax", "l_B", 5.0),
         ObservationBlock("fore_leg_length", 1, "fore leg length l'_Fmax", "l_B", 5.0),
-        ObservationBlock("stride_length", 1, "stride length D' = 1.04 + 1.36 U'_H", "l_B", 20.0),
+        ObservationBlock(
+            "stride_length", 1, "stride length D' = s (1.04 + 1.36 U'_H)", "l_B", 20.0
+        ),
     )
 )
 
@@ -55,8 +58,10 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     force-profile generator, action, rewards), speed-conditioned as with its ``speed_range``,
     whose body changes between episodes too: each reset draws the fore mass fraction m'_F and
     the leg lengths l'_Hmax and l'_Fmax uniformly from their ranges, the target speed U'_H
-    from ``speed_range``, sets the stride length by the Malinois's relation
-    D' = 1.04 + 1.36 U'_H (:data:`STRIDE_RELATION`; Table 2), and rebuilds the MuJoCo model
+    from ``speed_range``, sets the stride length by the Malinois's relation times a stride
+    scale s, D' = s (1.04 + 1.36 U'_H) (:data:`STRIDE_RELATION`; Table 2; s = 1 unless
+    ``stride_scale_range`` is given, e.g. to cover dogs that stride shorter: the Dalmatian's
+    and the Labrador's measured D' are 0.77 times the relation's), and rebuilds the MuJoCo model
     and the QuadrupedEnv for that morphology and condition. The policy observes the body and
     the task, so one policy proposes footfall patterns for any dog in the ranges (the
     defaults hold the four Table 2 dogs' proportions). A step is bit for bit that of
@@ -83,7 +88,7 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     | 48    | fore_mass       | fore mass fraction m'_F                       | 1    | [0, 1]  |
     | 49    | hind_leg_length | hind leg length l'_Hmax                       | l_B  | [0, 5]  |
     | 50    | fore_leg_length | fore leg length l'_Fmax                       | l_B  | [0, 5]  |
-    | 51    | stride_length   | stride length D' = 1.04 + 1.36 U'_H           | l_B  | [0, 20] |
+    | 51    | stride_length   | stride length D' = s (1.04 + 1.36 U'_H)       | l_B  | [0, 20] |
 
     ## Rewards
     As FootfallEnv's, per stride, in the drawn body's normalised units (J per D', distance
@@ -119,6 +124,9 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     - ``hind_leg_range``: (low, high) of l'_Hmax [l_B], in (0.05, 5]; default (0.80, 1.10).
     - ``fore_leg_range``: (low, high) of l'_Fmax [l_B], in (0.05, 5]; default (0.70, 1.05).
     - ``speed_range``: (low, high) of U'_H, in (0, 10]; default (0.3, 2.8).
+    - ``stride_scale_range``: (low, high) of the stride scale s, in (0, 5]; default (1, 1),
+      the relation itself. A pinned range draws nothing, so the default's draws are those
+      of the env before this argument existed.
     - ``body_length``: l_B [m] of every drawn body, in (0, 10]; default 1. It sets physical
       units only (MuJoCo's scale, T in seconds, ``render_fps``).
 
@@ -129,7 +137,7 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     ``morphology``, ``speed`` and ``stride_length`` are drawn, not given.
 
     ## Version history
-    - v0: first version.
+    - v0: first version; ``stride_scale_range`` added later (its default changes nothing).
     """
 
     def __init__(
@@ -138,6 +146,7 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
         hind_leg_range: tuple[float, float] = (0.80, 1.10),
         fore_leg_range: tuple[float, float] = (0.70, 1.05),
         speed_range: tuple[float, float] = (0.3, 2.8),
+        stride_scale_range: tuple[float, float] = (1.0, 1.0),
         body_length: float = 1.0,
         **footfall_kwargs,
     ):
@@ -158,6 +167,10 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
         self.fore_mass_range = self.ranges["fore_mass"]
         self.hind_leg_range = self.ranges["hind_leg_length"]
         self.fore_leg_range = self.ranges["fore_leg_length"]
+        self.stride_scale_range = _check_range(
+            "stride_scale_range", stride_scale_range, 0.0, 5.0, True, False
+        )
+        self._stride_scale = self.stride_scale_range[0]
         # the middle of the ranges until the first reset draws a body
         self._body = Morphology(
             *(sum(self.ranges[f]) / 2 for f in ("fore_mass", "hind_leg_length", "fore_leg_length")),
@@ -174,7 +187,8 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
 
     def _build(self, speed: float | None) -> None:
         """(Re)build the QuadrupedEnv at the current body and target speed ``speed``."""
-        self._base_kwargs.update(morphology=self._body, stride_length=STRIDE_RELATION(speed))
+        stride = self._stride_scale * STRIDE_RELATION(speed)
+        self._base_kwargs.update(morphology=self._body, stride_length=stride)
         super()._build(speed)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -199,8 +213,14 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
             drawn["fore_leg_length"],
             self._body.body_length,
         )
-        if body != self.morphology or drawn["speed"] != self.condition.speed:
-            self._body = body
+        low, high = self.stride_scale_range
+        scale = float(self.np_random.uniform(low, high)) if high > low else low
+        if (
+            body != self.morphology
+            or drawn["speed"] != self.condition.speed
+            or scale != self._stride_scale
+        ):
+            self._body, self._stride_scale = body, scale
             self._build(drawn["speed"])
         if noise is not None:
             options = self.generator.start_state(self.reset_pattern, noise)

@@ -96,6 +96,9 @@ quadgym/FootfallMorphology-v0:
   env_kwargs:
     healthy_reward: 3.0
     speed_weight: 30.0
+    # D' = s (1.04 + 1.36 U'_H) with s in this range: the Dalmatian's, Labrador's and
+    # Ridgeback mix's measured strides are 0.77-0.87 times the relation
+    stride_scale_range: [0.7, 1.2]
 
 # Only for `quadgym train`, per env id: evaluate every eval_freq env steps (summed over the
 # envs) on n_eval_episodes episodes, checkpoint every checkpoint_freq env steps. The zoo's

@@ -18,10 +18,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["POLICIES", "shipped_policy"]
+__all__ = ["GENERAL", "POLICIES", "default_policy", "shipped_policy"]
 
 #: The folder holding the shipped policies.
 POLICIES = Path(__file__).parent
+#: The shipped general proposer's folder: a policy of any dog in its ranges.
+GENERAL = POLICIES / "general"
 
 
 def shipped_policy(preset: str) -> Path:
@@ -42,3 +44,46 @@ def shipped_policy(preset: str) -> Path:
             + (f" (and, where they apply: {others})" if others else "")
         )
     return folder
+
+
+def _preset_policy_applies(name: str, condition) -> bool:
+    """Whether the shipped policy of preset ``name`` was trained at ``condition``: the
+    preset's speed (or a speed in its ``speed_range``) and the preset's stride there."""
+    import math
+
+    from quadgym.morphology import PRESETS
+    from quadgym.train.config import TrainConfig
+
+    case = PRESETS[name]
+    config = TrainConfig.read(POLICIES / name / "config.yml")
+    u = condition.speed
+    if config.env_kwargs.get("speed_range") is None:
+        trained = math.isclose(u, case.speed, rel_tol=0.0, abs_tol=1e-9)
+    else:
+        low, high = config.env_kwargs["speed_range"]
+        trained = low <= u <= high
+    return trained and math.isclose(condition.stride_length, case.stride(u), abs_tol=1e-9)
+
+
+def default_policy(morphology, condition=None) -> Path:
+    """The shipped policy that proposes at ``morphology`` and ``condition``.
+
+    The policy of the Table 2 preset whose morphology ``morphology`` is, where one is shipped
+    and it was trained at ``condition`` (its speed, or a speed in its ``speed_range``, and the
+    preset's stride length there; any condition when ``condition`` is None); else the general
+    proposer, :data:`GENERAL` (``quadgym/FootfallMorphology-v0``), which takes any body and
+    condition in its trained ranges (:func:`quadgym.train.evaluate.env_at` says which ranges
+    when a condition lies outside them).
+
+    Args:
+        morphology: a :class:`~quadgym.morphology.Morphology`.
+        condition: a :class:`~quadgym.morphology.Condition`, or None.
+    """
+    from quadgym.morphology import PRESETS
+
+    for name, case in PRESETS.items():
+        if case.morphology != morphology or not (POLICIES / name / "policy.zip").is_file():
+            continue
+        if condition is None or _preset_policy_applies(name, condition):
+            return POLICIES / name
+    return GENERAL
