@@ -2,16 +2,18 @@
 
 Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; any
 ``preset=``, ``morphology=``, ``speed=`` ... keyword) and one id per Table 2 preset,
-``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), and the same ids
-of the symmetrical-gait variant, ``quadgym/QuadrupedSymmetric-v0`` and
-``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of the footfall-pattern env (one step per
-stride), ``quadgym/Footfall-v0`` and ``quadgym/Footfall-<Preset>-v0``, and of its variant for
-any gait (per-limb phases and duty factors), ``quadgym/FootfallAsymmetric-v0`` and
-``quadgym/FootfallAsymmetric-<Preset>-v0``, and its variant on a body drawn per episode,
-``quadgym/FootfallMorphology-v0`` (one id: each reset draws the morphology). Entry points are
-strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
-stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``:
-Gymnasium imports ``quadgym`` first, which registers the ids.
+``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), its
+stabilisation variant around an optimum, ``quadgym/Quadruped-Dalmatian-v1`` and
+``quadgym/Quadruped-Labrador-v1``, and the same ids of the symmetrical-gait variant,
+``quadgym/QuadrupedSymmetric-v0`` and ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of
+the footfall-pattern env (one step per stride), ``quadgym/Footfall-v0`` and
+``quadgym/Footfall-<Preset>-v0``, and of its variant for any gait (per-limb phases and duty
+factors), ``quadgym/FootfallAsymmetric-v0`` and ``quadgym/FootfallAsymmetric-<Preset>-v0``,
+and its variant on a body drawn per episode, ``quadgym/FootfallMorphology-v0`` (one id: each
+reset draws the morphology). Entry points are strings, so MuJoCo is imported only when an env
+is made. In fresh processes (e.g. stable-baselines3's ``SubprocVecEnv``) use
+``"quadgym:quadgym/Quadruped-Labrador-v0"``: Gymnasium imports ``quadgym`` first, which
+registers the ids.
 
 Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set it to ``glfw`` for a window, or
 ``osmesa`` where EGL is missing).
@@ -21,6 +23,11 @@ To change ..., open:
 - the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator; tracking camera, sky,
   ground): ``mjcf.py``
 - the per-step env (spaces, rewards, episode end; the manual): ``quadruped_v0.py``
+- the per-step env as a stabilisation task around the preset's optimum (feedforward +
+  residual action, reference phase and speed error observed, resets along the optimum's
+  stride): ``quadruped_v1.py``
+- the optimum's reference strides it uses (open-loop actions and states per step, shipped as
+  ``reference_strides.yml``) and how they are built: ``reference_stride.py``
 - the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
 - the leg rules, cost quadratures and observation as compiled code: ``_leg_rules.pyx``
 - what the envs observe (block names, sizes, units, bounds): ``observation.py``
@@ -92,6 +99,18 @@ _DRAWN_BODY_FAMILIES = {
 _SPECS += [
     (_env_id(family, None), entry, steps, {})
     for family, (entry, steps) in _DRAWN_BODY_FAMILIES.items()
+]
+#: The per-step env as a stabilisation task around an optimum (feedforward + residual action):
+#: one id per preset with a shipped reference stride (reference_strides.yml).
+V1_PRESETS = ("dalmatian", "labrador")
+_SPECS += [
+    (
+        _env_id("Quadruped", name)[:-1] + "1",
+        "quadgym.envs.quadruped_v1:QuadrupedV1Env",
+        50 * STRIDES_PER_EPISODE,
+        {"preset": name},
+    )
+    for name in V1_PRESETS
 ]
 ENV_IDS = tuple(spec[0] for spec in _SPECS)
 

@@ -38,6 +38,34 @@ quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped
 
 quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped
 
+# The per-step env as a stabilisation task around the preset's optimum (v1: feedforward +
+# residual action, reference phase and speed error observed, resets along the stride). The
+# reward terms are v0's; weights measured on 0.4-0.6 M-step runs at the Labrador: with v0's
+# (healthy_reward 50, speed_weight 10) PPO learned to survive 20 strides at 0.66 of the target
+# speed and CoT 1.6 (survival outweighed speed and cost); with healthy_reward 20 per stride,
+# speed_weight 200 (a 5 % speed error costs 0.5 per stride) and cost_weight 5 it holds the
+# speed and the cost falls towards the optimum's.
+quadgym/Quadruped-Labrador-v1: &quadruped_v1
+  n_timesteps: 1500000
+  policy: MlpPolicy
+  n_envs: 8
+  env_kwargs:
+    healthy_reward: 20.0
+    speed_weight: 200.0
+    cost_weight: 5.0
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  n_steps: 256
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
+
+quadgym/Quadruped-Dalmatian-v1: *quadruped_v1
+
 # The footfall-pattern env: one step per stride, a 7-entry pattern per step. Rewards are per
 # stride: J_tot ~ 0.3-0.5 for a steady gait, speed penalty 30 (s - 1)^2 and healthy_reward 3
 # per stride survived. Measured on 40-60k-step runs: with healthy_reward 1 and speed weight 20
@@ -113,6 +141,11 @@ quadgym_train:
   quadgym/Quadruped-Malinois-v0: *quadruped_only
   quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped_only
   quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped_only
+  quadgym/Quadruped-Labrador-v1: &quadruped_v1_only
+    eval_freq: 50000
+    n_eval_episodes: 2
+    checkpoint_freq: 100000
+  quadgym/Quadruped-Dalmatian-v1: *quadruped_v1_only
   quadgym/Footfall-Labrador-v0: &footfall_only
     eval_freq: 4000
     n_eval_episodes: 1

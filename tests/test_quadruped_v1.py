@@ -1,0 +1,194 @@
+"""The per-step env as a stabilisation task around an optimum (quadgym/Quadruped-<Preset>-v1):
+Gymnasium's checks, physics and reward equal to v0's, the residual action, the observation's
+added entries, the reset distribution, determinism, and the shipped reference strides."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+pytest.importorskip("mujoco")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
+from quadgym.envs.quadruped_v1 import PHASE_CLOCK, QuadrupedV1Env  # noqa: E402
+from quadgym.envs.reference_stride import (  # noqa: E402
+    REFERENCE_SOURCES,
+    STEPS,
+    build_reference,
+    reference_stride,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+PRESETS = sorted(REFERENCE_SOURCES)
+IDS = [f"quadgym/Quadruped-{p.capitalize()}-v1" for p in PRESETS]
+
+
+def _state(env) -> np.ndarray:
+    return np.concatenate(
+        [env.trunk_state(), env.leg_forces(), env.foot_positions(), env.contacts(), [env.time]]
+    )
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env_and_spaces(env_id):
+    env = gym.make(env_id)
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.spec.max_episode_steps == 20 * STEPS
+    assert env.observation_space.shape == (33,)
+    assert env.unwrapped.observation_structure["speed_error"] == 1
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_physics_and_reward_equal_v0_for_the_same_state_and_v0_action(preset):
+    """From the same state, v1's action steps exactly as v0 does with the v0 action it asks
+    for (bit for bit), and without feedforward v1's action is v0's."""
+    rng = np.random.default_rng(1)
+    for feedforward in (True, False):
+        v1 = QuadrupedV1Env(preset=preset, feedforward=feedforward)
+        v0 = QuadrupedEnv(preset=preset)
+        noise = np.concatenate([[0.0], rng.uniform(-0.01, 0.01, 5)])
+        options = {**v1.reference.options(7, noise), "phase_step": 7}
+        v1.reset(options=options)
+        v0.reset(options=options)
+        for _ in range(60):
+            a = rng.uniform(-1, 1, 8).astype(np.float32)
+            expected = v1.v0_action(a)
+            if not feedforward:
+                np.testing.assert_array_equal(expected, a)
+            o1, r1, t1, _, i1 = v1.step(a)
+            o0, r0, t0, _, i0 = v0.step(expected)
+            np.testing.assert_array_equal(_state(v1), _state(v0))
+            assert (r1, t1) == (r0, t0)
+            # the observation is v0's but for the phase clock, plus the speed error
+            keep = np.ones(32, bool)
+            keep[PHASE_CLOCK] = False
+            np.testing.assert_array_equal(o1[:32][keep], o0[keep])
+            if t1:
+                break
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_zero_residual_is_the_optimums_open_loop_action(preset):
+    env = QuadrupedV1Env(preset=preset)
+    env.reset(seed=0)
+    k0 = env._k0
+    for n in range(3):
+        a = env.v0_action(np.zeros(8))
+        np.testing.assert_array_equal(a, env.reference.actions[(k0 + n) % STEPS])
+        env.step(np.zeros(8, np.float32))
+    # NaN counts as no residual; out-of-range values as +-1
+    a = env.v0_action(np.array([np.nan] * 4 + [5.0] * 4))
+    ff = env.feedforward_action()
+    np.testing.assert_array_equal(a[:4], ff[:4])
+    np.testing.assert_array_equal(a[4:], np.clip(ff[4:] + env.offset_residual, -1, 1))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros((1, 8), np.float32))
+
+
+def test_reward_cost_sums_to_the_shared_cost_of_transport():
+    """As v0: the episode's cost terms are the shared cost function of the recorded rollout."""
+    from quadgym.cost import cost_of_transport
+
+    env = QuadrupedV1Env(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    rewards = []
+    for _ in range(STEPS):
+        _, _, terminated, _, info = env.step(np.zeros(8, np.float32))
+        rewards.append(info["reward_cost"])
+        assert not terminated
+    rollout = env.trajectory()
+    shared = cost_of_transport(rollout)
+    assert info["stride_cost_of_transport"] == pytest.approx(shared.total, rel=1e-9)
+    per_d = cost_of_transport(rollout, distance=env.condition.stride_length).total
+    assert -sum(rewards) == pytest.approx(per_d, rel=1e-9)
+    # the Labrador's reference is the env's periodic orbit: its open-loop stride costs the
+    # optimum's J_tot (0.4405) within 2 %
+    assert info["stride_cost_of_transport"] == pytest.approx(
+        env.reference.cost_of_transport, rel=0.02
+    )
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_reset_draws_reference_states_within_the_noise(preset):
+    env = QuadrupedV1Env(preset=preset, reset_noise_scale=0.02)
+    ref = env.reference
+    phases = set()
+    for seed in range(40):
+        obs, _ = env.reset(seed=seed)
+        k0 = env._k0
+        phases.add(k0)
+        trunk = env.trunk_state()
+        assert trunk[0] == 0.0
+        assert np.abs(trunk[1:] - ref.trunk[k0][1:]).max() <= 0.02 + 1e-12
+        np.testing.assert_array_equal(env.leg_forces(), ref.force[k0])
+        np.testing.assert_array_equal(env.contacts(), ref.contact[k0])
+        planted = ref.contact[k0]
+        np.testing.assert_allclose(env.foot_positions()[planted], ref.foot[k0][planted])
+        phase = 2 * np.pi * k0 / STEPS
+        np.testing.assert_allclose(obs[PHASE_CLOCK], [np.sin(phase), np.cos(phase)])
+        assert obs in env.observation_space
+    assert len(phases) > 20  # uniform over the stride's 50 steps
+    env = QuadrupedV1Env(preset=preset, reset_phase="zero", reset_noise_scale=0.0)
+    env.reset(seed=5)
+    np.testing.assert_allclose(env.trunk_state(), ref.trunk[0], rtol=0, atol=1e-12)
+
+
+def test_speed_error_is_the_last_strides_mean_speed():
+    env = QuadrupedV1Env(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
+    obs, _ = env.reset(seed=0)
+    d = env.condition.stride_length
+    assert obs[-1] == pytest.approx(env.trunk_state()[3] / d - 1)
+    x = [env.trunk_state()[0]]
+    for _ in range(STEPS + 10):
+        obs, *_ = env.step(np.zeros(8, np.float32))
+        x.append(env.trunk_state()[0])
+    assert obs[-1] == pytest.approx((x[-1] - x[-1 - STEPS]) / d - 1, abs=1e-12)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_deterministic_under_a_seed(env_id):
+    def run(seed):
+        env = gym.make(env_id)
+        obs, _ = env.reset(seed=seed)
+        env.action_space.seed(seed)
+        out = [obs]
+        for _ in range(30):
+            obs, reward, terminated, *_ = env.step(env.action_space.sample())
+            out.append(np.append(obs, reward))
+            if terminated:
+                break
+        return np.concatenate(out)
+
+    np.testing.assert_array_equal(run(3), run(3))
+    assert not np.array_equal(run(3), run(4))
+
+
+def test_bad_arguments_raise():
+    with pytest.raises(ValueError, match="fixed"):
+        QuadrupedV1Env(preset="labrador", speed=1.0)
+    with pytest.raises(ValueError, match="frame_skip"):
+        QuadrupedV1Env(preset="labrador", frame_skip=2)
+    with pytest.raises(ValueError, match="reset_phase"):
+        QuadrupedV1Env(reset_phase="random")
+    with pytest.raises(ValueError, match="no reference stride"):
+        QuadrupedV1Env(preset="malinois")
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_the_shipped_reference_is_rebuilt_from_its_optimum(preset):
+    from quadgym.optim.solution_file import load_trajectory
+
+    source, start = REFERENCE_SOURCES[preset]
+    rebuilt = build_reference(
+        QuadrupedEnv(preset=preset), load_trajectory(ROOT / source), preset, source, start
+    )
+    shipped = reference_stride(preset)
+    assert (shipped.source, shipped.start) == (source, start)
+    assert shipped.cost_of_transport == pytest.approx(rebuilt.cost_of_transport, rel=1e-12)
+    for name in ("actions", "force", "contact"):
+        np.testing.assert_array_equal(getattr(shipped, name), getattr(rebuilt, name))
+    for name in ("trunk", "foot"):  # the orbit's shooting solve, to round-off
+        np.testing.assert_allclose(getattr(shipped, name), getattr(rebuilt, name), atol=1e-9)
