@@ -130,30 +130,36 @@ def test_clone_settings_refuse_bad_values(field, value):
         CloneSettings(**{field: value})
 
 
-def test_the_shipped_clone_reproduces_its_proposals_and_its_optima_patterns():
+@pytest.mark.parametrize(("name", "count"), [("malinois-clone", 10), ("general", None)])
+def test_a_shipped_clone_reproduces_its_proposals_and_its_optima_patterns(name, count):
     """train/policies/malinois-clone (quadgym clone --study runs/malinois-study --speeds
-    0.425:2.675:0.25): proposals repeat under a seed, and its mean pattern at each speed it
-    was cloned at is that optimum's (demonstrations.csv)."""
+    0.425:2.675:0.25) and train/policies/general (the general proposer, cloned from optima of
+    many bodies): proposals repeat under a seed, and its mean pattern at every third
+    condition it was cloned at is that optimum's (demonstrations.csv)."""
     import csv
 
-    from quadgym.morphology import PRESETS
+    from quadgym.morphology import PRESETS, Condition, Morphology
     from quadgym.train.evaluate import env_at
     from quadgym.train.policies import POLICIES
     from quadgym.train.ppo import load_policy
     from quadgym.train.propose import pattern_warm_starts
 
-    folder = POLICIES / "malinois-clone"
+    folder = POLICIES / name
     model, normalize, config = load_policy(folder)
-    case = PRESETS["malinois"]
     rows = list(csv.DictReader((folder / "demonstrations.csv").open()))
-    assert len(rows) == 10
+    assert len(rows) == count if count else len(rows) > 30
     for row in rows[::3]:
-        env = env_at(
-            config.env_id, config.env_kwargs, case.morphology, case.condition(float(row["speed"]))
-        )
+        if "fore_mass" in row:
+            fields = ("fore_mass", "hind_leg_length", "fore_leg_length")
+            body = Morphology(*(float(row[f]) for f in fields))
+            condition = Condition(float(row["speed"]), float(row["stride_length"]))
+        else:
+            body = PRESETS["malinois"].morphology
+            condition = PRESETS["malinois"].condition(float(row["speed"]))
+        env = env_at(config.env_id, config.env_kwargs, body, condition)
         first, again = (pattern_warm_starts(model, env, 2, normalize=normalize) for _ in "ab")
         for a, b in zip(first, again, strict=True):
             np.testing.assert_array_equal(a.stride.force, b.stride.force)
         mean = pattern_from_trajectory(first[0].stride)
-        for name in ("hind_lag", "pair_lag", "fore_lag", "duty_LH", "duty_RF"):
-            assert abs(getattr(mean, name) - float(row[name])) < 0.02, (row["speed"], name)
+        for field in ("hind_lag", "pair_lag", "fore_lag", "duty_LH", "duty_RF"):
+            assert abs(getattr(mean, field) - float(row[field])) < 0.02, (row["condition"], field)

@@ -84,11 +84,17 @@ class Demonstration:
         return self.pattern.action()
 
     def source(self) -> dict:
-        """Where it comes from: its condition (key), seed, U'_H and J_tot."""
+        """Where it comes from: its condition (key), seed, body (m'_F, l'_Hmax, l'_Fmax
+        [l_B]), U'_H, D' [l_B] and J_tot."""
+        m = self.trajectory.morphology
         return {
             "condition": self.key,
             "seed": self.seed,
+            "fore_mass": m.fore_mass,
+            "hind_leg_length": m.hind_leg_length,
+            "fore_leg_length": m.fore_leg_length,
             "speed": self.speed,
+            "stride_length": self.trajectory.condition.stride_length,
             "cost_of_transport": self.cost_of_transport,
         }
 
