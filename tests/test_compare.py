@@ -14,6 +14,7 @@ from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
+from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
 from quadgym.train.compare import MethodResult, anytime, compare
 from quadgym.train.evaluate import PolicyRollout
@@ -189,6 +190,38 @@ def test_compare_warm_starts_runs_the_shipped_policy_through_the_library(tmp_pat
     assert math.isfinite(comparison.policy_cost_of_transport)
     assert comparison.table().startswith("| method |")
     assert (tmp_path / "anytime.png").is_file()
+
+
+def test_the_count_to_the_reference_is_taken_on_the_polishing_mesh(tmp_path):
+    """Solves until a method's running best, re-solved, is within 1 % of the lowest re-solve
+    of either method: random reaches it at its 4th solve (its re-solve 0.395 against warm's
+    0.392), warm at its 2nd; every running best is re-solved already, so nothing is solved."""
+    from quadgym.optim.polish import REFINED
+    from quadgym.train.compare import _counted
+
+    methods = []
+    for name, costs, refined in (
+        ("random", [0.50, 0.45, 0.46, 0.40], {0: 0.49, 1: 0.44, 3: 0.395}),
+        ("warm", [0.42, 0.39], {0: 0.40, 1: 0.392}),
+    ):
+        store = ResultStore(tmp_path / name)
+        records = [solve_record(seed, cost, seconds=2.0) for seed, cost in enumerate(costs)]
+        for record in records:
+            store.write(record)
+        for seed, cost in refined.items():
+            ResultStore(tmp_path / name, REFINED).write(
+                solve_record(seed, cost, intervals=48, refined_from=costs[seed])
+            )
+        methods.append(
+            (
+                Job(Morphology(0.6, 0.9, 0.8), Condition(0.5, 1.72), seed=0, store=str(store.root)),
+                records,
+            )
+        )
+    blank = MethodResult("m", 0, 0, math.nan, "none", *[math.nan] * 5)
+    random, warm = _counted([blank, blank], methods, intervals=48, jobs=1)
+    assert (random.guesses_to_reference, random.seconds_to_reference) == (4.0, 8.0)
+    assert (warm.guesses_to_reference, warm.seconds_to_reference) == (2.0, 4.0)
 
 
 @pytest.mark.parametrize(

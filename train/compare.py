@@ -68,6 +68,11 @@ class MethodResult:
         policy_cost_of_transport: the policy's own mean cost of transport in simulation.
         polished_cost_of_transport, polished_gait, polished_pair_lag, polished_hind_lag,
             polished_fore_lag: the same of its best valid re-solve on the finer mesh.
+        guesses_to_reference, seconds_to_reference: solves (seed order) and summed solver
+            seconds until its best valid solve so far, re-solved on the finer mesh, came within
+            :data:`WITHIN` of the reference, the lowest valid re-solve of either method (as
+            ``quadgym compare --speeds`` counts, :mod:`quadgym.train.sweep_table`); NaN if never
+            or without polishing.
     """
 
     method: str
@@ -86,6 +91,8 @@ class MethodResult:
     polished_pair_lag: float = math.nan
     polished_hind_lag: float = math.nan
     polished_fore_lag: float = math.nan
+    guesses_to_reference: float = math.nan
+    seconds_to_reference: float = math.nan
 
 
 def anytime(records: list[SolveRecord]) -> tuple[np.ndarray, np.ndarray]:
@@ -181,8 +188,44 @@ def compare(
             _with_polished(r, polish_best(job, polish, polish_intervals, jobs=jobs))
             for r, job in zip(results, (random_job, warm_job), strict=True)
         ]
+        results = _counted(
+            results,
+            [(random_job, random_records), (warm_job, warm_records)],
+            polish_intervals,
+            jobs,
+        )
     _write(out, results, random_records, warm_records)
     return results
+
+
+def _counted(results: list[MethodResult], methods, intervals: int, jobs: int):
+    """``results`` with their solves to within 1 % of the reference on the polishing mesh,
+    after re-solving each running best that the count needs (and the reference with them)."""
+    from quadgym.optim.polish import REFINED, polish_seeds
+    from quadgym.train.sweep_table import method_at_speed, next_to_polish, reference_cost
+
+    def refined(job):
+        return ResultStore(job.store, REFINED).records_by_seed()
+
+    while True:
+        reference = reference_cost([(records, refined(job)) for job, records in methods])
+        needed = [
+            (job, next_to_polish(records, refined(job), reference)) for job, records in methods
+        ]
+        needed = [(job, seed) for job, seed in needed if seed is not None]
+        if not needed:
+            break
+        for job, seed in needed:
+            polish_seeds(job, [seed], intervals, jobs)
+    counts = [method_at_speed(records, refined(job), reference) for job, records in methods]
+    return [
+        replace(
+            r,
+            guesses_to_reference=c.guesses_to_reference,
+            seconds_to_reference=c.seconds_to_reference,
+        )
+        for r, c in zip(results, counts, strict=True)
+    ]
 
 
 def _with_polished(result: MethodResult, refined: list[SolveRecord]) -> MethodResult:
