@@ -192,3 +192,59 @@ def test_the_shipped_reference_is_rebuilt_from_its_optimum(preset):
         np.testing.assert_array_equal(getattr(shipped, name), getattr(rebuilt, name))
     for name in ("trunk", "foot"):  # the orbit's shooting solve, to round-off
         np.testing.assert_allclose(getattr(shipped, name), getattr(rebuilt, name), atol=1e-9)
+
+
+#: The optimiser's pseudo-global J_tot at each preset's condition (the shipped optima).
+OPTIMUM = {"dalmatian": 0.1904, "labrador": 0.4405}
+
+
+@pytest.mark.parametrize("preset", PRESETS)
+def test_the_shipped_agent_holds_the_speed_and_reproduces_its_rollout(preset):
+    """train/policies/<preset>-v1 (PPO): reloaded, its mean-action episode under a seed is
+    the same twice, runs all 20 strides within 5 % of the target speed, at a policy cost of
+    transport within 1.5 times the optimum's J_tot (the optimality gap)."""
+    pytest.importorskip("stable_baselines3")
+    from quadgym.train.evaluate import rollout
+    from quadgym.train.policies import POLICIES
+    from quadgym.train.ppo import load_policy
+
+    model, normalize, config = load_policy(POLICIES / f"{preset}-v1")
+    env = gym.make(config.env_id, **config.env_kwargs)
+    first, trajectory = rollout(model, env, seed=3, normalize=normalize)
+    again, repeated = rollout(model, env, seed=3, normalize=normalize)
+    assert first == again
+    np.testing.assert_array_equal(trajectory.trunk, repeated.trunk)
+    assert (first.strides, first.terminated) == (20, False)
+    assert abs(first.speed_ratio - 1) < 0.05
+    assert first.cost_of_transport / OPTIMUM[preset] < 1.5
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_path):
+    """A tiny ``python -m rl_zoo3.train`` run per algorithm from train/hyperparams/<algo>.yml
+    on the v1 env (skipped without rl_zoo3)."""
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("rl_zoo3")
+    env_id = "quadgym/Quadruped-Labrador-v1"
+    tiny = {
+        "ppo": ["n_envs:1", "n_steps:64", "batch_size:32", "n_epochs:1"],
+        "sac": ["learning_starts:32", "batch_size:32", "gradient_steps:1"],
+    }[algo]
+    command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id]
+    command += ["--gym-packages", "quadgym", "--num-threads", "1", "--seed", "0"]
+    command += ["-conf", str(ROOT / "train" / "hyperparams" / f"{algo}.yml")]
+    command += ["-n", "128", "-f", str(tmp_path), "--eval-freq", "-1", "--hyperparams", *tiny]
+    run = subprocess.run(
+        command,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "OMP_NUM_THREADS": "1"},
+    )
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "'healthy_reward': 20.0" in run.stdout  # the entry's env kwargs
+    name = env_id.replace("/", "-")
+    assert (tmp_path / algo / f"{name}_1" / f"{name}.zip").is_file()
