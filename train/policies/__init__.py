@@ -12,6 +12,17 @@ runs/malinois-study --speeds 0.425:2.675:0.25``, :mod:`quadgym.train.clone`; its
 ``demonstrations.csv`` lists them), so the 11 speeds 0.3, 0.55, ..., 2.8 of the comparison
 over speeds are ones it never saw. ``quadgym compare --policy train/policies/malinois-clone``
 uses it.
+
+``general/`` is the general proposer: a policy of ``quadgym/FootfallMorphology-v0`` (any body
+in m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36
+U'_H) with s 0.7-1.2) cloned from 37 optima: the Malinois speed study's 21 and those of the
+16 training conditions (8 Latin-hypercube bodies at U'_H 0.5 and 1.8) of a ``quadgym loop``
+run (``quadgym clone --study runs/malinois-study runs/loop/dogs --env
+quadgym/FootfallMorphology-v0``), every one on the stride relation; ``demonstrations.csv``
+lists each with its body and condition. No Dalmatian, Labrador or Ridgeback mix optimum and
+no held-out body of the loop is among them. :func:`default_policy` proposes
+with it wherever no preset policy was trained at the condition, e.g. ``quadgym compare
+--fore-mass ... --hind-leg ... --fore-leg ... --speed ... --stride ...``.
 """
 
 from __future__ import annotations
