@@ -44,7 +44,13 @@ quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped
 # (healthy_reward 50, speed_weight 10) PPO learned to survive 20 strides at 0.66 of the target
 # speed and CoT 1.6 (survival outweighed speed and cost); with healthy_reward 20 per stride,
 # speed_weight 200 (a 5 % speed error costs 0.5 per stride) and cost_weight 5 it holds the
-# speed and the cost falls towards the optimum's.
+# speed and the cost falls towards the optimum's. Measured with these settings (seeds 0, 1, 2;
+# 6-7 min per run on one core; 10 seeded mean-action episodes each): at the Labrador every
+# seed runs 20 strides in 10 of 10 episodes, every stride within 5 % of the target speed, at
+# a cost of transport of 0.460-0.471 (optimality gap 1.05-1.07 to J_tot 0.4405), trots
+# (seed 0: diagonal-sequence diagonal couplets); at the Dalmatian seeds 1 and 2 in 10 of 10
+# and seed 0 in 9 of 10 (one fall in the first stride), 0.254-0.287 (gap 1.34-1.51 to
+# 0.1904), singlefoot walks. Shipped: train/policies/labrador-v1 and dalmatian-v1 (seed 1).
 quadgym/Quadruped-Labrador-v1: &quadruped_v1
   n_timesteps: 1500000
   policy: MlpPolicy

@@ -4,7 +4,12 @@
 # (`quadgym train` runs PPO only). The env kwargs are the PPO entries' (ppo.yml) for the same
 # id, so that both algorithms learn the same reward.
 
-# The per-step env as a stabilisation task around the preset's optimum (v1).
+# The per-step env as a stabilisation task around the preset's optimum (v1). Measured with
+# these settings, seed 0 only (150 k steps, 21-22 min on one core; 10 seeded mean-action
+# episodes): Labrador 20 strides in 10 of 10 episodes at 0.985 of the speed (8 of 10 with
+# every stride within 5 %), cost of transport 0.92 (optimality gap 2.1), trots and
+# asymmetric strides; Dalmatian 10 of 10, every stride within 5 %, 0.48 (gap 2.5), singlefoot.
+# SAC keeps the gait but not yet the cost at this budget; PPO (ppo.yml) gets within 1.05-1.5.
 quadgym/Quadruped-Labrador-v1: &quadruped_v1
   n_timesteps: 150000
   policy: MlpPolicy
