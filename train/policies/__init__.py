@@ -1,4 +1,5 @@
-"""Small trained PPO policies shipped with the package, one folder per Table 2 preset.
+"""Small trained PPO policies shipped with the package: footfall-pattern proposers of warm
+starts, one folder per Table 2 preset and a general one, and agents of the per-step env.
 
 Each folder holds ``policy.zip`` (the stable-baselines3 model), ``vecnormalize.pkl`` (its
 observation statistics), ``config.yml`` (the resolved training configuration with the git
@@ -23,6 +24,11 @@ lists each with its body and condition. No Dalmatian, Labrador or Ridgeback mix 
 no held-out body of the loop is among them. :func:`default_policy` proposes
 with it wherever no preset policy was trained at the condition, e.g. ``quadgym compare
 --fore-mass ... --hind-leg ... --fore-leg ... --speed ... --stride ...``.
+
+``labrador-v1/`` and ``dalmatian-v1/`` are no proposers: PPO agents (seed 1, 1.5 M steps) of
+the per-step env ``quadgym/Quadruped-<Preset>-v1``, which adds the agent's action to the
+open-loop action of the preset's optimum (:mod:`quadgym.envs.quadruped_v1`); they keep that
+stride running for 20 strides. ``quadgym compare`` does not take them.
 """
 
 from __future__ import annotations
@@ -49,12 +55,20 @@ def shipped_policy(preset: str) -> Path:
     if preset not in PRESETS or not (folder / "policy.zip").is_file():
         shipped = sorted(p.name for p in POLICIES.iterdir() if (p / "policy.zip").is_file())
         presets = [name for name in shipped if name in PRESETS]
-        others = ", ".join(f"--policy {POLICIES / n}" for n in shipped if n not in PRESETS)
+        proposers = [n for n in shipped if n not in PRESETS and _proposes(POLICIES / n)]
+        others = ", ".join(f"--policy {POLICIES / n}" for n in proposers)
         raise ValueError(
             f"no policy shipped for preset {preset!r}; shipped: {presets}"
             + (f" (and, where they apply: {others})" if others else "")
         )
     return folder
+
+
+def _proposes(folder: Path) -> bool:
+    """Whether the policy in ``folder`` is one of a footfall-pattern env (a proposer)."""
+    from quadgym.train.config import TrainConfig
+
+    return "/Footfall" in TrainConfig.read(folder / "config.yml").env_id
 
 
 def _preset_policy_applies(name: str, condition) -> bool:
