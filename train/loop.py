@@ -23,7 +23,8 @@ cloned; round r > 0: the one cloned after round r - 1), and:
 A body-conditioned policy (``quadgym/FootfallMorphology-v0``) proposes for any morphology in
 its ranges, so training conditions are (morphology, speed) pairs over a family of dogs
 (:func:`training_morphologies`: a seeded Latin hypercube) and held-out ones are other dogs;
-its conditions stride by the env's relation D' = 1.04 + 1.36 U'_H (:func:`relation_condition`).
+its conditions stride by the env's relation D' = 1.04 + 1.36 U'_H times a stride scale
+(:func:`relation_condition`; the policy's ``stride_scale_range`` must hold it).
 Layout of ``out``::
 
     out/
