@@ -8,6 +8,7 @@ To change ..., open:
   their parsing: ``config.py``
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
+- learning curves of training runs from their evaluations.csv: ``curves.py``
 - warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess, or a pattern
   policy's patterns -> built strides -> guesses: ``propose.py``
 - a pattern policy cloned from a stored study's optima (demonstrations, regression):

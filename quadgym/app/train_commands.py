@@ -507,10 +507,39 @@ def _evaluate(args) -> int:
     return 0
 
 
+def _curves_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "curves",
+        help="learning curves of training runs (cost of transport, speed ratio, strides)",
+        description=(
+            "Plot each run folder's evaluations.csv (written by `quadgym train`): cost of "
+            "transport, speed ratio and strides survived against env steps, one line per run."
+        ),
+    )
+    p.add_argument("runs", type=Path, nargs="+", help="`quadgym train` run folders")
+    p.add_argument(
+        "--optimum", type=float, default=None, help="the optimiser's J_tot, drawn as a line"
+    )
+    p.add_argument("--out", type=Path, default=Path("runs/curves.png"), help="figure file")
+    p.set_defaults(func=_curves)
+
+
+def _curves(args) -> int:
+    from quadgym.train.curves import learning_curves
+
+    fig = learning_curves(args.runs, optimum=args.optimum)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.out, dpi=120)
+    print(f"learning curves of {len(args.runs)} runs: {args.out}")
+    return 0
+
+
 def add_commands(sub) -> None:
-    """Add train, clone, loop, compare and evaluate to the subparsers ``sub``."""
+    """Add train, clone, loop, compare, evaluate and curves to the subparsers ``sub``."""
     _train_parser(sub)
     _clone_parser(sub)
     _loop_parser(sub)
     _compare_parser(sub)
     _evaluate_parser(sub)
+    _curves_parser(sub)
