@@ -77,3 +77,29 @@ def test_rl_zoo_trains_from_the_file_and_enjoys_the_result(tmp_path):
     assert (run / f"{ENV_ID.replace('/', '-')}.zip").is_file()
     out = _zoo("enjoy", "-f", str(logs), "-n", "40", "--no-render", "--deterministic")
     assert "Episode Length" in out and "Mean reward" in out
+
+
+def test_the_zoo_replays_a_shipped_agent_after_zoo_export(tmp_path):
+    """train/policies/labrador-v1, exported, replayed by rl_zoo3.enjoy with its own env
+    arguments and observation statistics: 20 strides (1000 steps) at the return it was
+    evaluated at (350.1 +- 0.1 over 10 episodes)."""
+    import re
+
+    from quadgym.train.policies import POLICIES
+    from quadgym.train.zoo_export import export_for_zoo
+
+    export_for_zoo(POLICIES / "labrador-v1", tmp_path / "logs")
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    args = ["--algo", "ppo", "--env", "quadgym/Quadruped-Labrador-v1", "--gym-packages", "quadgym"]
+    args += ["--num-threads", "1", "-f", str(tmp_path / "logs"), "--exp-id", "1", "-n", "1000"]
+    run = subprocess.run(
+        [sys.executable, "-m", "rl_zoo3.enjoy", *args, "--no-render", "--deterministic"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "Episode Length 1000" in run.stdout, run.stdout[-2000:]
+    reward = float(re.search(r"Episode Reward: ([-0-9.]+)", run.stdout).group(1))
+    assert 349.0 < reward < 352.0

@@ -9,6 +9,7 @@ To change ..., open:
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
 - learning curves of training runs from their evaluations.csv: ``curves.py``
+- a policy folder laid out as an RL Zoo run (for ``rl_zoo3.enjoy``): ``zoo_export.py``
 - warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess, or a pattern
   policy's patterns -> built strides -> guesses: ``propose.py``
 - a pattern policy cloned from a stored study's optima (demonstrations, regression):

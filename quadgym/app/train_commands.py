@@ -535,11 +535,38 @@ def _curves(args) -> int:
     return 0
 
 
+def _zoo_export_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "zoo-export",
+        help="lay out a policy folder as an RL Zoo run, for rl_zoo3.enjoy",
+        description=(
+            "Copy a policy folder (policy.zip, vecnormalize.pkl, config.yml) to "
+            "OUT/ppo/<env id, / as ->_<exp-id>/ as the RL Zoo lays out a run, so that "
+            "`python -m rl_zoo3.enjoy --algo ppo --env <env id> --gym-packages quadgym -f OUT "
+            "--exp-id <exp-id>` replays it."
+        ),
+    )
+    p.add_argument("policy", type=Path, help="policy folder, e.g. train/policies/labrador-v1")
+    p.add_argument("--exp-id", type=int, default=1, help="the zoo's experiment id")
+    p.add_argument("--out", type=Path, default=Path("logs"), help="the zoo's log folder (-f)")
+    p.set_defaults(func=_zoo_export)
+
+
+def _zoo_export(args) -> int:
+    from quadgym.train.zoo_export import export_for_zoo
+
+    run = export_for_zoo(args.policy, args.out, args.exp_id)
+    print(f"RL Zoo run: {run}")
+    return 0
+
+
 def add_commands(sub) -> None:
-    """Add train, clone, loop, compare, evaluate and curves to the subparsers ``sub``."""
+    """Add train, clone, loop, compare, evaluate, curves and zoo-export to ``sub``."""
     _train_parser(sub)
     _clone_parser(sub)
     _loop_parser(sub)
     _compare_parser(sub)
     _evaluate_parser(sub)
     _curves_parser(sub)
+    _zoo_export_parser(sub)
