@@ -42,8 +42,10 @@ import yaml
 __all__ = [
     "ACTIVATIONS",
     "DEFAULT_HYPERPARAMS",
+    "POLICY_FILES",
     "QUADGYM_SECTION",
     "TrainConfig",
+    "check_policy_folder",
     "git_revision",
     "load_config",
     "parse_zoo_dict",
@@ -254,3 +256,14 @@ def git_revision(path: Path = Path(__file__).parent) -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return rev + ("+dirty" if dirty else "")
+
+
+#: The files of a policy folder, as ``quadgym train`` and ``quadgym clone`` write it.
+POLICY_FILES = ("policy.zip", "vecnormalize.pkl", "config.yml")
+
+
+def check_policy_folder(folder: Path) -> None:
+    """Raise ``ValueError`` naming what ``folder`` lacks of :data:`POLICY_FILES`."""
+    missing = [name for name in POLICY_FILES if not (Path(folder) / name).is_file()]
+    if missing:
+        raise ValueError(f"{folder} is no policy folder: it lacks {', '.join(missing)}")

@@ -27,7 +27,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 import quadgym  # noqa: F401  (registers the env ids)
-from quadgym.train.config import TrainConfig, git_revision
+from quadgym.train.config import TrainConfig, check_policy_folder, git_revision
 from quadgym.train.evaluate import rollout
 
 __all__ = ["GaitEvaluation", "load_policy", "train"]
@@ -181,11 +181,7 @@ def load_policy(folder: str | Path):
         ValueError: if ``folder`` lacks one of policy.zip, vecnormalize.pkl and config.yml.
     """
     folder = Path(folder)
-    missing = [
-        n for n in ("policy.zip", "vecnormalize.pkl", "config.yml") if not (folder / n).is_file()
-    ]
-    if missing:
-        raise ValueError(f"{folder} is no policy folder: it lacks {', '.join(missing)}")
+    check_policy_folder(folder)
     config = TrainConfig.read(folder / "config.yml")
     env = make_vec_env(config.env_id, n_envs=1, env_kwargs=config.env_kwargs)
     normalize = VecNormalize.load(str(folder / "vecnormalize.pkl"), env)

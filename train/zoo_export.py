@@ -14,7 +14,7 @@ from pathlib import Path
 
 import yaml
 
-from quadgym.train.config import TrainConfig
+from quadgym.train.config import TrainConfig, check_policy_folder
 
 __all__ = ["export_for_zoo", "zoo_name"]
 
@@ -34,11 +34,7 @@ def export_for_zoo(policy: str | Path, folder: str | Path, exp_id: int = 1) -> P
         ValueError: if ``policy`` is no policy folder, ``exp_id`` < 1, or the run exists.
     """
     policy, folder = Path(policy), Path(folder)
-    missing = [
-        n for n in ("policy.zip", "vecnormalize.pkl", "config.yml") if not (policy / n).is_file()
-    ]
-    if missing:
-        raise ValueError(f"{policy} is no policy folder: it lacks {', '.join(missing)}")
+    check_policy_folder(policy)
     if not (isinstance(exp_id, int) and exp_id >= 1):
         raise ValueError(f"exp_id must be an integer >= 1, got {exp_id!r}")
     config = TrainConfig.read(policy / "config.yml")
