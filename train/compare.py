@@ -202,21 +202,15 @@ def _counted(results: list[MethodResult], methods, intervals: int, jobs: int):
     """``results`` with their solves to within 1 % of the reference on the polishing mesh,
     after re-solving each running best that the count needs (and the reference with them)."""
     from quadgym.optim.polish import REFINED, polish_seeds
-    from quadgym.train.sweep_table import method_at_speed, next_to_polish, reference_cost
+    from quadgym.train.sweep_table import method_at_speed, settle_reference
 
     def refined(job):
         return ResultStore(job.store, REFINED).records_by_seed()
 
-    while True:
-        reference = reference_cost([(records, refined(job)) for job, records in methods])
-        needed = [
-            (job, next_to_polish(records, refined(job), reference)) for job, records in methods
-        ]
-        needed = [(job, seed) for job, seed in needed if seed is not None]
-        if not needed:
-            break
-        for job, seed in needed:
-            polish_seeds(job, [seed], intervals, jobs)
+    reference = settle_reference(
+        lambda: {i: (records, refined(job)) for i, (job, records) in enumerate(methods)},
+        lambda i, seed: polish_seeds(methods[i][0], [seed], intervals, jobs),
+    )
     counts = [method_at_speed(records, refined(job), reference) for job, records in methods]
     return [
         replace(

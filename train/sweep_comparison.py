@@ -67,8 +67,7 @@ from quadgym.train.sweep_table import (
     METHODS,
     MethodAtSpeed,
     method_at_speed,
-    next_to_polish,
-    reference_cost,
+    settle_reference,
     sweep_rows,
     write_sweep_comparison,
 )
@@ -316,16 +315,14 @@ def _count(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> float:
             spec.sweep.polish_intervals,
             jobs,
         )
-    while True:
-        sides = {m: (speed.records(m), speed.refined(m)) for m in methods}
-        reference = reference_cost(list(sides.values()))
-        pending = {m: next_to_polish(*side, reference) for m, side in sides.items()}
-        pending = {m: s for m, s in pending.items() if s is not None}
-        if not pending:
-            return reference
-        for method, seed in pending.items():
-            store = "random" if method == "random_k" else method
-            polish_seeds(speed.jobs[store], [seed], spec.sweep.polish_intervals, jobs)
+
+    def polish(method, seed):
+        store = "random" if method == "random_k" else method
+        polish_seeds(speed.jobs[store], [seed], spec.sweep.polish_intervals, jobs)
+
+    return settle_reference(
+        lambda: {m: (speed.records(m), speed.refined(m)) for m in methods}, polish
+    )
 
 
 def run_sweep_comparison(

@@ -28,6 +28,7 @@ __all__ = [
     "method_at_speed",
     "next_to_polish",
     "reference_cost",
+    "settle_reference",
     "sweep_rows",
     "write_sweep_comparison",
 ]
@@ -106,6 +107,28 @@ def next_to_polish(
 ) -> int | None:
     """The seed whose re-solve the count to the reference needs next; None when it is known."""
     return _reach(records, refined, reference)[2]
+
+
+def settle_reference(sides, polish) -> float:
+    """Re-solve each running best that a method's count to the reference needs
+    (:func:`next_to_polish`), the reference falling with them, until no count needs one.
+
+    Args:
+        sides: a callable returning, per method name, its ``(records, refined by seed)``.
+        polish: a callable ``(method name, seed)`` that re-solves that solve.
+
+    Returns:
+        the reference J_tot (:func:`reference_cost`) the counts are then taken against.
+    """
+    while True:
+        current = sides()
+        reference = reference_cost(list(current.values()))
+        pending = {m: next_to_polish(*side, reference) for m, side in current.items()}
+        pending = {m: seed for m, seed in pending.items() if seed is not None}
+        if not pending:
+            return reference
+        for method, seed in pending.items():
+            polish(method, seed)
 
 
 def method_at_speed(
