@@ -1,11 +1,17 @@
-"""The package layout and the one compiled module; the rest of the metadata is in pyproject.toml.
+"""The package layout and the compiled modules; the rest of the metadata is in pyproject.toml.
 
 Only the name ``quadgym`` is installed: the repository's ``optim/`` and ``train/`` folders become
 the subpackages ``quadgym.optim`` and ``quadgym.train`` (``package_dir``), so that no top-level
 ``optim`` or ``train`` lands in site-packages. Every folder below the three roots is a package,
-data folders (shipped policies, hyperparameters) included. ``quadgym.envs._leg_rules`` is built
-with Cython.
+data folders (shipped policies, hyperparameters) included. The compiled modules,
+``quadgym.envs._leg_rules`` (the leg rules) and ``quadgym.envs._force_profile`` (the footfall
+envs' force-profile generator, built on the leg rules' declarations in ``_leg_rules.pxd``), are
+built with Cython. Their arithmetic is that of the Python they replace, to the bit, so the C
+compiler may not fuse a multiply and an add into one rounding (``-ffp-contract=off``, where the
+compiler is not MSVC's).
 """
+
+import sys
 
 from Cython.Build import cythonize
 from setuptools import Extension, find_namespace_packages, setup
@@ -22,11 +28,23 @@ def _packages() -> list[str]:
     return found
 
 
+#: Compiled modules of quadgym.envs.
+COMPILED = ("_leg_rules", "_force_profile")
+#: No fused multiply-adds: each operation rounds as in the Python it replaces.
+COMPILE_ARGS = [] if sys.platform == "win32" else ["-ffp-contract=off"]
+
 setup(
     package_dir=ROOTS,
     packages=_packages(),
     ext_modules=cythonize(
-        [Extension("quadgym.envs._leg_rules", ["quadgym/envs/_leg_rules.pyx"])],
+        [
+            Extension(
+                f"quadgym.envs.{name}",
+                [f"quadgym/envs/{name}.pyx"],
+                extra_compile_args=COMPILE_ARGS,
+            )
+            for name in COMPILED
+        ],
         compiler_directives={"language_level": 3},
     ),
 )

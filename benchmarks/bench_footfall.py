@@ -1,10 +1,15 @@
-"""Footfall env speed: strides per second of ``quadgym/Footfall-<Preset>-v0``, scripted actions.
+"""Footfall env speed: ms per stride of ``quadgym/Footfall-<Preset>-v0``, compiled against per step.
 
 Run from the repository root: ``python benchmarks/bench_footfall.py [--strides 200]
-[--profile]``. Each preset runs single-process with a fixed action (0, a singlefoot walk, and a
-trot, ``fore_phase`` 0.5), alternating in rounds so that machine noise hits all; the median
-ms per stride (one stride = ``substeps_per_stride`` MuJoCo steps) and strides per second are
-printed. ``--profile`` adds cProfile's top entries by own time for each preset's walk.
+[--rounds 3] [--profile]``. Each preset runs single-process with a fixed action (0, a
+singlefoot walk, and a trot, ``fore_phase`` 0.5) along both paths of a stride (one stride =
+``substeps_per_stride`` env steps): the compiled stride the envs run
+(``FootfallEnv.compiled_stride``, one call of compiled code per stride) and the per-step path
+it replaces and equals to the bit (the generator's ``command`` and QuadrupedEnv's ``step`` at
+each env step). All cases alternate in rounds so that machine noise hits all; the median ms per
+stride of each path, their ratio (per step / compiled, measured in this run) and the compiled
+strides per second are printed. ``--profile`` adds cProfile's top entries by own time for each
+preset's compiled walk.
 """
 
 from __future__ import annotations
@@ -21,11 +26,17 @@ import quadgym  # noqa: F401  (registers the quadgym ids)
 
 IDS = ("quadgym/Footfall-Labrador-v0", "quadgym/Footfall-Dalmatian-v0")
 ACTIONS = {"walk": np.zeros(7), "trot": np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0])}
+#: The two paths of a stride: FootfallEnv.compiled_stride.
+PATHS = {"per step": False, "compiled": True}
 
 
-def run_strides(env_id: str, action: np.ndarray, strides: int, seed: int = 0) -> float:
-    """Seconds [s] that ``strides`` strides of ``action`` take, resets at episode ends included."""
+def run_strides(
+    env_id: str, action: np.ndarray, strides: int, compiled: bool = True, seed: int = 0
+) -> float:
+    """Seconds [s] that ``strides`` strides of ``action`` take, resets at episode ends included,
+    along the compiled path or per step."""
     env = gym.make(env_id)
+    env.unwrapped.compiled_stride = compiled
     env.reset(seed=seed)
     start = time.perf_counter()
     for _ in range(strides):
@@ -44,21 +55,30 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true", help="print cProfile's top entries")
     parser.add_argument("--top", type=int, default=15, help="entries shown with --profile")
     args = parser.parse_args()
-    cases = [(i, name) for i in IDS for name in ACTIONS]
+    cases = [(i, name, path) for i in IDS for name in ACTIONS for path in PATHS]
     seconds = {c: [] for c in cases}
     for _ in range(args.rounds):
-        for env_id, name in cases:
-            seconds[env_id, name].append(run_strides(env_id, ACTIONS[name], args.strides))
-    print("| env | action | ms per stride (median of rounds) | strides/s |")
-    print("| --- | --- | --- | --- |")
-    for (env_id, name), s in seconds.items():
-        ms = 1e3 * float(np.median(s)) / args.strides
-        print(f"| {env_id} | {name} | {ms:.3f} | {1e3 / ms:.0f} |")
+        for env_id, name, path in cases:
+            elapsed = run_strides(env_id, ACTIONS[name], args.strides, PATHS[path])
+            seconds[env_id, name, path].append(elapsed)
+    print(
+        "| env | action | per step, ms per stride | compiled, ms per stride | ratio "
+        "| compiled strides/s |"
+    )
+    print("| --- | --- | --- | --- | --- | --- |")
+    for env_id in IDS:
+        for name in ACTIONS:
+            ms = {p: 1e3 * float(np.median(seconds[env_id, name, p])) / args.strides for p in PATHS}
+            per_step, compiled = ms["per step"], ms["compiled"]
+            print(
+                f"| {env_id} | {name} | {per_step:.3f} | {compiled:.3f} "
+                f"| {per_step / compiled:.1f} | {1e3 / compiled:.0f} |"
+            )
     if args.profile:
         for env_id in IDS:
             profiler = cProfile.Profile()
             profiler.runcall(run_strides, env_id, ACTIONS["walk"], args.strides)
-            print(f"\n{env_id}, walk, {args.strides} strides:")
+            print(f"\n{env_id}, walk, compiled, {args.strides} strides:")
             pstats.Stats(profiler).sort_stats("tottime").print_stats(args.top)
 
 

@@ -29,7 +29,9 @@ To change ..., open:
 - the optimum's reference strides it uses (open-loop actions and states per step, shipped as
   ``reference_strides.yml``) and how they are built: ``reference_stride.py``
 - the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
-- the leg rules, cost quadratures and observation as compiled code: ``_leg_rules.pyx``
+- the leg rules, cost quadratures and observation as compiled code, and the loop of env steps
+  under a compiled controller: ``_leg_rules.pyx`` (its declarations for other compiled modules:
+  ``_leg_rules.pxd``)
 - what the envs observe (block names, sizes, units, bounds): ``observation.py``
 - the default standing start and the checks of reset options: ``start_state.py``
 - drawing an env (the renderer, swing legs): ``rendering.py``
@@ -37,6 +39,8 @@ To change ..., open:
 - footfall patterns (symmetrical and of any gait), the force-profile generator that executes
   them, its stance force shapes, and the stride a pattern describes without the env:
   ``gait_generator.py``
+- the generator's per-step commands as compiled code (the footfall envs' strides):
+  ``_force_profile.pyx``
 - what an action of the footfall envs means (entries, units, ranges) as data:
   ``action_layout.py``
 - the footfall-pattern env (one action = one stride): ``footfall_v0.py``

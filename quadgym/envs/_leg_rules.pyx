@@ -8,11 +8,14 @@ writes the observation at the offsets of :data:`quadgym.envs.observation.QUADRUP
 and records the history in the columns of ``HISTORY_COLUMNS``. It works on views of the env's
 MjData arrays, so one env step is one call with no NumPy calls on four-number arrays; the
 arithmetic is that of the scalar Python it replaces, operation for operation, so results are
-the same to the bit. Units are the paper's normalised ones (l_B, T, m g) except where MuJoCo's
-(m, s, N) are named.
+the same to the bit. :meth:`LegRules.run` runs many env steps in one call, each step's action
+given by a :class:`Controller` in compiled code (the footfall envs' force-profile generator,
+:mod:`quadgym.envs._force_profile`); other compiled modules ``cimport`` both classes
+(``_leg_rules.pxd``). Units are the paper's normalised ones (l_B, T, m g) except where
+MuJoCo's (m, s, N) are named.
 """
 
-from libc.math cimport cos, sin, sqrt, fabs, isfinite, INFINITY, M_PI
+from libc.math cimport cos, sin, sqrt, fabs, isfinite, isnan, INFINITY, M_PI
 
 import mujoco
 import numpy as np
@@ -20,7 +23,13 @@ import numpy as np
 #: mj_forwardSkip's skip stage to recompute everything, or only actuation and acceleration.
 cdef int _FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
 cdef int _FROM_ACTUATION = int(mujoco.mjtStage.mjSTAGE_VEL)
+from quadgym.envs.legs import NEUTRAL_ACTION
 from quadgym.envs.observation import QUADRUPED_OBSERVATION
+
+#: What :meth:`LegRules.run` puts in place of a NaN action entry (as sanitise_action does).
+cdef double _NEUTRAL[8]
+for _i in range(8):
+    _NEUTRAL[_i] = NEUTRAL_ACTION[_i]
 
 #: Columns of a history row: time [T], trunk state (6), forces (4) [m g], feet (4) [l_B].
 HISTORY_COLUMNS = {"time": slice(0, 1), "trunk": slice(1, 7), "force": slice(7, 11),
@@ -75,36 +84,6 @@ cdef class LegRules:
         obs_low, obs_high: the observation bounds, (QUADRUPED_OBSERVATION.size,) each.
     """
 
-    cdef object model, data, _args
-    cdef object _forward_skip, _runge_kutta, _step, _fwd_position, _fwd_velocity
-    cdef double[::1] _qpos, _qvel, _act, _ctrl, _ten_length, _ten_velocity
-    cdef double[:, ::1] _mocap
-    cdef double body_length, period, weight, dt, force_rate_coefficient
-    cdef double stride_length, max_force, max_touchdown_offset, max_pitch
-    cdef double contact_threshold, min_swing
-    cdef int frame_skip
-    cdef double _inverse_dt, _rate_scale
-    cdef double _offset[4]
-    cdef double _max_length[4]
-    cdef double _max_tendon[4]
-    cdef double _standing[4]
-    cdef double[::1] _low, _high
-    # state
-    cdef readonly double time
-    cdef double _force[4]
-    cdef bint _contact[4]
-    cdef double _foot[4]
-    cdef double _lifted_at[4]
-    cdef double _power[4]
-    cdef object _history_array
-    cdef double[:, ::1] _history
-    cdef Py_ssize_t _rows
-    cdef object _obs_array
-    cdef double[::1] _obs
-    cdef readonly double x_position, x_velocity
-    cdef readonly int touchdowns
-    cdef readonly bint terminated
-
     def __init__(
         self, model, data, double body_length, double period, double weight, double dt,
         int frame_skip, double force_rate_coefficient, double stride_length, double max_force,
@@ -118,7 +97,7 @@ cdef class LegRules:
             max_length, standing_force, obs_low, obs_high,
         )
         self._forward_skip, self._runge_kutta = mujoco.mj_forwardSkip, mujoco.mj_RungeKutta
-        self._step = mujoco.mj_step
+        self._mj_step = mujoco.mj_step
         self._fwd_position, self._fwd_velocity = mujoco.mj_fwdPosition, mujoco.mj_fwdVelocity
         self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
         self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
@@ -257,12 +236,52 @@ cdef class LegRules:
         step's limb work W_k and force-rate integral c'_1 R_k (Eq 17-18, not yet per D').
         Afterwards ``time``, ``x_position``, ``x_velocity`` (the step's mean), ``touchdowns``
         and ``terminated`` describe the step's end."""
+        cdef int i
+        cdef double action[8]
+        if len(a) != 8:
+            raise ValueError(f"a must hold 8 floats, got {len(a)}")
+        for i in range(8):
+            action[i] = a[i]
+        return self._step(action)
+
+    def run(
+        self, Controller controller, int steps, double stride_end, double stride_work,
+        double stride_rate, double cost,
+    ):
+        """Up to ``steps`` env steps under the actions that ``controller`` gives at each step's
+        start, each sanitised as :func:`quadgym.envs.legs.sanitise_action` does (NaN becomes
+        the neutral action's entry, the rest is clipped to [-1, 1]); stops after a step that
+        terminates or that ends at ``stride_end`` [T] (to 1e-9, as QuadrupedEnv closes a
+        stride). Returns (steps run, ``stride_work`` + the steps' W_k, ``stride_rate`` + their
+        c'_1 R_k, ``cost`` + their W_k / D' + c'_1 R_k / D'), each summed in step order as
+        QuadrupedEnv.step and a footfall env's stride add them."""
+        cdef int i, k = 0
+        cdef double work, rate, d = self.stride_length
+        cdef double a[8]
+        while k < steps:
+            controller.act(self, a)
+            for i in range(8):
+                if isnan(a[i]):
+                    a[i] = _NEUTRAL[i]
+                elif a[i] < -1.0:
+                    a[i] = -1.0
+                elif a[i] > 1.0:
+                    a[i] = 1.0
+            work, rate = self._step(a)
+            k += 1
+            stride_work += work
+            stride_rate += rate
+            cost += work / d + rate / d
+            if self.terminated or self.time + 1e-9 >= stride_end:
+                break
+        return k, stride_work, stride_rate, cost
+
+    cdef (double, double) _step(self, const double* a):
+        """One env step under the sanitised action ``a`` (8 entries in [-1, 1]): see step."""
         cdef int i, n_ready = 0
         cdef double f_max = self.max_force, dt = self.dt, t = self.time
         cdef double threshold = self.contact_threshold, swung = self.min_swing - 1e-9
         cdef double command, work = 0.0, rate = 0.0, x_start = self._qpos[0] / self.body_length
-        if len(a) != 8:
-            raise ValueError(f"a must hold 8 floats, got {len(a)}")
         cdef double start_force[4]
         cdef double target[4]
         cdef double ready[4]
@@ -273,7 +292,7 @@ cdef class LegRules:
             start_force[i], target[i], is_ready[i] = self._force[i], 0.0, False
             # the command clipped to F'_max; clipping it at 0 too would change nothing here,
             # as only commands above contact_threshold > 0 count
-            command = min(self._standing[i] + <double>a[i] * f_max, f_max)
+            command = min(self._standing[i] + a[i] * f_max, f_max)
             if command > threshold:
                 if self._contact[i]:
                     target[i] = command
@@ -309,7 +328,7 @@ cdef class LegRules:
         self.terminated = self._is_terminated(trunk)
         return work, rate
 
-    cdef int _touch_down(self, bint* ready, list a):
+    cdef int _touch_down(self, bint* ready, const double* a):
         """Rule 1: plant the ``ready`` swing feet whose shoulder/hip is lower than l'_max, at
         the touchdown offsets a[4:8] within the leg's reach; un-readies the others and returns
         how many were planted."""
@@ -323,7 +342,7 @@ cdef class LegRules:
             height = y + self._offset[i] * s
             if height < self._max_length[i]:
                 reach = sqrt(max(self._max_length[i] ** 2 - height ** 2, 0.0))
-                offset = <double>a[4 + i] * self.max_touchdown_offset
+                offset = a[4 + i] * self.max_touchdown_offset
                 self._foot[i] = x + self._offset[i] * c + min(max(offset, -reach), reach)
                 planted += 1
             else:
@@ -367,7 +386,7 @@ cdef class LegRules:
             self._forward_skip(model, data, stage, 0)  # skips the stages up to ``stage``
             self._runge_kutta(model, data, 4)
             if self.frame_skip > 1:
-                self._step(model, data, nstep=self.frame_skip - 1)
+                self._mj_step(model, data, nstep=self.frame_skip - 1)
             self._fwd_position(model, data)  # tendon lengths ...
             self._fwd_velocity(model, data)  # ... and rates at the new state
             # rule 3: the loaded legs that end the step longer than l'_max
@@ -440,3 +459,15 @@ cdef class LegRules:
             elif v > self._high[i]:
                 o[i] = self._high[i]
         return self._obs_array.copy()
+
+
+cdef class Controller:
+    """Gives each env step's action in compiled code, for :meth:`LegRules.run`.
+
+    A subclass's ``act`` writes into ``a`` the 8 entries of the action (before sanitising)
+    that QuadrupedEnv.step would be given at the state of ``legs`` at the step's start; it
+    returns 0, or -1 with a Python exception set.
+    """
+
+    cdef int act(self, LegRules legs, double* a) except -1:
+        raise NotImplementedError("a Controller subclass gives the actions")

@@ -164,6 +164,11 @@ class FootfallEnv(gym.Env):
     #: The pattern an action stands for (``from_action``, ``as_array``; a dataclass whose
     #: fields are the action's components) and that the generator runs.
     pattern_type = FootfallPattern
+    #: Whether a stride's env steps run as one call of compiled code
+    #: (:meth:`ForceProfileGenerator.run`); ``False`` runs them step by step through the
+    #: generator's ``command`` and QuadrupedEnv's ``step``, several times slower and the same
+    #: to the bit (the path the compiled one is tested and benchmarked against).
+    compiled_stride = True
 
     def __init__(
         self,
@@ -255,13 +260,7 @@ class FootfallEnv(gym.Env):
         start_time, start_x = base.time, base.trunk_state()[0]
         generator.plan(pattern, start_time, None if self._first else self._speed)
         self._first = False
-        cost, terminated, info = 0.0, False, {}
-        for _ in range(self.steps_per_stride):
-            force, offset = generator.command(base.time, base.dt_normalised)
-            obs, _, terminated, _, info = base.step(base.action_for(force, offset))
-            cost += info["work"] + info["force_rate"]
-            if terminated:
-                break
+        obs, cost, terminated, info = generator.run(self.steps_per_stride, self.compiled_stride)
         d = self.condition.stride_length
         distance = (info["x_position"] - start_x) / d
         self._previous, self._speed = a, distance

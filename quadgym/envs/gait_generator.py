@@ -11,9 +11,13 @@ HL = FL = 0.5 and one-hump forces (:meth:`AsymmetricFootfallPattern.from_symmetr
 generator runs it so, with the same forces to the last bit.
 :class:`ForceProfileGenerator` turns a pattern into the per-step force commands and touchdown
 offsets of :class:`~quadgym.envs.quadruped_v0.QuadrupedEnv`, with feedback that keeps the trunk
-periodic; :func:`feedforward_stride` builds the stride a pattern describes without the env
-(its footfalls and the generator's feedforward forces, the trunk level at D'). All quantities
-are in the paper's normalised units: lengths [l_B], time [T], forces [m g].
+periodic: :meth:`ForceProfileGenerator.command` gives one env step's in NumPy, and
+:meth:`ForceProfileGenerator.run` runs a stride's env steps in one call of compiled code
+(:mod:`quadgym.envs._force_profile`, the same arithmetic; the footfall envs' path) or step by
+step through ``command``, to the same result bit for bit. :func:`feedforward_stride` builds
+the stride a pattern describes without the env (its footfalls and the generator's feedforward
+forces, the trunk level at D'). All quantities are in the paper's normalised units: lengths
+[l_B], time [T], forces [m g].
 
 The generator, per limb i in scheduled stance (touchdown at t_i, duty factor beta_i,
 tau = (t' - t_i) / beta_i in [0, 1)), commands at each env step's end
@@ -57,6 +61,7 @@ from dataclasses import astuple, dataclass, fields
 
 import numpy as np
 
+from quadgym.envs._force_profile import StanceController
 from quadgym.envs.action_layout import ActionEntry, ActionLayout
 from quadgym.envs.legs import action_array, limb_constants
 from quadgym.morphology import Condition, Morphology
@@ -404,7 +409,7 @@ class ForceProfileGenerator:
     Each stance uses the pattern in effect when it was scheduled, so a stance that runs into
     the next stride keeps its duty factor. :meth:`plan` sets the pattern of the stride that
     starts at ``stride_start``; :meth:`command` gives the forces and touchdown offsets of one
-    env step.
+    env step, and :meth:`run` runs the env's steps under them (compiled, or step by step).
 
     Args:
         env: the unwrapped QuadrupedEnv it drives.
@@ -497,9 +502,46 @@ class ForceProfileGenerator:
         self._soonest = float(self._next.min())
         self._amplitude = stance_amplitude(self._pair_mass, self._duty)
 
+    def run(self, steps: int, compiled: bool = True) -> tuple[np.ndarray, float, bool, dict]:
+        """Up to ``steps`` env steps of the planned stances, stopping when the env terminates.
+
+        Returns the last step's observation, the steps' summed work + force-rate cost per D'
+        (the sum of the env's ``work`` + ``force_rate`` infos), whether the env terminated, and
+        the last step's info: with ``compiled``, only ``x_position``, ``time`` and (when the
+        step completed a stride) the stride figures. ``compiled`` runs the steps in one call
+        of compiled code (:class:`~quadgym.envs._force_profile.StanceController` under
+        :meth:`QuadrupedEnv.run_controller
+        <quadgym.envs.quadruped_v0.QuadrupedEnv.run_controller>`), several times faster than
+        step by step (``compiled=False``: :meth:`command`, ``QuadrupedEnv.action_for`` and
+        ``QuadrupedEnv.step`` at each step), and the same to the bit: the env's state and
+        history, this generator's state, the observation, the cost and those infos.
+
+        Raises:
+            ValueError: if ``steps`` < 1.
+            RuntimeError: before the first :meth:`plan` after :meth:`reset`.
+        """
+        if steps < 1:
+            raise ValueError(f"steps must be >= 1, got {steps}")
+        if self._held is None:
+            raise RuntimeError("plan a stride before running it")
+        env = self.env
+        if compiled:
+            result = env.run_controller(StanceController(self), steps)
+            self._soonest = float(self._next.min())
+            return result
+        cost = 0.0
+        for _ in range(steps):
+            force, offset = self.command(env.time, env.dt_normalised)
+            obs, _, terminated, _, info = env.step(env.action_for(force, offset))
+            cost += info["work"] + info["force_rate"]
+            if terminated:
+                break
+        return obs, cost, terminated, info
+
     def command(self, time: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """(forces [m g], touchdown offsets [l_B]) for the env step from ``time`` to
-        ``time + dt`` [T]: forces are the targets at the step's end."""
+        ``time + dt`` [T]: forces are the targets at the step's end. The footfall envs run
+        the same arithmetic compiled, a stride at a time (:meth:`run`)."""
         env, g = self.env, self.gains
         end = time + dt
         if self._soonest <= end + 1e-9:

@@ -342,13 +342,39 @@ class QuadrupedEnv(gym.Env):
         }
         self._stride_work += work
         self._stride_rate += rate
-        if legs.time + 1e-9 >= self._stride_index + 1:
-            info.update(self._close_stride(legs.x_position))
+        info.update(self._close_stride())
         reward = reward_cost + reward_speed + reward_alive + reward_touchdown
         return legs.observe(), reward, terminated, False, info
 
-    def _close_stride(self, x: float) -> dict:
-        """Per-stride figures at the step that completes a stride; starts the next stride."""
+    def run_controller(self, controller, steps: int) -> tuple[np.ndarray, float, bool, dict]:
+        """Up to ``steps`` env steps under the actions that ``controller`` (a compiled
+        :class:`~quadgym.envs._leg_rules.Controller`) gives at each step's start, stopping at
+        termination: the same steps, to the bit, as :meth:`step` of those actions, with no
+        rewards or info built per step.
+
+        Returns the last step's observation; the sum over the steps of ``step``'s ``work`` +
+        ``force_rate`` (the work + force-rate cost per D', in step order); whether the last
+        step terminated; and of the last step's info ``x_position``, ``time`` and, when it
+        completed a stride, the stride figures.
+        """
+        legs, cost, info = self._legs, 0.0, {}
+        while steps > 0:
+            end = self._stride_index + 1  # [T]
+            ran, self._stride_work, self._stride_rate, cost = legs.run(
+                controller, steps, end, self._stride_work, self._stride_rate, cost
+            )
+            steps -= ran
+            info = {"x_position": legs.x_position, "time": legs.time, **self._close_stride()}
+            if legs.terminated:
+                break
+        return legs.observe(), cost, legs.terminated, info
+
+    def _close_stride(self) -> dict:
+        """Per-stride figures if the latest step completed a stride (t' reached the stride's
+        end, to 1e-9), which starts the next stride; else none."""
+        x = self._legs.x_position
+        if self._legs.time + 1e-9 < self._stride_index + 1:
+            return {}
         distance = x - self._stride_start_x
         figures = {
             "stride_distance": distance,
