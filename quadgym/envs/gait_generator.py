@@ -57,7 +57,7 @@ destabilised the trots (measured), hence the per-stride one.
 from __future__ import annotations
 
 import math
-from dataclasses import astuple, dataclass, fields
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -91,7 +91,7 @@ class _PairedValues:
 
     def as_array(self) -> np.ndarray:
         """The attributes in order, as floats."""
-        return np.array(astuple(self), dtype=np.float64)
+        return np.array([getattr(self, f.name) for f in fields(self)], dtype=np.float64)
 
     def _per_limb(self, name: str) -> np.ndarray:
         return np.array([getattr(self, f"{name}_hind")] * 2 + [getattr(self, f"{name}_fore")] * 2)
