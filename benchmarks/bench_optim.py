@@ -11,6 +11,11 @@ guess (all stages, validation included), IPOPT iterations, the fraction of valid
 NLP size of each stage and the ratio of multistart throughput on all cores to one core. The
 one-core pass pays the NLP build once, as every multistart worker does.
 
+Then it polishes the best valid solves of the one-core pass twice, in turn: from the stored
+stride alone on a uniform mesh, and as polishing does by default, from the stored multipliers
+carried onto an error-driven mesh (``quadgym.optim.multipliers``), with the seconds, J_tot and
+validity of each.
+
 It also times, side by side, what a fresh process pays to build the solvers of every stage:
 with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
 build) and without it (``QUADGYM_CACHE=off``, as before the cache existed); a multistart pays
@@ -33,9 +38,13 @@ import numpy as np
 from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.polish import top_polishable
 from quadgym.optim.record import best
-from quadgym.optim.solve import SolverSettings
+from quadgym.optim.solution_file import load_multipliers, load_stride
+from quadgym.optim.solve import SolverSettings, refine
+from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import build_nlp
+from quadgym.optim.validate import validate
 
 
 def nlp_sizes(settings: SolverSettings) -> list[str]:
@@ -93,7 +102,36 @@ def forked_worker_build_seconds(jobs: int) -> float:
     return max(seconds)
 
 
-def bench(name: str, guesses: int, jobs: int) -> dict:
+#: The polishing re-solves compared: from the stored stride alone on a uniform mesh (the way
+#: before multipliers were stored), and the default (carried multipliers, error-driven mesh).
+POLISHING = {
+    "stride alone, uniform": (False, "uniform"),
+    "carried multipliers, error": (True, "error"),
+}
+
+
+def bench_polishing(template: Job, store: str, top: int, intervals: int) -> dict[str, dict]:
+    """Re-solve the ``top`` best polishable solves of ``store`` on ``intervals`` both ways."""
+    m, c = template.morphology, template.condition
+    out = {}
+    for label, (carried, mesh) in POLISHING.items():
+        seconds, costs, valid = [], [], 0
+        for seed in top_polishable(ResultStore(store).records(), top):
+            path = ResultStore(store).solution_path(seed)
+            multipliers = load_multipliers(path) if carried else None
+            start = time.perf_counter()
+            solution = refine(
+                load_stride(path), m, c, intervals, template.settings, mesh, multipliers
+            )
+            seconds.append(time.perf_counter() - start)
+            validity = validate(solution, m, c, template.tolerances)
+            valid += validity.valid
+            costs.append(validity.cost.total if validity.valid else np.inf)
+        out[label] = {"seconds": seconds, "costs": costs, "valid": valid}
+    return out
+
+
+def bench(name: str, guesses: int, jobs: int, polish: int, intervals: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
     for stage in template.settings.stages:  # build every structure once, as a worker does
@@ -104,6 +142,7 @@ def bench(name: str, guesses: int, jobs: int) -> dict:
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
+        polishing = bench_polishing(template, one, polish, intervals)
     top = best(records)
     return {
         "preset": name,
@@ -116,6 +155,7 @@ def bench(name: str, guesses: int, jobs: int) -> dict:
         "nlp": nlp_sizes(template.settings),
         "throughput_ratio": (one_core / all_cores),
         "jobs": jobs,
+        "polishing": polishing,
     }
 
 
@@ -124,12 +164,15 @@ def main() -> None:
     parser.add_argument("--preset", action="append", help="preset(s); default dalmatian, labrador")
     parser.add_argument("--guesses", type=int, default=8)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--polish", type=int, default=3, help="solves re-solved each way")
+    parser.add_argument("--polish-mesh", type=int, default=48, help="their mesh intervals")
     args = parser.parse_args()
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     builds["forked"] = forked_worker_build_seconds(args.jobs)
     rows = [
-        bench(name, args.guesses, args.jobs) for name in args.preset or ["dalmatian", "labrador"]
+        bench(name, args.guesses, args.jobs, args.polish, args.polish_mesh)
+        for name in args.preset or ["dalmatian", "labrador"]
     ]
     print(
         f"\nOptimiser benchmark ({args.guesses} seeded guesses per preset, "
@@ -148,6 +191,19 @@ def main() -> None:
             f"{r['best_cost_of_transport']:.4f} | "
             f"{r['throughput_ratio']:.2f} |"
         )
+    print(
+        f"\nPolishing re-solves on {args.polish_mesh} intervals of the {args.polish} best "
+        "polishable solves of the one-core pass, each way in turn:\n"
+    )
+    print("| preset | re-solve from | median s | J_tot per solve (inf: invalid) | valid |")
+    print("| --- | --- | --- | --- | --- |")
+    for r in rows:
+        for label, p in r["polishing"].items():
+            costs = ", ".join(f"{j:.4f}" for j in p["costs"])
+            median = np.median(p["seconds"]) if p["seconds"] else float("nan")
+            print(f"| {r['preset']} | {label} | {median:.1f} | {costs} | {p['valid']} |")
+        before, after = (np.median(p["seconds"] or [np.nan]) for p in r["polishing"].values())
+        print(f"| {r['preset']} | ratio of medians, before / after | {before / after:.1f} | | |")
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
     print(
         f"Solvers of every stage built in a fresh worker process: {builds['cache']:.2f} s with "

@@ -11,6 +11,7 @@ To change ..., open:
 - the discretisation error and the mesh redistribution it drives: ``discretisation_error.py``
 - initial guesses (the paper's random ones; resampling onto a mesh): ``guess.py``
 - the continuation stages, solver settings, re-solves (``refine``): ``solve.py``
+- an optimum's multipliers carried onto another mesh (polishing's start): ``multipliers.py``
 - what makes a solve valid, and the tolerances: ``validate.py``
 - a solved stride as the shared trajectory type: ``stride_trajectory.py``
 - the ``.npz`` solution file others can load: ``solution_file.py``

@@ -104,6 +104,8 @@ def store_solution(
         "force_rate_coefficient": c.force_rate_coefficient(m),
         **record.to_dict(),
     }
-    save_solution(store.solution_path(job.seed), solution.stride, trajectory, meta)
+    save_solution(
+        store.solution_path(job.seed), solution.stride, trajectory, meta, solution.multipliers
+    )
     store.write(record)
     return record

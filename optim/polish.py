@@ -4,9 +4,11 @@ The multistart explores on a mesh chosen for speed (24 intervals); there J_tot i
 about 2 % (measured: a Dalmatian singlefoot walk gave 0.1961, 0.1948, 0.1925, 0.1922 at 24,
 32, 48, 64 intervals), comparable to the cost gaps between competing gaits. So the ``top``
 valid solutions are re-solved on ``intervals`` (default 48) with :func:`quadgym.optim.solve.refine`
-and the pseudo-global optimum is chosen among those. Solves that fail only the mesh-error check
-are polished too (:func:`polishable`). Results go to ``refined/`` in the store,
-one record per seed, written as each completes, skipped when present (resumable).
+and the pseudo-global optimum is chosen among those. By default the intervals go where the
+coarse solve's discretisation error is (``mesh="error"``) and the re-solve starts from the
+multipliers stored with the coarse solve (:mod:`quadgym.optim.multipliers`). Solves that fail
+only the mesh-error check are polished too (:func:`polishable`). Results go to ``refined/`` in
+the store, one record per seed, written as each completes, skipped when present (resumable).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from tqdm import tqdm
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
 from quadgym.optim.record import Refinement, SolveRecord
-from quadgym.optim.solution_file import load_stride
+from quadgym.optim.solution_file import load_multipliers, load_stride
 from quadgym.optim.solve import refine
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
@@ -37,12 +39,14 @@ class PolishJob:
     A re-solve that fails only the mesh-error check is refined again on twice the intervals,
     while that stays within ``max_intervals`` (measured: the Dalmatian's singlefoot optimum
     at c'_1D = 3e-5 has J_tot 0.0848 and mesh error 1.07e-3 on 48 intervals, 0.0845 and
-    1.7e-4 on 96).
+    1.7e-4 on 96). ``mesh``: where the intervals go, ``"error"`` (where the coarse solve's
+    discretisation error is) or ``"uniform"`` (:func:`quadgym.optim.solve.refine`).
     """
 
     job: Job
     intervals: int = 48
     max_intervals: int = 96
+    mesh: str = "error"
 
     def structures(self) -> tuple[NLPStructure, ...]:
         """The NLP structure of the first re-solve (for :func:`pool_map` to build first)."""
@@ -53,11 +57,20 @@ def run_polish(task: PolishJob) -> SolveRecord:
     """Refine one stored solution, validate, analyse and store it under refined/."""
     start = time.perf_counter()
     job = task.job
-    stride = load_stride(ResultStore(job.store).solution_path(job.seed))
+    path = ResultStore(job.store).solution_path(job.seed)
+    stride, multipliers = load_stride(path), load_multipliers(path)
     coarse = ResultStore(job.store).records_by_seed()[job.seed]
     intervals = task.intervals
     while True:
-        solution = refine(stride, job.morphology, job.condition, intervals, job.settings)
+        solution = refine(
+            stride,
+            job.morphology,
+            job.condition,
+            intervals,
+            job.settings,
+            task.mesh,
+            multipliers,
+        )
         if 2 * intervals > task.max_intervals or not _fails_only_mesh_error(job, solution):
             break
         intervals *= 2

@@ -24,12 +24,17 @@ key                     shape       meaning
 ``force``               (n, 4)      axial force per limb LH, RH, LF, RF [m g]
 ``force_rate``          (n, 4)      its rate [m g / T]
 ``foot``                (n, 4)      fore-aft position of the foot each limb acts through [l_B]
+``bound_multipliers``   (n_w,)      IPOPT's multipliers of the variable bounds at the optimum
+                                    (lam_x; the NLP vector's layout: states, controls, footfalls)
+``constraint_``         (n_g,)      IPOPT's multipliers of the constraints (lam_g, the NLP's
+``multipliers``                     constraint rows); both for polishing to start from
+                                    (:func:`load_multipliers`)
 ======================  ==========  ==============================================================
 
 The dense per-limb arrays (``time`` to ``foot``) are absent from the file of a stride that loads
 a limb through both its footholds at once
 (:class:`quadgym.optim.stride_trajectory.ContactOverlapError`), which has no one-foot-per-limb
-form; such a solve is always invalid.
+form; such a solve is always invalid. The multipliers are absent where the solve gave none.
 
 Load it back as a :class:`~quadgym.trajectory.Trajectory` with :func:`load_trajectory`.
 """
@@ -44,17 +49,28 @@ import numpy as np
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.equations import FORCES
+from quadgym.optim.multipliers import Multipliers
 from quadgym.optim.store import atomic_write
 from quadgym.trajectory import LIMBS, Trajectory
 
-__all__ = ["load_stride", "load_trajectory", "read_metadata", "save_solution"]
+__all__ = [
+    "load_multipliers",
+    "load_stride",
+    "load_trajectory",
+    "read_metadata",
+    "save_solution",
+]
 
 
 def save_solution(
-    path: Path, stride: CollocatedStride, trajectory: Trajectory | None, metadata: dict
+    path: Path,
+    stride: CollocatedStride,
+    trajectory: Trajectory | None,
+    metadata: dict,
+    multipliers: Multipliers | None = None,
 ) -> None:
-    """Write ``stride`` and its dense ``trajectory`` (if it has one) with ``metadata`` to
-    ``path`` atomically."""
+    """Write ``stride``, its dense ``trajectory`` and its ``multipliers`` (each if it has them)
+    with ``metadata`` to ``path`` atomically."""
     meta = {
         "limbs": list(LIMBS),
         "forces": list(FORCES),
@@ -78,6 +94,11 @@ def save_solution(
             "force": trajectory.force,
             "force_rate": trajectory.force_rate_or_gradient(),
             "foot": trajectory.foot,
+        }
+    if multipliers is not None:
+        arrays |= {
+            "bound_multipliers": multipliers.bounds,
+            "constraint_multipliers": multipliers.constraints,
         }
 
     def write(tmp: Path):
@@ -128,3 +149,11 @@ def load_stride(path: Path) -> CollocatedStride:
             controls=data["controls"],
             footfalls=data["footfalls"],
         )
+
+
+def load_multipliers(path: Path) -> Multipliers | None:
+    """The optimum's multipliers stored in a solution file; ``None`` where it holds none."""
+    with np.load(path) as data:
+        if "bound_multipliers" not in data:
+            return None
+        return Multipliers(data["bound_multipliers"], data["constraint_multipliers"])

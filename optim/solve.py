@@ -17,6 +17,7 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
+from quadgym.optim.multipliers import Multipliers, carry
 from quadgym.optim.transcription import (
     Bounds,
     NLPStructure,
@@ -103,6 +104,12 @@ class SolverSettings:
             (measured: 31 ms against 54 ms per iteration at 40 intervals).
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
+        carried_start: IPOPT options of a polishing re-solve that starts from an optimum's
+            multipliers carried onto a finer mesh (:func:`refine`): a monotone barrier from
+            mu = 1e-6 with every push off the bounds at 1e-6, so that the re-solve begins
+            near the optimum instead of at the default barrier (0.1) that first pushes every
+            variable off its bounds (measured on 48 intervals: 1-7 s against 30-70 s from the
+            primal optimum alone, the same optimum on 96 intervals within 0.1 %).
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
@@ -114,6 +121,15 @@ class SolverSettings:
         ("warm_start_init_point", "yes"),
         ("mu_init", 1e-5),
         ("warm_start_bound_push", 1e-6),
+        ("warm_start_mult_bound_push", 1e-6),
+    )
+    carried_start: tuple[tuple[str, object], ...] = (
+        ("warm_start_init_point", "yes"),
+        ("mu_strategy", "monotone"),
+        ("mu_init", 1e-6),
+        ("warm_start_bound_push", 1e-6),
+        ("warm_start_bound_frac", 1e-6),
+        ("warm_start_slack_bound_push", 1e-6),
         ("warm_start_mult_bound_push", 1e-6),
     )
 
@@ -170,12 +186,16 @@ class StageReport:
 
 @dataclass
 class StrideSolution:
-    """The final collocated stride and how it was reached."""
+    """The final collocated stride and how it was reached.
+
+    ``multipliers``: IPOPT's multipliers of the last solve (for :func:`refine` to start from).
+    """
 
     stride: CollocatedStride
     structure: NLPStructure
     parameters: np.ndarray
     reports: list[StageReport]
+    multipliers: Multipliers | None = None
 
     @property
     def success(self) -> bool:
@@ -240,6 +260,11 @@ class _Iterate:
     lam_x: np.ndarray | None = None
     lam_g: np.ndarray | None = None
 
+    def solution(self, reports: list[StageReport]) -> StrideSolution:
+        """This iterate as the result of a solve that made ``reports``."""
+        multipliers = None if self.lam_x is None else Multipliers(self.lam_x, self.lam_g)
+        return StrideSolution(self.stride, self.structure, self.parameters, reports, multipliers)
+
 
 def _solve_on_mesh(
     stage_index: int,
@@ -250,13 +275,15 @@ def _solve_on_mesh(
     settings: SolverSettings,
     warm: _Iterate | None = None,
     fix_footfalls: bool = False,
+    warm_options: tuple[tuple[str, object], ...] | None = None,
 ) -> tuple[_Iterate, StageReport]:
     """One IPOPT solve of ``stage`` from ``stride``.
 
     With ``warm`` from a solve of the same NLP structure, its multipliers start IPOPT near the
     previous optimum (warm_start_init_point), which saves most iterations after a small mesh
-    change or a change of penalty weights. ``fix_footfalls`` holds the footfall positions at
-    the starting stride's.
+    change or a change of penalty weights; ``warm_options`` replaces the settings'
+    ``warm_start`` options for it. ``fix_footfalls`` holds the footfall positions at the
+    starting stride's.
     """
     structure = stage.structure(settings.degree)
     transcription = build_nlp(structure)
@@ -276,7 +303,7 @@ def _solve_on_mesh(
     options = {"max_iter": stage.max_iter, "tol": stage.tol or settings.tol, **dict(settings.ipopt)}
     kwargs = {}
     if warm is not None and warm.structure == structure and warm.lam_x is not None:
-        options |= dict(settings.warm_start)
+        options |= dict(settings.warm_start if warm_options is None else warm_options)
         kwargs = {"lam_x0": warm.lam_x, "lam_g0": warm.lam_g}
     solver = transcription.solver(**options)
     w0 = np.clip(transcription.pack(stride.states, stride.controls, stride.footfalls), lbw, ubw)
@@ -341,10 +368,8 @@ def solve_stride(
             )
             reports.append(report)
             if not report.success:
-                return StrideSolution(
-                    current.stride, current.structure, current.parameters, reports
-                )
-    return StrideSolution(current.stride, current.structure, current.parameters, reports)
+                return current.solution(reports)
+    return current.solution(reports)
 
 
 def refine(
@@ -354,13 +379,17 @@ def refine(
     intervals: int,
     settings: SolverSettings | None = None,
     mesh: str = "uniform",
+    multipliers: Multipliers | None = None,
 ) -> StrideSolution:
     """Solve the last stage again from a solved ``stride`` on a mesh of ``intervals``.
 
-    A mesh-convergence check of the same local optimum: an interior-point solve from a
-    resampled optimum first pushes every variable off its bounds and can wander to another
-    optimum, so the first solve holds the footfall positions (the gait's geometry) fixed, and
-    the second frees them, warm-started from the first's multipliers.
+    A mesh-convergence check of the same local optimum. With the optimum's ``multipliers``
+    (:attr:`StrideSolution.multipliers`), they are carried onto the new mesh
+    (:func:`quadgym.optim.multipliers.carry`) and one solve starts from both, with the settings'
+    ``carried_start`` options; should it fail, the re-solve starts over from the stride alone.
+    From the stride alone, an interior-point solve first pushes every variable off its bounds
+    and can wander to another optimum, so a first solve holds the footfall positions (the
+    gait's geometry) fixed, and a second frees them, warm-started from the first's multipliers.
 
     ``mesh``: ``"uniform"`` intervals, or ``"error"``: intervals that spread ``stride``'s own
     discretisation error evenly, fine where it is large
@@ -370,18 +399,42 @@ def refine(
         raise ValueError(f"mesh must be 'uniform' or 'error', got {mesh!r}")
     settings = settings or SolverSettings()
     stage = replace(settings.stages[-1], intervals=intervals, redistributions=0)
+    coarse = replace(stage.structure(stride.degree), intervals=len(stride.widths))
     widths = np.full(intervals, 1.0 / intervals)
     if mesh == "error":
-        coarse = replace(stage.structure(stride.degree), intervals=len(stride.widths))
         parameters = parameter_vector(morphology, condition, stage, stride.widths)
         errors = discretisation_errors(stride, coarse, parameters)
         widths = equidistribute(stride.widths, errors, stride.degree, intervals)
-    stride = _resample(stride, widths)
+    fine = _resample(stride, widths)
     index = len(settings.stages) + 1
+    reports: list[StageReport] = []
+    if multipliers is not None:
+        structure = stage.structure(settings.degree)
+        carried = carry(multipliers, stride, coarse, fine, structure)
+        start = _Iterate(
+            fine,
+            structure,
+            parameter_vector(morphology, condition, stage, widths),
+            carried.bounds,
+            carried.constraints,
+        )
+        current, report = _solve_on_mesh(
+            index,
+            stage,
+            fine,
+            morphology,
+            condition,
+            settings,
+            warm=start,
+            warm_options=settings.carried_start,
+        )
+        reports.append(report)
+        if report.success:
+            return current.solution(reports)
     locked, first = _solve_on_mesh(
-        index, stage, stride, morphology, condition, settings, fix_footfalls=True
+        index, stage, fine, morphology, condition, settings, fix_footfalls=True
     )
     current, second = _solve_on_mesh(
         index, stage, locked.stride, morphology, condition, settings, warm=locked
     )
-    return StrideSolution(current.stride, current.structure, current.parameters, [first, second])
+    return current.solution([*reports, first, second])

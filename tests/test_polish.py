@@ -28,8 +28,14 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
     meshes = []
     records = {3: solve_record(3, 0.2)}
     monkeypatch.setattr(polish, "load_stride", lambda path: "stride")
+    monkeypatch.setattr(polish, "load_multipliers", lambda path: "multipliers")
     monkeypatch.setattr(polish.ResultStore, "records_by_seed", lambda self: records)
-    monkeypatch.setattr(polish, "refine", lambda stride, m, c, n, s: meshes.append(n) or n)
+
+    def refine(stride, m, c, n, settings, mesh, multipliers):
+        assert (stride, mesh, multipliers) == ("stride", "error", "multipliers")
+        return meshes.append(n) or n
+
+    monkeypatch.setattr(polish, "refine", refine)
     monkeypatch.setattr(polish, "_fails_only_mesh_error", lambda job, solution: solution < 96)
     monkeypatch.setattr(
         polish, "store_solution", lambda job, store, solution, start, refined_from: solution
