@@ -12,9 +12,10 @@ NLP size of each stage and the ratio of multistart throughput on all cores to on
 one-core pass pays the NLP build once, as every multistart worker does.
 
 Then it polishes the best valid solves of the one-core pass twice, in turn: from the stored
-stride alone on a uniform mesh, and as polishing does by default, from the stored multipliers
-carried onto an error-driven mesh (``quadgym.optim.multipliers``), with the seconds, J_tot and
-validity of each.
+stride alone on 48 uniform intervals (as before multipliers were stored), and as polishing does
+by default, from the stored multipliers carried onto an error-driven mesh of
+``POLISH_INTERVALS`` (``quadgym.optim.multipliers``), with the seconds, J_tot and validity of
+each.
 
 It also times, side by side, what a fresh process pays to build the solvers of every stage:
 with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
@@ -38,7 +39,7 @@ import numpy as np
 from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
-from quadgym.optim.polish import top_polishable
+from quadgym.optim.polish import POLISH_INTERVALS, top_polishable
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_multipliers, load_stride
 from quadgym.optim.solve import SolverSettings, refine
@@ -102,27 +103,27 @@ def forked_worker_build_seconds(jobs: int) -> float:
     return max(seconds)
 
 
-#: The polishing re-solves compared: from the stored stride alone on a uniform mesh (the way
-#: before multipliers were stored), and the default (carried multipliers, error-driven mesh).
+#: The polishing re-solves compared, (from carried multipliers, mesh, intervals): from the stored
+#: stride alone on 48 uniform intervals (polishing before multipliers were stored), and the
+#: default (carried multipliers, error-driven mesh of POLISH_INTERVALS).
 POLISHING = {
-    "stride alone, uniform": (False, "uniform"),
-    "carried multipliers, error": (True, "error"),
+    "stride alone, 48 uniform": (False, "uniform", 48),
+    f"carried multipliers, {POLISH_INTERVALS} error-driven": (True, "error", POLISH_INTERVALS),
 }
 
 
-def bench_polishing(template: Job, store: str, top: int, intervals: int) -> dict[str, dict]:
-    """Re-solve the ``top`` best polishable solves of ``store`` on ``intervals`` both ways."""
+def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
+    """Re-solve the ``top`` best polishable solves of ``store`` each way of POLISHING."""
     m, c = template.morphology, template.condition
     out = {}
-    for label, (carried, mesh) in POLISHING.items():
+    for label, (carried, mesh, intervals) in POLISHING.items():
         seconds, costs, valid = [], [], 0
         for seed in top_polishable(ResultStore(store).records(), top):
             path = ResultStore(store).solution_path(seed)
             multipliers = load_multipliers(path) if carried else None
+            stride = load_stride(path)
             start = time.perf_counter()
-            solution = refine(
-                load_stride(path), m, c, intervals, template.settings, mesh, multipliers
-            )
+            solution = refine(stride, m, c, intervals, template.settings, mesh, multipliers)
             seconds.append(time.perf_counter() - start)
             validity = validate(solution, m, c, template.tolerances)
             valid += validity.valid
@@ -131,7 +132,7 @@ def bench_polishing(template: Job, store: str, top: int, intervals: int) -> dict
     return out
 
 
-def bench(name: str, guesses: int, jobs: int, polish: int, intervals: int) -> dict:
+def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
     for stage in template.settings.stages:  # build every structure once, as a worker does
@@ -142,7 +143,7 @@ def bench(name: str, guesses: int, jobs: int, polish: int, intervals: int) -> di
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
-        polishing = bench_polishing(template, one, polish, intervals)
+        polishing = bench_polishing(template, one, polish)
     top = best(records)
     return {
         "preset": name,
@@ -165,13 +166,12 @@ def main() -> None:
     parser.add_argument("--guesses", type=int, default=8)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--polish", type=int, default=3, help="solves re-solved each way")
-    parser.add_argument("--polish-mesh", type=int, default=48, help="their mesh intervals")
     args = parser.parse_args()
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     builds["forked"] = forked_worker_build_seconds(args.jobs)
     rows = [
-        bench(name, args.guesses, args.jobs, args.polish, args.polish_mesh)
+        bench(name, args.guesses, args.jobs, args.polish)
         for name in args.preset or ["dalmatian", "labrador"]
     ]
     print(
@@ -192,8 +192,8 @@ def main() -> None:
             f"{r['throughput_ratio']:.2f} |"
         )
     print(
-        f"\nPolishing re-solves on {args.polish_mesh} intervals of the {args.polish} best "
-        "polishable solves of the one-core pass, each way in turn:\n"
+        f"\nPolishing re-solves of the {args.polish} best polishable solves of the one-core "
+        "pass, each way in turn:\n"
     )
     print("| preset | re-solve from | median s | J_tot per solve (inf: invalid) | valid |")
     print("| --- | --- | --- | --- | --- |")

@@ -23,6 +23,7 @@ from quadgym.checks import check_count
 from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
+from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_store
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
@@ -97,7 +98,7 @@ def find_optimal_gait(
     *,
     guesses: int = 8,
     polish: int = 5,
-    polish_intervals: int = 48,
+    polish_intervals: int = POLISH_INTERVALS,
     seed: int = 0,
     out: str | Path = "runs/dalmatian",
     jobs: int | None = None,

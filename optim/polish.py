@@ -3,12 +3,13 @@
 The multistart explores on a mesh chosen for speed (24 intervals); there J_tot is converged to
 about 2 % (measured: a Dalmatian singlefoot walk gave 0.1961, 0.1948, 0.1925, 0.1922 at 24,
 32, 48, 64 intervals), comparable to the cost gaps between competing gaits. So the ``top``
-valid solutions are re-solved on ``intervals`` (default 48) with :func:`quadgym.optim.solve.refine`
-and the pseudo-global optimum is chosen among those. By default the intervals go where the
-coarse solve's discretisation error is (``mesh="error"``) and the re-solve starts from the
-multipliers stored with the coarse solve (:mod:`quadgym.optim.multipliers`). Solves that fail
-only the mesh-error check are polished too (:func:`polishable`). Results go to ``refined/`` in
-the store, one record per seed, written as each completes, skipped when present (resumable).
+valid solutions are re-solved on ``intervals`` (:data:`POLISH_INTERVALS`) with
+:func:`quadgym.optim.solve.refine` and the pseudo-global optimum is chosen among those. By
+default the intervals go where the coarse solve's discretisation error is (``mesh="error"``)
+and the re-solve starts from the multipliers stored with the coarse solve
+(:mod:`quadgym.optim.multipliers`). Solves that fail only the mesh-error check are polished
+too (:func:`polishable`). Results go to ``refined/`` in the store, one record per seed,
+written as each completes, skipped when present (resumable).
 """
 
 from __future__ import annotations
@@ -27,9 +28,24 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import validate
 
-__all__ = ["PolishJob", "polish", "polish_jobs", "polish_seeds", "run_polish", "top_polishable"]
+__all__ = [
+    "POLISH_INTERVALS",
+    "PolishJob",
+    "polish",
+    "polish_jobs",
+    "polish_seeds",
+    "run_polish",
+    "top_polishable",
+]
 
 REFINED = "refined"
+
+#: Mesh intervals of a polishing re-solve. Measured on the best five of 50-guess runs, each
+#: started from its carried multipliers (J_tot; seconds on one core): Dalmatian singlefoots
+#: 0.1923-0.1929 on 48 error-driven intervals (1-4 s), 0.1916-0.1924 on 72 (3-8 s),
+#: 0.1911-0.1918 on 96 (7-16 s); Labrador trots 0.4400, 0.4398-0.4400, 0.4384-0.4391 (3, 7-11,
+#: 12-19 s). Each refinement still lowers J_tot by 0.2-0.5 %, so the finest of those.
+POLISH_INTERVALS = 96
 
 
 @dataclass(frozen=True)
@@ -44,7 +60,7 @@ class PolishJob:
     """
 
     job: Job
-    intervals: int = 48
+    intervals: int = POLISH_INTERVALS
     max_intervals: int = 96
     mesh: str = "error"
 
@@ -81,7 +97,11 @@ def run_polish(task: PolishJob) -> SolveRecord:
 
 
 def polish(
-    template: Job, top: int = 5, intervals: int = 48, jobs: int = 1, progress: bool = False
+    template: Job,
+    top: int = 5,
+    intervals: int = POLISH_INTERVALS,
+    jobs: int = 1,
+    progress: bool = False,
 ) -> list[SolveRecord]:
     """Refine the ``top`` polishable solves of lowest J_tot in ``template.store``.
 
@@ -95,7 +115,7 @@ def polish(
 
 
 def polish_seeds(
-    template: Job, seeds, intervals: int = 48, jobs: int = 1
+    template: Job, seeds, intervals: int = POLISH_INTERVALS, jobs: int = 1
 ) -> dict[int, SolveRecord]:
     """Refine the stored solves of ``seeds`` in ``template.store`` that are not yet refined.
 
@@ -109,7 +129,7 @@ def polish_seeds(
     return {s: r for s, r in done.items() if s in wanted}
 
 
-def polish_jobs(template: Job, top: int = 5, intervals: int = 48) -> list[PolishJob]:
+def polish_jobs(template: Job, top: int = 5, intervals: int = POLISH_INTERVALS) -> list[PolishJob]:
     """The re-solves :func:`polish` runs: the ``top`` best polishable seeds not yet refined."""
     refined = ResultStore(template.store, REFINED).completed()
     return [

@@ -54,7 +54,7 @@ from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morp
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import run_description, write_summary
-from quadgym.optim.polish import PolishJob, polish_jobs, run_polish
+from quadgym.optim.polish import POLISH_INTERVALS, PolishJob, polish_jobs, run_polish
 from quadgym.optim.record import ENTRY_COLUMNS, flatten
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore, atomic_write
@@ -209,7 +209,7 @@ class SweepSpec:
     first_seed: int = 0
     settings: SolverSettings = field(default_factory=SolverSettings)
     polish: int = 5
-    polish_intervals: int = 48
+    polish_intervals: int = POLISH_INTERVALS
     tolerances: Tolerances = field(default_factory=Tolerances)
     contact_threshold: float = 0.01
 

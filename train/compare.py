@@ -11,7 +11,7 @@ them; seconds are summed per-solve times, so independent of how many workers ran
 files name their columns by :class:`MethodResult`'s fields (docs/names.md).
 Because J_tot on the multistart mesh is converged to about 2 % only (see
 :mod:`quadgym.optim.polish`), the best ``polish`` solves of each method are then re-solved on a
-finer mesh (48 intervals) and the best of those is reported too.
+finer mesh (``POLISH_INTERVALS``) and the best of those is reported too.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ from quadgym.optim.gait_search import problem_job
 from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_best
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
@@ -154,7 +155,7 @@ def compare(
     progress: bool = True,
     policy_cot: float = math.nan,
     polish: int = 3,
-    polish_intervals: int = 48,
+    polish_intervals: int = POLISH_INTERVALS,
 ) -> list[MethodResult]:
     """Run both methods into ``out`` (resumable) and write the comparison files.
 
@@ -339,7 +340,7 @@ def compare_warm_starts(
             :func:`quadgym.train.policies.default_policy` (the preset's shipped policy where it
             was trained at the condition, else the shipped general proposer).
         random, warm: random guesses N >= 1 and warm starts K >= 1.
-        polish: re-solve this many of each method's best solves on 48 intervals (0: none).
+        polish: re-solve this many of each method's best solves on the polishing mesh (0: none).
         out, jobs, settings, tolerances, contact_threshold, progress: as for
             :func:`quadgym.optim.gait_search.find_optimal_gait`.
 

@@ -62,7 +62,7 @@ from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morp
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import run_description, write_summary
-from quadgym.optim.polish import REFINED, polish_seeds, top_polishable
+from quadgym.optim.polish import POLISH_INTERVALS, REFINED, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
@@ -236,7 +236,7 @@ class LoopSpec:
     rounds: int = 3
     warm: int = 5
     polish: int = 1
-    polish_intervals: int = 48
+    polish_intervals: int = POLISH_INTERVALS
     settings: SolverSettings = field(default_factory=SolverSettings)
     tolerances: Tolerances = field(default_factory=Tolerances)
     contact_threshold: float = 0.01

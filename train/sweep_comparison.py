@@ -50,7 +50,7 @@ from quadgym.checks import check_count, check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import run_description, write_summary
-from quadgym.optim.polish import polish_seeds, top_polishable
+from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
@@ -402,7 +402,7 @@ def compare_sweep(
     random: int = 100,
     warm: int = 5,
     polish: int = 3,
-    polish_intervals: int = 48,
+    polish_intervals: int = POLISH_INTERVALS,
     policy: str | Path | None = None,
     reference: str | Path | None = None,
     out: str | Path = "runs/compare-sweep/malinois",

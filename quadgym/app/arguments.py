@@ -8,6 +8,8 @@ import argparse
 import os
 from pathlib import Path
 
+from quadgym.optim.polish import POLISH_INTERVALS
+
 __all__ = [
     "check_solve_arguments",
     "command",
@@ -106,7 +108,10 @@ def multistart_arguments(p) -> None:
         "the optimum among them (0: report the multistart's own)",
     )
     p.add_argument(
-        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+        "--polish-mesh",
+        type=int,
+        default=POLISH_INTERVALS,
+        help="mesh intervals of the polishing re-solves",
     )
     solver_arguments(p)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from quadgym.app import arguments
+from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = ["add_commands"]
 
@@ -172,7 +173,10 @@ def _loop_parser(sub) -> None:
         "conditions also re-solve what their count to the reference needs)",
     )
     p.add_argument(
-        "--polish-mesh", type=int, default=48, help="mesh intervals of the polishing re-solves"
+        "--polish-mesh",
+        type=int,
+        default=POLISH_INTERVALS,
+        help="mesh intervals of the polishing re-solves",
     )
     p.add_argument(
         "--train-morphologies", type=int, default=8, help="training bodies N (Latin hypercube)"
@@ -357,7 +361,7 @@ def _compare_parser(sub) -> None:
         "--polish",
         type=int,
         default=3,
-        help="re-solve this many of each method's best solves on 48 intervals (0: none)",
+        help="re-solve this many of each method's best solves on the polishing mesh (0: none)",
     )
     p.add_argument(
         "--policy",
