@@ -140,3 +140,26 @@ def test_a_solution_file_keeps_the_multipliers(small_solve, tmp_path):
     np.testing.assert_array_equal(back.constraints, coarse.multipliers.constraints)
     save_solution(tmp_path / "b.npz", coarse.stride, None, {})
     assert load_multipliers(tmp_path / "b.npz") is None
+
+
+def test_a_failed_carried_start_falls_back_to_the_stride_alone(small_solve, monkeypatch):
+    """Should the solve from carried multipliers fail, refine re-solves from the stride alone
+    (footfalls held, then freed) and reports all three solves."""
+    import quadgym.optim.solve as solve
+
+    m, c, settings, coarse = small_solve
+    calls = []
+    real = solve._solve_on_mesh
+
+    def failing_first(*args, **kwargs):
+        iterate, report = real(*args, **kwargs)
+        calls.append(kwargs.get("warm_options") is not None)
+        if len(calls) == 1:
+            report = replace(report, success=False, status="Maximum_Iterations_Exceeded")
+        return iterate, report
+
+    monkeypatch.setattr(solve, "_solve_on_mesh", failing_first)
+    result = solve.refine(coarse.stride, m, c, 16, settings, "error", coarse.multipliers)
+    assert calls == [True, False, False]
+    assert [r.status for r in result.reports][0] == "Maximum_Iterations_Exceeded"
+    assert len(result.reports) == 3 and result.success
