@@ -386,8 +386,7 @@ def refine(
     A mesh-convergence check of the same local optimum. With the optimum's ``multipliers``
     (:attr:`StrideSolution.multipliers`), they are carried onto the new mesh
     (:func:`quadgym.optim.multipliers.carry`) and one solve starts from both, with the settings'
-    ``carried_start`` options; should it fail, the re-solve starts over from the stride alone
-    (polishing also does so where its result is invalid, :mod:`quadgym.optim.polish`).
+    ``carried_start`` options; should it fail, the re-solve starts over from the stride alone.
     From the stride alone, an interior-point solve first pushes every variable off its bounds
     and can wander to another optimum, so a first solve holds the footfall positions (the
     gait's geometry) fixed, and a second frees them, warm-started from the first's multipliers.
