@@ -23,7 +23,7 @@ from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
 from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution_file import load_multipliers, load_stride
-from quadgym.optim.solve import StrideSolution, refine
+from quadgym.optim.solve import refine
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import validate
@@ -78,7 +78,15 @@ def run_polish(task: PolishJob) -> SolveRecord:
     coarse = ResultStore(job.store).records_by_seed()[job.seed]
     intervals = task.intervals
     while True:
-        solution = _refined(task, stride, multipliers, intervals)
+        solution = refine(
+            stride,
+            job.morphology,
+            job.condition,
+            intervals,
+            job.settings,
+            task.mesh,
+            multipliers,
+        )
         if 2 * intervals > task.max_intervals or not _fails_only_mesh_error(job, solution):
             break
         intervals *= 2
@@ -86,23 +94,6 @@ def run_polish(task: PolishJob) -> SolveRecord:
     return store_solution(
         job, ResultStore(job.store, REFINED), solution, start, refined_from=origin
     )
-
-
-def _refined(task: PolishJob, stride, multipliers, intervals: int) -> StrideSolution:
-    """The re-solve of ``stride`` on ``intervals``: from its carried ``multipliers`` where it has
-    them; should that re-solve be invalid, again from the stride alone, reporting both.
-
-    (Measured at the Malinois at U'_H = 2.8: 7 of 8 re-solves from carried multipliers on 96
-    intervals converged just outside the Eq 7 tolerance, reach 1.1-1.7e-3 against 1e-3, from
-    valid 24-interval solves.)
-    """
-    job = task.job
-    m, c, settings = job.morphology, job.condition, job.settings
-    solution = refine(stride, m, c, intervals, settings, task.mesh, multipliers)
-    if multipliers is None or validate(solution, m, c, job.tolerances).valid:
-        return solution
-    alone = refine(stride, m, c, intervals, settings, task.mesh)
-    return replace(alone, reports=[*solution.reports, *alone.reports])
 
 
 def polish(

@@ -1,56 +1,8 @@
 """Which solves polishing re-solves."""
 
-from collections import namedtuple
-from dataclasses import dataclass
-
 from solve_records import solve_record
 
 from quadgym.optim.polish import polishable
-
-Validity = namedtuple("Validity", "valid")
-
-
-@dataclass
-class _Solution:
-    start: str
-    reports: list
-
-
-def test_an_invalid_re_solve_from_carried_multipliers_is_repeated_from_the_stride_alone(
-    monkeypatch,
-):
-    import quadgym.optim.polish as polish
-    from quadgym import preset
-    from quadgym.optim.job import Job
-
-    p = preset("dalmatian")
-    job = Job(p.morphology, p.condition(), seed=3, store="unused")
-    monkeypatch.setattr(polish, "load_stride", lambda path: "stride")
-    monkeypatch.setattr(polish, "load_multipliers", lambda path: "multipliers")
-    monkeypatch.setattr(
-        polish.ResultStore, "records_by_seed", lambda self: {3: solve_record(3, 0.2)}
-    )
-
-    def refine(stride, m, c, n, settings, mesh, multipliers=None):
-        start = "carried" if multipliers == "multipliers" else "alone"
-        return _Solution(start, [start])
-
-    monkeypatch.setattr(polish, "refine", refine)
-    monkeypatch.setattr(polish, "_fails_only_mesh_error", lambda job, solution: False)
-    monkeypatch.setattr(
-        polish, "store_solution", lambda job, store, solution, start, refined_from: solution
-    )
-    for carried_valid, expected in (
-        (True, ("carried", ["carried"])),
-        (False, ("alone", ["carried", "alone"])),
-    ):
-        monkeypatch.setattr(
-            polish,
-            "validate",
-            lambda s, *args, ok=carried_valid: Validity(ok or s.start == "alone"),
-        )
-        stored = polish.run_polish(polish.PolishJob(job, 48))
-        assert (stored.start, stored.reports) == expected
 
 
 def _record(valid, reasons):
@@ -84,7 +36,6 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
         return meshes.append(n) or n
 
     monkeypatch.setattr(polish, "refine", refine)
-    monkeypatch.setattr(polish, "validate", lambda *args: Validity(True))
     monkeypatch.setattr(polish, "_fails_only_mesh_error", lambda job, solution: solution < 96)
     monkeypatch.setattr(
         polish, "store_solution", lambda job, store, solution, start, refined_from: solution
