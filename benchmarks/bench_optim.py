@@ -115,11 +115,12 @@ POLISHING = {
 def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
     """Re-solve the ``top`` best polishable solves of ``store`` each way of POLISHING."""
     m, c = template.morphology, template.condition
+    solves = ResultStore(store)
+    paths = [solves.solution_path(seed) for seed in top_polishable(solves.records(), top)]
     out = {}
     for label, (carried, mesh, intervals) in POLISHING.items():
         seconds, costs, valid = [], [], 0
-        for seed in top_polishable(ResultStore(store).records(), top):
-            path = ResultStore(store).solution_path(seed)
+        for path in paths:
             multipliers = load_multipliers(path) if carried else None
             stride = load_stride(path)
             start = time.perf_counter()
