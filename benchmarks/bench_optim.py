@@ -5,11 +5,15 @@ Run from the repository root:
     python benchmarks/bench_optim.py                      # Dalmatian and Labrador, 8 guesses
     python benchmarks/bench_optim.py --preset labrador --guesses 20
 
-For each preset it solves the same seeded guesses twice, measured in the same run: once in this
-process on one core, once as a multistart on all cores, and prints the median wall time per
-guess (all stages, validation included), IPOPT iterations, the fraction of valid solutions, the
-NLP size of each stage and the ratio of multistart throughput on all cores to one core. The
-one-core pass pays the NLP build once, as every multistart worker does.
+For each preset it solves the same seeded guesses in this process on one core, twice: with the
+stages on a new mesh started from the resampled stride alone (``carry_multipliers=False``, as
+before stages carried multipliers) and as by default, from the previous stage's multipliers
+carried onto their mesh. For each it prints the median wall time per guess (all stages,
+validation included), IPOPT iterations, the fraction of valid solutions, the fraction within
+5 % of the best and the best J_tot; then the ratio of the two medians. It solves the same
+guesses once more as a multistart on all cores (default settings) and prints the ratio of
+multistart throughput on all cores to one core, and the NLP size of each stage. The one-core
+passes pay the NLP build once, as every multistart worker does.
 
 Then it polishes the best valid solves of the one-core pass twice, in turn: from the stored
 stride alone on 48 uniform intervals (as before multipliers were stored), and as polishing does
@@ -133,27 +137,51 @@ def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
     return out
 
 
+#: The ways of starting a stage on a new mesh compared: the value of ``carry_multipliers``.
+STAGE_STARTS = {"stride alone (before)": False, "carried multipliers": True}
+
+
+def one_core_figures(records: list) -> dict:
+    """Median and largest seconds per guess, median iterations, valid fraction, best J_tot and
+    the fraction of guesses ending valid within 5 % of it."""
+    top = best(records)
+    cost = top.cost_of_transport if top else float("nan")
+    return {
+        "median_s": float(np.median([r.seconds for r in records])),
+        "max_s": float(np.max([r.seconds for r in records])),
+        "median_iterations": float(np.median([r.iterations for r in records])),
+        "valid_fraction": sum(r.valid for r in records) / len(records),
+        "within_5_percent": sum(r.valid and r.cost_of_transport <= 1.05 * cost for r in records)
+        / len(records),
+        "best_cost_of_transport": cost,
+    }
+
+
 def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
     for stage in template.settings.stages:  # build every structure once, as a worker does
         build_nlp(stage.structure(template.settings.degree)).solver()
-    with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
-        records = [run_job(replace(template, seed=s, store=one)) for s in range(guesses)]
-        one_core = sum(r.seconds for r in records)
+    ways = {}
+    with tempfile.TemporaryDirectory() as many:
+        for label, carried in STAGE_STARTS.items():
+            settings = replace(template.settings, carry_multipliers=carried)
+            with tempfile.TemporaryDirectory() as one:
+                records = [
+                    run_job(replace(template, seed=s, store=one, settings=settings))
+                    for s in range(guesses)
+                ]
+                if carried:  # the default: polish its best, time its multistart below
+                    polishing = bench_polishing(template, one, polish)
+                    one_core = sum(r.seconds for r in records)
+            ways[label] = one_core_figures(records)
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
-        polishing = bench_polishing(template, one, polish)
-    top = best(records)
     return {
         "preset": name,
         "guesses": guesses,
-        "median_s": float(np.median([r.seconds for r in records])),
-        "max_s": float(np.max([r.seconds for r in records])),
-        "median_iterations": float(np.median([r.iterations for r in records])),
-        "valid_fraction": sum(r.valid for r in records) / guesses,
-        "best_cost_of_transport": top.cost_of_transport if top else float("nan"),
+        "ways": ways,
         "nlp": nlp_sizes(template.settings),
         "throughput_ratio": (one_core / all_cores),
         "jobs": jobs,
@@ -180,18 +208,23 @@ def main() -> None:
         f"{os.cpu_count()} cores, all stages, validation included)\n"
     )
     print(
-        "| preset | median s/guess | max s | median IPOPT iterations | valid | "
-        "best_cost_of_transport | "
-        f"throughput {args.jobs} cores / 1 core |"
+        "| preset | stages on a new mesh start from | median s/guess | max s | "
+        "median IPOPT iterations | valid | valid within 5 % of the best | best J_tot |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
-        print(
-            f"| {r['preset']} | {r['median_s']:.1f} | {r['max_s']:.1f} | "
-            f"{r['median_iterations']:.0f} | {100 * r['valid_fraction']:.0f} % | "
-            f"{r['best_cost_of_transport']:.4f} | "
-            f"{r['throughput_ratio']:.2f} |"
-        )
+        for label, w in r["ways"].items():
+            print(
+                f"| {r['preset']} | {label} | {w['median_s']:.1f} | {w['max_s']:.1f} | "
+                f"{w['median_iterations']:.0f} | {100 * w['valid_fraction']:.0f} % | "
+                f"{100 * w['within_5_percent']:.0f} % | {w['best_cost_of_transport']:.4f} |"
+            )
+        before, after = (w["median_s"] for w in r["ways"].values())
+        ratio = before / after
+        print(f"| {r['preset']} | ratio of medians, before / after | {ratio:.1f} | | | | | |")
+    print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
+    for r in rows:
+        print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")
     print(
         f"\nPolishing re-solves of the {args.polish} best polishable solves of the one-core "
         "pass, each way in turn:\n"

@@ -28,10 +28,14 @@ import numpy as np
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.transcription import NLPStructure, build_nlp
 
-__all__ = ["Multipliers", "carry"]
+__all__ = ["Multipliers", "carry", "same_form"]
 
 #: Constraint blocks with one row per stride rather than per collocation point.
 _STRIDE_WIDE = ("periodic", "continuity", "symmetry")
+
+#: What two NLP structures must share for multipliers to carry between them: only the mesh
+#: may differ.
+_FORM = ("degree", "complementarity", "relaxed")
 
 
 @dataclass(frozen=True)
@@ -57,6 +61,12 @@ class Multipliers:
             )
 
 
+def same_form(a: NLPStructure, b: NLPStructure) -> bool:
+    """Whether ``a`` and ``b`` impose the same constraints (collocation degree, complementarity
+    handling, relaxation), so that :func:`carry` takes multipliers from one to the other."""
+    return all(getattr(a, name) == getattr(b, name) for name in _FORM)
+
+
 def _point_weights(stride: CollocatedStride) -> np.ndarray:
     """(N d,) quadrature weight h_k B_j of each Radau point [T]."""
     return np.outer(stride.widths, stride.scheme.weights).ravel()
@@ -70,9 +80,9 @@ def carry(
     target_structure: NLPStructure,
 ) -> Multipliers:
     """``multipliers`` of the optimum ``source`` carried onto ``target``'s mesh (see the module
-    docstring). Both structures must impose the same constraints (the same complementarity
-    handling and relaxation); only the mesh may differ."""
-    for name in ("degree", "complementarity", "relaxed"):
+    docstring). Both structures must impose the same constraints (:func:`same_form`); only the
+    mesh may differ."""
+    for name in _FORM:
         if getattr(source_structure, name) != getattr(target_structure, name):
             raise ValueError(
                 f"multipliers carry between meshes of one NLP form; {name} differs: "

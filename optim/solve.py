@@ -17,7 +17,7 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.multipliers import Multipliers, carry
+from quadgym.optim.multipliers import Multipliers, carry, same_form
 from quadgym.optim.transcription import (
     Bounds,
     NLPStructure,
@@ -110,6 +110,16 @@ class SolverSettings:
             near the optimum instead of at the default barrier (0.1) that first pushes every
             variable off its bounds (measured on 48 intervals: 1-7 s against 30-70 s from the
             primal optimum alone, the same optimum on 96 intervals within 0.1 %).
+        carry_multipliers: whether a stage on another mesh than the previous stage's (and a
+            mesh redistribution) starts from the previous optimum's multipliers carried onto
+            its mesh (:func:`quadgym.optim.multipliers.carry`), with the ``stage_start``
+            options. False: from the resampled stride alone, at IPOPT's default start.
+        stage_start: IPOPT options of such a stage: as ``carried_start`` but from mu = 1e-5,
+            which leaves the stage room to move off the previous stage's optimum, whose
+            penalty weights or mesh it changes (measured on the same seeded guesses at the
+            presets and three other conditions: from 1e-6 a corner morphology's run ended
+            valid in 4 of 30 guesses against 12 of 30 from the stride alone, from 1e-5 in 14;
+            from 1e-4 the Dalmatian's stages took 2.5x the iterations).
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
@@ -127,6 +137,16 @@ class SolverSettings:
         ("warm_start_init_point", "yes"),
         ("mu_strategy", "monotone"),
         ("mu_init", 1e-6),
+        ("warm_start_bound_push", 1e-6),
+        ("warm_start_bound_frac", 1e-6),
+        ("warm_start_slack_bound_push", 1e-6),
+        ("warm_start_mult_bound_push", 1e-6),
+    )
+    carry_multipliers: bool = True
+    stage_start: tuple[tuple[str, object], ...] = (
+        ("warm_start_init_point", "yes"),
+        ("mu_strategy", "monotone"),
+        ("mu_init", 1e-5),
         ("warm_start_bound_push", 1e-6),
         ("warm_start_bound_frac", 1e-6),
         ("warm_start_slack_bound_push", 1e-6),
@@ -252,18 +272,39 @@ def _resample(stride: CollocatedStride, widths: np.ndarray) -> CollocatedStride:
 
 @dataclass
 class _Iterate:
-    """A stride with the multipliers of the solve that produced it (for warm starts)."""
+    """A stride with the multipliers of the solve that produced it (for warm starts).
+
+    ``parameters``: the NLP parameters it was solved with; None for a start no solve made.
+    """
 
     stride: CollocatedStride
     structure: NLPStructure
-    parameters: np.ndarray
+    parameters: np.ndarray | None
     lam_x: np.ndarray | None = None
     lam_g: np.ndarray | None = None
 
+    @property
+    def multipliers(self) -> Multipliers | None:
+        return None if self.lam_x is None else Multipliers(self.lam_x, self.lam_g)
+
     def solution(self, reports: list[StageReport]) -> StrideSolution:
         """This iterate as the result of a solve that made ``reports``."""
-        multipliers = None if self.lam_x is None else Multipliers(self.lam_x, self.lam_g)
-        return StrideSolution(self.stride, self.structure, self.parameters, reports, multipliers)
+        return StrideSolution(
+            self.stride, self.structure, self.parameters, reports, self.multipliers
+        )
+
+
+def _carried_start(
+    multipliers: Multipliers,
+    source: CollocatedStride,
+    source_structure: NLPStructure,
+    target: CollocatedStride,
+    target_structure: NLPStructure,
+) -> _Iterate:
+    """A start on ``target``'s mesh: the stride ``target`` (``source`` resampled) with the
+    multipliers of the optimum ``source`` carried onto it."""
+    carried = carry(multipliers, source, source_structure, target, target_structure)
+    return _Iterate(target, target_structure, None, carried.bounds, carried.constraints)
 
 
 def _solve_on_mesh(
@@ -341,7 +382,10 @@ def solve_stride(
 
     Between stages the stride is resampled onto the next stage's uniform mesh; a stage with
     ``redistributions`` then moves its mesh points to equalise the discretisation error
-    (:func:`quadgym.optim.discretisation_error.equidistribute`) and solves again, warm-started.
+    (:func:`quadgym.optim.discretisation_error.equidistribute`) and solves again. A stage of
+    the previous stage's NLP starts from its multipliers (the settings' ``warm_start``); one
+    on another mesh of the same NLP form, from its multipliers carried onto the new mesh
+    (``carry_multipliers``).
     """
     settings = settings or SolverSettings()
     reports: list[StageReport] = []
@@ -363,8 +407,21 @@ def solve_stride(
                     current.stride.widths, errors, settings.degree, stage.intervals
                 )
                 stride = _resample(current.stride, widths)
+            warm, options = current, None
+            structure = stage.structure(settings.degree)
+            if (
+                settings.carry_multipliers
+                and current is not None
+                and stride is not current.stride
+                and current.multipliers is not None
+                and same_form(current.structure, structure)
+            ):
+                warm = _carried_start(
+                    current.multipliers, current.stride, current.structure, stride, structure
+                )
+                options = settings.stage_start
             current, report = _solve_on_mesh(
-                index, stage, stride, morphology, condition, settings, warm=current
+                index, stage, stride, morphology, condition, settings, warm, warm_options=options
             )
             reports.append(report)
             if not report.success:
@@ -409,15 +466,7 @@ def refine(
     index = len(settings.stages) + 1
     reports: list[StageReport] = []
     if multipliers is not None:
-        structure = stage.structure(settings.degree)
-        carried = carry(multipliers, stride, coarse, fine, structure)
-        start = _Iterate(
-            fine,
-            structure,
-            parameter_vector(morphology, condition, stage, widths),
-            carried.bounds,
-            carried.constraints,
-        )
+        start = _carried_start(multipliers, stride, coarse, fine, stage.structure(settings.degree))
         current, report = _solve_on_mesh(
             index,
             stage,

@@ -134,6 +134,9 @@ def test_compare_and_evaluate_name_a_missing_policy(capsys, tmp_path):
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["compare", "--polish-mesh", "1"])
+    assert "--polish-mesh" in capsys.readouterr().err
 
 
 def test_env_at_pins_a_speed_conditioned_env_to_the_condition():

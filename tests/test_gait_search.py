@@ -9,7 +9,7 @@ from quadgym.app.cli import main
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.validate import Tolerances
 
-SMALL = ["--mesh", "6,6,8,10", "--mesh-tolerance", "1e-2", "--polish", "1", "--polish-mesh", "12"]
+SMALL = ["--mesh", "6,6,8,12", "--mesh-tolerance", "1e-2", "--polish", "1", "--polish-mesh", "12"]
 
 
 def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):
@@ -20,7 +20,7 @@ def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):
         polish_intervals=12,
         out=tmp_path / "api",
         jobs=1,
-        settings=SolverSettings().with_mesh((6, 6, 8, 10)),
+        settings=SolverSettings().with_mesh((6, 6, 8, 12)),
         tolerances=Tolerances(mesh_error=1e-2),
         progress=False,
     )

@@ -93,12 +93,11 @@ def test_multipliers_of_another_nlp_are_refused():
         )
 
 
-@pytest.fixture(scope="module")
-def small_solve():
-    """A Dalmatian optimum from one seeded guess on a small mesh schedule (8, 8, 8, 12)."""
+def _small_problem():
+    """The Dalmatian, a small mesh schedule (8, 8, 8, 12) and one seeded random guess."""
     from quadgym import preset
     from quadgym.optim.guess import random_guess
-    from quadgym.optim.solve import SolverSettings, solve_stride
+    from quadgym.optim.solve import SolverSettings
 
     p = preset("dalmatian")
     m, c = p.morphology, p.condition()
@@ -109,12 +108,51 @@ def small_solve():
         (m.hind_leg_length, m.fore_leg_length),
         settings.bounds,
     )
+    return m, c, settings, guess
+
+
+@pytest.fixture(scope="module")
+def small_solve():
+    """A Dalmatian optimum of :func:`_small_problem`."""
+    from quadgym.optim.solve import solve_stride
+
+    m, c, settings, guess = _small_problem()
     return m, c, settings, solve_stride(m, c, guess, settings)
 
 
+def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(small_solve, monkeypatch):
+    """The redistribution of stage 3 and stage 4 (12 intervals) start from the previous
+    optimum's multipliers carried onto their mesh, with the stage_start options; stage 3 (the
+    NLP of stage 2) from stage 2's own, with the warm_start options. The same guess solved from
+    the resampled strides alone (carry_multipliers False) takes more iterations there."""
+    import quadgym.optim.solve as solve
+
+    m, c, settings, carried = small_solve
+    _, _, _, guess = _small_problem()
+    starts = []  # per IPOPT call: (multipliers used, the IPOPT options of that start)
+    real = solve._solve_on_mesh
+
+    def recording(index, stage, stride, morphology, condition, settings, warm=None, **kwargs):
+        used = warm is not None and warm.structure == stage.structure(settings.degree)
+        starts.append((used, kwargs.get("warm_options")))
+        return real(index, stage, stride, morphology, condition, settings, warm, **kwargs)
+
+    monkeypatch.setattr(solve, "_solve_on_mesh", recording)
+    again = solve.solve_stride(m, c, guess, settings)
+    assert [r.stage for r in again.reports] == [1, 2, 3, 3, 4]
+    from_carried = (True, settings.stage_start)
+    assert starts == [(False, None), (False, None), (True, None), from_carried, from_carried]
+    assert again.iterations == carried.iterations
+    alone = solve.solve_stride(m, c, guess, replace(settings, carry_multipliers=False))
+    assert all(r.success for r in carried.reports + alone.reports)
+    later = [sum(r.iterations for r in s.reports[3:]) for s in (carried, alone)]
+    assert later[0] < later[1]
+
+
 def test_polishing_from_carried_multipliers_converges_in_one_short_solve(small_solve):
-    """The same optimum on 24 intervals as the re-solve from the stride alone (J_tot within
-    1 %), valid, in one solve of fewer IPOPT iterations than the two of the stride alone."""
+    """The same optimum on 24 intervals (J_tot within 1 % of the 12-interval optimum's), valid,
+    in one solve of fewer IPOPT iterations than the two from the stride alone, and no costlier
+    than their end (which may wander to another optimum)."""
     from quadgym.optim.solve import refine
     from quadgym.optim.validate import validate
 
@@ -126,7 +164,9 @@ def test_polishing_from_carried_multipliers_converges_in_one_short_solve(small_s
     assert warm.iterations < cold.iterations
     warm_validity, cold_validity = validate(warm, m, c), validate(cold, m, c)
     assert warm_validity.valid, warm_validity.reasons
-    assert abs(warm_validity.cost.total / cold_validity.cost.total - 1) < 0.01
+    coarse_cost = validate(coarse, m, c).cost.total
+    assert abs(warm_validity.cost.total / coarse_cost - 1) < 0.01
+    assert warm_validity.cost.total <= cold_validity.cost.total * 1.001
     assert warm.multipliers is not None
 
 

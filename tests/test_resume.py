@@ -30,7 +30,7 @@ def command(out: Path) -> list[str]:
         "--jobs",
         "2",
         "--mesh",
-        "6,6,8,10",
+        "6,6,8,12",
         "--mesh-tolerance",
         "1e-2",
         "--polish",
@@ -106,6 +106,7 @@ def compare_command(out: Path) -> list[str]:
     return [
         *(sys.executable, "-m", "quadgym.app.cli", "compare", "--preset", "malinois"),
         *("--speeds", "1.0,1.5", "--random", "2", "--warm", "2", "--polish", "1"),
+        *("--polish-mesh", "12"),
         *("--jobs", "2", "--mesh", "4,4,6,8", "--mesh-tolerance", "1e-2"),
         *("--no-progress", "--out", str(out)),
     ]

@@ -364,6 +364,12 @@ def _compare_parser(sub) -> None:
         help="re-solve this many of each method's best solves on the polishing mesh (0: none)",
     )
     p.add_argument(
+        "--polish-mesh",
+        type=int,
+        default=POLISH_INTERVALS,
+        help="mesh intervals of the polishing re-solves",
+    )
+    p.add_argument(
         "--policy",
         type=Path,
         default=None,
@@ -384,6 +390,7 @@ def _compare(args) -> int:
     check_range("--random", args.random, 1, 100000, open_low=False)
     check_range("--warm", args.warm, 1, 1000, open_low=False)
     check_range("--polish", args.polish, 0, 1000, open_low=False)
+    check_range("--polish-mesh", args.polish_mesh, 2, 1000, open_low=False)
     check_range("--jobs", args.jobs, 1, 1024, open_low=False)
     if args.speeds is not None:
         return _compare_sweep(args)
@@ -399,6 +406,7 @@ def _compare(args) -> int:
         random=args.random,
         warm=args.warm,
         polish=args.polish,
+        polish_intervals=args.polish_mesh,
         out=args.out,
         jobs=args.jobs,
         progress=not args.no_progress,
@@ -431,6 +439,7 @@ def _compare_sweep(args) -> int:
         random=args.random,
         warm=args.warm,
         polish=args.polish,
+        polish_intervals=args.polish_mesh,
         policy=args.policy,
         reference=args.reference,
         out=args.out,
