@@ -319,6 +319,7 @@ def compare_warm_starts(
     random: int = 50,
     warm: int = 5,
     polish: int = 3,
+    polish_intervals: int = POLISH_INTERVALS,
     out: str | Path = "runs/compare/labrador",
     jobs: int | None = None,
     settings: SolverSettings | None = None,
@@ -340,7 +341,8 @@ def compare_warm_starts(
             :func:`quadgym.train.policies.default_policy` (the preset's shipped policy where it
             was trained at the condition, else the shipped general proposer).
         random, warm: random guesses N >= 1 and warm starts K >= 1.
-        polish: re-solve this many of each method's best solves on the polishing mesh (0: none).
+        polish: re-solve this many of each method's best solves on ``polish_intervals`` mesh
+            intervals (>= 2; 0 solves: none).
         out, jobs, settings, tolerances, contact_threshold, progress: as for
             :func:`quadgym.optim.gait_search.find_optimal_gait`.
 
@@ -350,7 +352,12 @@ def compare_warm_starts(
     """
     from quadgym.train.policies import default_policy
 
-    for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 0)):
+    for name, value, low in (
+        ("random", random, 1),
+        ("warm", warm, 1),
+        ("polish", polish, 0),
+        ("polish_intervals", polish_intervals, 2),
+    ):
         check_count(name, value, low)
     template = problem_job(
         morphology, condition, Path(out) / "random", settings, tolerances, contact_threshold
@@ -367,6 +374,7 @@ def compare_warm_starts(
         progress,
         policy_starts.policy_cost_of_transport,
         polish=polish,
+        polish_intervals=polish_intervals,
     )
     return Comparison(
         results,
