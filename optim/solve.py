@@ -90,6 +90,20 @@ PAPER_STAGES = (
 WARM_STAGES = PAPER_STAGES[1:]
 
 
+def _start_near_optimum(mu_init: float) -> tuple[tuple[str, object], ...]:
+    """IPOPT options of a solve that starts from an optimum's primal and dual values: a
+    monotone barrier from ``mu_init``, every push off the bounds at 1e-6."""
+    return (
+        ("warm_start_init_point", "yes"),
+        ("mu_strategy", "monotone"),
+        ("mu_init", mu_init),
+        ("warm_start_bound_push", 1e-6),
+        ("warm_start_bound_frac", 1e-6),
+        ("warm_start_slack_bound_push", 1e-6),
+        ("warm_start_mult_bound_push", 1e-6),
+    )
+
+
 @dataclass(frozen=True)
 class SolverSettings:
     """Numerical settings of a solve.
@@ -133,25 +147,9 @@ class SolverSettings:
         ("warm_start_bound_push", 1e-6),
         ("warm_start_mult_bound_push", 1e-6),
     )
-    carried_start: tuple[tuple[str, object], ...] = (
-        ("warm_start_init_point", "yes"),
-        ("mu_strategy", "monotone"),
-        ("mu_init", 1e-6),
-        ("warm_start_bound_push", 1e-6),
-        ("warm_start_bound_frac", 1e-6),
-        ("warm_start_slack_bound_push", 1e-6),
-        ("warm_start_mult_bound_push", 1e-6),
-    )
+    carried_start: tuple[tuple[str, object], ...] = _start_near_optimum(1e-6)
     carry_multipliers: bool = True
-    stage_start: tuple[tuple[str, object], ...] = (
-        ("warm_start_init_point", "yes"),
-        ("mu_strategy", "monotone"),
-        ("mu_init", 1e-5),
-        ("warm_start_bound_push", 1e-6),
-        ("warm_start_bound_frac", 1e-6),
-        ("warm_start_slack_bound_push", 1e-6),
-        ("warm_start_mult_bound_push", 1e-6),
-    )
+    stage_start: tuple[tuple[str, object], ...] = _start_near_optimum(1e-5)
 
     def structures(self) -> tuple[NLPStructure, ...]:
         """Every NLP structure a solve with these settings builds, in stage order: each stage's,
