@@ -133,7 +133,7 @@ class SolverSettings:
             penalty weights or mesh it changes (measured on the same seeded guesses at the
             presets and three other conditions: from 1e-6 a corner morphology's run ended
             valid in 4 of 30 guesses against 12 of 30 from the stride alone, from 1e-5 in 14;
-            from 1e-4 the Dalmatian's stages took 2.5x the iterations).
+            from 1e-4 the Dalmatian's guesses took 2.3x the iterations).
     """
 
     stages: tuple[Stage, ...] = PAPER_STAGES
