@@ -162,7 +162,7 @@ def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     template = Job(p.morphology, p.condition(), seed=0, store="")
     for stage in template.settings.stages:  # build every structure once, as a worker does
         build_nlp(stage.structure(template.settings.degree)).solver()
-    ways = {}
+    ways, default = {}, template.settings.carry_multipliers
     with tempfile.TemporaryDirectory() as many:
         for label, carried in STAGE_STARTS.items():
             settings = replace(template.settings, carry_multipliers=carried)
@@ -171,7 +171,7 @@ def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
                     run_job(replace(template, seed=s, store=one, settings=settings))
                     for s in range(guesses)
                 ]
-                if carried:  # the default: polish its best, time its multistart below
+                if carried == default:  # polish its best, compare its multistart below
                     polishing = bench_polishing(template, one, polish)
                     one_core = sum(r.seconds for r in records)
             ways[label] = one_core_figures(records)

@@ -389,10 +389,11 @@ def solve_stride(
     reports: list[StageReport] = []
     current: _Iterate | None = None
     for index, stage in enumerate(settings.stages, start=1):
+        structure = stage.structure(settings.degree)
         if current is None:
             widths = np.full(stage.intervals, 1.0 / stage.intervals)
             stride = guess.on_mesh(widths, settings.degree, stage.relaxed)
-        elif current.structure == stage.structure(settings.degree):
+        elif current.structure == structure:
             stride = current.stride  # same NLP: keep the mesh and warm-start
         else:
             stride = _resample(current.stride, np.full(stage.intervals, 1.0 / stage.intervals))
@@ -406,14 +407,8 @@ def solve_stride(
                 )
                 stride = _resample(current.stride, widths)
             warm, options = current, None
-            structure = stage.structure(settings.degree)
-            if (
-                settings.carry_multipliers
-                and current is not None
-                and stride is not current.stride
-                and current.multipliers is not None
-                and same_form(current.structure, structure)
-            ):
+            new_mesh = current is not None and (redistribution or current.structure != structure)
+            if new_mesh and settings.carry_multipliers and same_form(current.structure, structure):
                 warm = _carried_start(
                     current.multipliers, current.stride, current.structure, stride, structure
                 )
