@@ -1,15 +1,22 @@
 """An on-disk cache of the NLP's derivative functions, shared by every worker and later run.
 
-Creating an IPOPT solver makes CasADi differentiate the whole collocation NLP symbolically
-(gradient, constraint Jacobian, Hessian of the Lagrangian): about 4 s for 24 mesh intervals,
-paid by every worker process for every mesh size. The derivative functions depend only on the
-NLP's expressions, not on the condition (morphology, speed and mesh widths are NLP parameters),
-so they are computed once per machine, serialised (CasADi's own format, zlib-compressed) and
-handed to later solvers through ``nlpsol``'s ``cache`` option, which makes solver creation
-instant.
+An IPOPT solver needs the NLP's gradient, constraint Jacobian and Hessian of the Lagrangian.
+They are derived here (``_derive``) rather than by ``nlpsol`` itself, for one reason: the
+symmetry constraint (Eq 16, an integral over the stride) is a dense row of the constraint
+Jacobian, and with it in the same Jacobian CasADi's colouring needs about one directional
+derivative per variable, so ``nlpsol``'s derivation grows with the square of the mesh size
+(87 s for 96 intervals). Differentiating the dense rows (by reverse sweeps) apart from the sparse
+ones (by coloured forward sweeps) gives the same functions (the Hessian bit for bit, the dense
+rows' Jacobian entries to rounding) in time linear in the mesh size.
 
-A cache entry is keyed by the CasADi version and a hash of the serialised NLP itself, so any
-change to the model or the transcription makes a new entry, never a stale one. The folder is
+The derivative functions depend only on the NLP's expressions, not on the condition
+(morphology, speed and mesh widths are NLP parameters), so they are computed once per machine,
+serialised (CasADi's own format, zlib-compressed) and handed to later solvers through
+``nlpsol``'s ``cache`` option, which makes solver creation instant.
+
+A cache entry is keyed by the CasADi version, the version of this derivation
+(``DERIVATION``) and a hash of the serialised NLP itself, so any change to the model, the
+transcription or the way it is differentiated makes a new entry, never a stale one. The folder is
 ``$QUADGYM_CACHE`` if set, else ``$XDG_CACHE_HOME/quadgym`` (``~/.cache/quadgym``);
 ``QUADGYM_CACHE=off`` turns the cache off. Entries are written atomically; two workers that
 miss at once both compute and write the same entry.
@@ -24,8 +31,12 @@ import zlib
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
-__all__ = ["cache_folder", "derivative_functions"]
+__all__ = ["DERIVATION", "cache_folder", "derivative_functions"]
+
+DERIVATION = 2
+"""Version of ``_derive``, part of every entry's key (1: ``nlpsol``'s own derivation)."""
 
 
 def cache_folder() -> Path | None:
@@ -39,15 +50,54 @@ def cache_folder() -> Path | None:
 
 def _entry(nlp: dict[str, ca.SX], name: str, folder: Path) -> Path:
     oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]])
-    digest = hashlib.sha256(f"{ca.__version__}\n{oracle.serialize()}".encode()).hexdigest()
-    return folder / f"{name}-casadi{ca.__version__}-{digest[:20]}.bin"
+    key = f"{ca.__version__}\n{DERIVATION}\n{oracle.serialize()}"
+    digest = hashlib.sha256(key.encode()).hexdigest()
+    return folder / f"{name}-casadi{ca.__version__}-d{DERIVATION}-{digest[:20]}.bin"
 
 
-def _compute(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
-    solver = ca.nlpsol("derivatives", "ipopt", nlp, {"print_time": False})
-    # nlp_f and nlp_g are the NLP itself: cheaper to rebuild than to read.
-    names = [n for n in solver.get_function() if n not in ("nlp_f", "nlp_g")]
-    return {n: solver.get_function(n) for n in names}
+def _constraint_jacobian(g: ca.SX, x: ca.SX) -> ca.SX:
+    """dg/dx, its dense rows (over 10 times the median row's nonzeros) apart from the rest."""
+    rows = np.array(ca.jacobian_sparsity(g, x).get_triplet()[0], dtype=int)
+    counts = np.bincount(rows, minlength=g.numel())
+    dense = counts > 10 * max(np.median(counts), 1.0)
+    if not dense.any() or dense.all():
+        return ca.jacobian(g, x)
+    sparse_rows, dense_rows = np.flatnonzero(~dense).tolist(), np.flatnonzero(dense).tolist()
+    stacked = ca.vertcat(ca.jacobian(g[sparse_rows], x), ca.jacobian(g[dense_rows], x))
+    return stacked[np.argsort(sparse_rows + dense_rows).tolist(), :]
+
+
+def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
+    """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout.
+
+    (``nlp_f`` and ``nlp_g`` are the NLP itself: cheaper to rebuild than to read.)
+    """
+    x, p, f, g = nlp["x"], nlp["p"], nlp["f"], nlp["g"]
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
+    gamma = lam_f * f + ca.dot(lam_g, g)  # the Lagrangian IPOPT's Hessian is taken of
+    multiplier_inputs = ([x, p, lam_f, lam_g], ["x", "p", "lam_f", "lam_g"])
+    return {
+        "nlp_grad_f": ca.Function(
+            "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"]
+        ),
+        "nlp_jac_g": ca.Function(
+            "nlp_jac_g", [x, p], [g, _constraint_jacobian(g, x)], ["x", "p"], ["g", "jac_g_x"]
+        ),
+        "nlp_grad": ca.Function(
+            "nlp_grad",
+            multiplier_inputs[0],
+            [f, g, ca.gradient(gamma, x), ca.gradient(gamma, p)],
+            multiplier_inputs[1],
+            ["f", "g", "grad_gamma_x", "grad_gamma_p"],
+        ),
+        "nlp_hess_l": ca.Function(
+            "nlp_hess_l",
+            multiplier_inputs[0],
+            [ca.triu(ca.hessian(gamma, x)[0])],
+            multiplier_inputs[1],
+            ["triu_hess_gamma_x_x"],
+        ),
+    }
 
 
 def _write(path: Path, functions: dict[str, ca.Function]) -> None:
@@ -71,13 +121,13 @@ def derivative_functions(nlp: dict[str, ca.SX], name: str) -> dict[str, ca.Funct
     """
     folder = cache_folder()
     if folder is None:
-        return _compute(nlp)
+        return _derive(nlp)
     path = _entry(nlp, name, folder)
     try:
         return _read(path)
     except (OSError, ValueError, RuntimeError, IndexError, zlib.error):
         pass  # missing, or unreadable (e.g. cut short by a full disk): compute it again
-    functions = _compute(nlp)
+    functions = _derive(nlp)
     try:
         _write(path, functions)
     except OSError:

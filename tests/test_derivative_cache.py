@@ -1,5 +1,6 @@
 """The on-disk cache of the NLP's derivative functions: same solver, built once per machine."""
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -52,6 +53,40 @@ def test_a_changed_nlp_gets_its_own_entry_and_a_broken_one_is_rebuilt(monkeypatc
     (tmp_path / first).write_bytes(b"cut short")
     assert "nlp_jac_g" in derivative_functions(build_nlp(TINY).nlp, "tiny")
     assert (tmp_path / first).stat().st_size > 100
+
+
+def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch):
+    """Same functions, layout and sparsity as IPOPT's own derivation; the Hessian bit for bit,
+    the Jacobian's dense (Eq 16) rows, differentiated apart, to rounding."""
+    monkeypatch.setenv("QUADGYM_CACHE", "off")
+    transcription = build_nlp(NLPStructure(4))
+    nlp = transcription.nlp
+    solver = ca.nlpsol("reference", "ipopt", nlp, {"print_time": False})
+    ours = derivative_functions(nlp, "ignored")
+    rng = np.random.default_rng(3)
+    inputs = {
+        "x": rng.uniform(size=nlp["x"].numel()),
+        "p": rng.uniform(0.5, 1.5, size=nlp["p"].numel()),
+        "lam_f": 0.7,
+        "lam_g": rng.normal(size=nlp["g"].numel()),
+    }
+    symmetry = transcription.constraint_blocks["symmetry"][0]
+    for name, function in ours.items():
+        reference = solver.get_function(name)
+        assert function.name_in() == reference.name_in()
+        assert function.name_out() == reference.name_out()
+        args = {k: v for k, v in inputs.items() if k in reference.name_in()}
+        got, expected = function(**args), reference(**args)
+        for out in reference.name_out():
+            assert got[out].sparsity() == expected[out].sparsity(), (name, out)
+            a, b = got[out].full(), expected[out].full()
+            if out == "jac_g_x":
+                np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13)
+                rows = np.abs(a - b).max(axis=1) > 0
+                assert np.all(np.flatnonzero(rows) >= symmetry.start)
+                assert np.all(np.flatnonzero(rows) < symmetry.stop)
+            else:
+                np.testing.assert_array_equal(a, b)
 
 
 @pytest.mark.parametrize("setting", ["cache", "off"])
