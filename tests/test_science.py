@@ -13,7 +13,7 @@ from quadgym import preset
 from quadgym.optim.guess import random_guess
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
-from quadgym.optim.polish import polish
+from quadgym.optim.polish import POLISH_INTERVALS, polish
 from quadgym.optim.solve import refine, solve_stride
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import Bounds
@@ -26,7 +26,8 @@ JOBS = os.cpu_count() or 1
 @pytest.mark.parametrize(("name", "seed"), [("dalmatian", 8), ("labrador", 4)])
 def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
     # The multistart's 24-interval optimum is within about 2 % of the fine-mesh cost; the
-    # polished (48-interval) optimum moves by less than 1 % on a further refinement to 64.
+    # optimum polished as by default (96 error-driven intervals, from the carried multipliers)
+    # moves by less than 1 % on a further refinement to 144.
     p = preset(name)
     m, c = p.morphology, p.condition()
     guess = random_guess(
@@ -36,13 +37,22 @@ def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
         Bounds(),
     )
     coarse = solve_stride(m, c, guess)
-    polished = refine(coarse.stride, m, c, intervals=48)
-    finer = refine(polished.stride, m, c, intervals=64)
+    polished = refine(
+        coarse.stride, m, c, POLISH_INTERVALS, mesh="error", multipliers=coarse.multipliers
+    )
+    finer = refine(
+        polished.stride,
+        m,
+        c,
+        3 * POLISH_INTERVALS // 2,
+        mesh="error",
+        multipliers=polished.multipliers,
+    )
     figures = [validate(s, m, c) for s in (coarse, polished, finer)]
     assert all(f.valid for f in figures), [f.reasons for f in figures]
-    j24, j48, j64 = (f.cost.total for f in figures)
-    assert abs(j48 / j24 - 1) < 0.03
-    assert abs(j64 / j48 - 1) < 0.01
+    j24, j96, j144 = (f.cost.total for f in figures)
+    assert abs(j96 / j24 - 1) < 0.03
+    assert abs(j144 / j96 - 1) < 0.01
 
 
 def fifty_guesses(name, store):
