@@ -315,6 +315,7 @@ def _read(data: dict) -> SolveRecord:
         solver_success=bool(v["solver_success"]),
         **{name: _float(v[name]) for name in _FIGURES},
         overlength=_float(v.get("overlength")),
+        power_slack=_float(v.get("power_slack")),
         cost=CostOfTransport(
             *(_float(cost[k]) for k in ("work", "force_rate", "positive_work", "negative_work"))
         ),

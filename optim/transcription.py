@@ -314,6 +314,8 @@ def _point_function(relaxed: bool) -> ca.Function:
         "work": work,
         "force_rate": force_rate,
         "penalty": penalty,
+        # What p + q counts beyond |p - q| = |F' l'dot| (Eq 20) where both are positive.
+        "power_slack": 2 * ca.sum1(ca.fmin(pos, neg)),
         # Unrelaxed complementarity terms, for validation (Eq 7, 8, 10, 21).
         "raw_reach": terms["reach"],
         "raw_order": terms["order"],
@@ -362,6 +364,7 @@ def build_nlp(structure: NLPStructure) -> Transcription:
     work = integral(out["work"]) / stride
     force_rate = integral(out["force_rate"]) / stride
     penalty = integral(out["penalty"]) / stride  # Eq 27 (every term divided by m g D)
+    power_slack = integral(out["power_slack"]) / stride
     # Endpoint constraints.
     periodic = X[1:N_TRUNK, -1] - X[1:N_TRUNK, 0]  # Eq 11
     continuity = ca.vertcat(
@@ -401,9 +404,9 @@ def build_nlp(structure: NLPStructure) -> Transcription:
         "cost": ca.Function(
             "cost",
             [w, P],
-            [work, force_rate, penalty],
+            [work, force_rate, penalty, power_slack],
             ["w", "p"],
-            ["work", "force_rate", "penalty"],
+            ["work", "force_rate", "penalty", "power_slack"],
         ),
         "complementarity": ca.Function(
             "complementarity",

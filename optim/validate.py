@@ -58,8 +58,10 @@ class Tolerances:
         overlap: max over time of min(F'_T, F'_L) of any limb [m g]: both footholds of one
             limb loaded at once.
         cost_gap: |J_tot - J_nlp| / J_nlp, the dense per-contact J_tot against the NLP's own
-            Radau quadrature of the same terms (they differ by the quadrature's error where
-            |F' l'dot| has kinks: up to 2e-3 measured on 24 intervals, 6e-4 on 48).
+            Radau quadrature of the same terms. They differ by the quadrature's error where
+            |F' l'dot| has kinks (up to 3e-3 measured on 24 intervals) and by the power slack
+            that Eq 26's penalty leaves (``Validity.power_slack``: up to 1.6e-3 of J_nlp
+            measured on polished optima, where it is nearly all of the gap).
     """
 
     mesh_error: float = 1e-3
@@ -85,6 +87,11 @@ class Validity:
     not judged: the relaxed Eq 7 of the NLP (Eq 22) admits a few per cent on every running
     optimum measured, as the paper's formulation does (deviation 10). NaN in records written
     before it was reported.
+
+    ``power_slack`` (reported, not judged) is the part of the NLP's work term that is no work:
+    the Radau quadrature of p + q - |p - q| = 2 min(p, q) (Eq 20-21) over m g D, as a fraction
+    of ``nlp_cost``; the NLP minimises p + q, which equals the work |F' l'dot| only where
+    p q = 0. NaN in records written before it was reported.
     """
 
     solver_success: bool
@@ -97,6 +104,7 @@ class Validity:
     overlap: float
     cost_gap: float
     overlength: float
+    power_slack: float
     cost: CostOfTransport
     nlp_cost: float
     valid: bool
@@ -142,7 +150,7 @@ def validate(
         "pq": float(np.max(pq, initial=0.0)),
         "overlap": contact_overlap(sample_contacts(stride)[2]),
     }
-    nlp_work, nlp_rate, _ = (float(v) for v in transcription.functions["cost"](w, p))
+    nlp_work, nlp_rate, _, slack = (float(v) for v in transcription.functions["cost"](w, p))
     contacts = contact_trajectories(stride, morphology, condition)
     cost = stride_cost(contacts)
     nlp_total = nlp_work + nlp_rate
@@ -159,6 +167,7 @@ def validate(
         solver_success=solution.success,
         **figures,
         overlength=loaded_overlength(contacts),
+        power_slack=slack / nlp_total if nlp_total else math.inf,
         cost=cost,
         nlp_cost=nlp_total,
         valid=not reasons,

@@ -72,6 +72,7 @@ def solve_record(
         solver_success=True,
         **figures,
         overlength=0.0,
+        power_slack=0.0,
         cost=CostOfTransport(work, rate, work / 2, work / 2),
         nlp_cost=cost,
         valid=valid,

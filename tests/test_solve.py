@@ -92,6 +92,26 @@ def test_validation_reports_each_figure_and_rejects_a_coarse_mesh(solved):
     assert loose.cost.total == pytest.approx(loose.nlp_cost, rel=0.03)
 
 
+def test_power_slack_is_what_the_nlp_counts_beyond_the_work(solved):
+    """p and q raised by c together (p - q, the power of Eq 20, unchanged): the NLP's work term
+    and its power slack both grow by 2 c / D' per contact, seven contacts; J_tot stays."""
+    from dataclasses import replace
+
+    solution, _ = solved
+    before = validate(solution, MORPH, COND)
+    c = 0.01
+    controls = solution.stride.controls.copy()
+    controls[7:21] += c  # p (rows 7-13) and q (rows 14-20) of every contact
+    raised = replace(solution, stride=replace(solution.stride, controls=controls))
+    after = validate(raised, MORPH, COND)
+    added = 14 * c / COND.stride_length
+    assert after.nlp_cost - before.nlp_cost == pytest.approx(added, rel=1e-9)
+    slack = after.power_slack * after.nlp_cost - before.power_slack * before.nlp_cost
+    assert slack == pytest.approx(added, rel=1e-9)
+    assert after.cost.total == before.cost.total
+    assert 0 <= before.power_slack < 0.01
+
+
 def test_validation_catches_a_force_on_an_overextended_leg(solved):
     solution, _ = solved
     broken = solution.stride.states.copy()
