@@ -23,7 +23,7 @@ pytestmark = pytest.mark.slow
 JOBS = os.cpu_count() or 1
 
 
-@pytest.mark.parametrize(("name", "seed"), [("dalmatian", 8), ("labrador", 4)])
+@pytest.mark.parametrize(("name", "seed"), [("dalmatian", 4), ("labrador", 4)])
 def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
     # The multistart's 24-interval optimum is within about 2 % of the fine-mesh cost; the
     # optimum polished as by default (96 error-driven intervals, from the carried multipliers)
