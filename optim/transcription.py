@@ -15,6 +15,7 @@ Decision variables, as shaped matrices (column-major when flattened):
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from functools import cache, cached_property
 from typing import Any, NamedTuple
@@ -189,9 +190,18 @@ class Transcription:
         return derivative_functions(self.nlp, name)
 
     def solver(self, **ipopt_options) -> ca.Function:
-        """IPOPT on this NLP with ``ipopt_options`` (cached per set of options)."""
+        """IPOPT on this NLP with ``ipopt_options`` (cached per set of options).
+
+        CasADi loads its OpenBLAS (MUMPS's BLAS) with the first IPOPT solver of a process; it
+        is told to use one thread (``OPENBLAS_NUM_THREADS=1`` unless set), so that a solve
+        repeats bit for bit in any process: a multistart's forked worker, a Ray worker or a
+        single solve (measured: with two BLAS threads a Malinois guess took 228 iterations in
+        its first stage against 209, and reached its optimum to other last digits). A process
+        that made an IPOPT solver before importing quadgym keeps the BLAS threads it had.
+        """
         key = tuple(sorted(ipopt_options.items()))
         if key not in self._solvers:
+            os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
             options = {"print_level": 0, "sb": "yes", **ipopt_options}
             self._solvers[key] = ca.nlpsol(
                 "stride",

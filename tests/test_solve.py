@@ -1,5 +1,9 @@
 """End-to-end solve on a small mesh with a fixed seed, checked against independent physics."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from scipy.integrate import trapezoid
@@ -147,3 +151,37 @@ def test_solution_file_round_trip(solved, tmp_path):
     assert read_metadata(path)["limbs"] == ["LH", "RH", "LF", "RF"]
     with np.load(path) as data:  # loadable without this package
         assert data["states"].shape[0] == 16 and data["footfalls"].shape == (4,)
+
+
+_SOLVE_ONE_GUESS = """
+import numpy as np
+from quadgym import preset
+from quadgym.optim.guess import random_guess
+from quadgym.optim.solve import SolverSettings, solve_stride
+from quadgym.optim.transcription import Bounds
+p = preset("malinois")
+m, c = p.morphology, p.condition(0.5)
+rng = np.random.default_rng(1)
+g = random_guess(rng, c.stride_length, (m.hind_leg_length, m.fore_leg_length), Bounds())
+s = solve_stride(m, c, g, SolverSettings().with_mesh((6, 6, 8, 10)))
+print([r.iterations for r in s.reports], repr(s.reports[-1].objective))
+"""
+
+
+def test_a_solve_repeats_whatever_blas_threads_the_environment_asks_for():
+    """CasADi's OpenBLAS gets one thread whatever OMP_NUM_THREADS says (a guess that took 209
+    iterations in its first stage with one BLAS thread took 228 with two)."""
+    base = {
+        k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    }
+    outputs = [
+        subprocess.run(
+            [sys.executable, "-c", _SOLVE_ONE_GUESS],
+            env={**base, **extra},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for extra in ({"OMP_NUM_THREADS": "1"}, {}, {"OMP_NUM_THREADS": "2"})
+    ]
+    assert outputs[0] and outputs[1] == outputs[0] and outputs[2] == outputs[0]
