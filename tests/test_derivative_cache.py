@@ -59,6 +59,7 @@ def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch):
     """Same functions, layout and sparsity as IPOPT's own derivation; the Hessian bit for bit,
     the Jacobian's dense (Eq 16) rows, differentiated apart, to rounding."""
     monkeypatch.setenv("QUADGYM_CACHE", "off")
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")  # should this solver be the process's first
     transcription = build_nlp(NLPStructure(4))
     nlp = transcription.nlp
     solver = ca.nlpsol("reference", "ipopt", nlp, {"print_time": False})
