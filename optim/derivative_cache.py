@@ -75,7 +75,8 @@ def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
     x, p, f, g = nlp["x"], nlp["p"], nlp["f"], nlp["g"]
     lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
     gamma = lam_f * f + ca.dot(lam_g, g)  # the Lagrangian IPOPT's Hessian is taken of
-    multiplier_inputs = ([x, p, lam_f, lam_g], ["x", "p", "lam_f", "lam_g"])
+    hessian, gradient = ca.hessian(gamma, x)
+    inputs, input_names = [x, p, lam_f, lam_g], ["x", "p", "lam_f", "lam_g"]
     return {
         "nlp_grad_f": ca.Function(
             "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"]
@@ -85,17 +86,13 @@ def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
         ),
         "nlp_grad": ca.Function(
             "nlp_grad",
-            multiplier_inputs[0],
-            [f, g, ca.gradient(gamma, x), ca.gradient(gamma, p)],
-            multiplier_inputs[1],
+            inputs,
+            [f, g, gradient, ca.gradient(gamma, p)],
+            input_names,
             ["f", "g", "grad_gamma_x", "grad_gamma_p"],
         ),
         "nlp_hess_l": ca.Function(
-            "nlp_hess_l",
-            multiplier_inputs[0],
-            [ca.triu(ca.hessian(gamma, x)[0])],
-            multiplier_inputs[1],
-            ["triu_hess_gamma_x_x"],
+            "nlp_hess_l", inputs, [ca.triu(hessian)], input_names, ["triu_hess_gamma_x_x"]
         ),
     }
 
