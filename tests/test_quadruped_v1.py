@@ -222,7 +222,7 @@ def test_the_shipped_agent_holds_the_speed_and_reproduces_its_rollout(preset):
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_path):
     """A tiny ``python -m rl_zoo3.train`` run per algorithm from train/hyperparams/<algo>.yml
-    on the v1 env (skipped without rl_zoo3)."""
+    on the v1 env (skipped without rl_zoo3), read back and run as `quadgym baselines` does."""
     import os
     import subprocess
     import sys
@@ -248,3 +248,10 @@ def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_pa
     assert "'healthy_reward': 20.0" in run.stdout  # the entry's env kwargs
     name = env_id.replace("/", "-")
     assert (tmp_path / algo / f"{name}_1" / f"{name}.zip").is_file()
+    from quadgym.train.baselines import evaluate_agent, find_agents
+
+    (agent,) = find_agents([tmp_path])  # the zoo's run, as `quadgym baselines` reads it
+    assert (agent.algo, agent.env_id, agent.seed, agent.timesteps) == (algo, env_id, 0, 128)
+    assert agent.env_kwargs["healthy_reward"] == 20.0 and agent.wall_seconds > 0
+    (row,) = evaluate_agent(agent, episodes=1)
+    assert row["algo"] == algo and row["strides"] >= 0

@@ -8,6 +8,8 @@ To change ..., open:
   their parsing: ``config.py``
 - training (VecNormalize, checkpoints, gait evaluation, resume) and reloading a run: ``ppo.py``
 - a policy's rollouts, cost of transport, speed and gait class over speeds: ``evaluate.py``
+- trained agents of the per-step env (``quadgym train`` folders and RL Zoo runs) as the zoo
+  reports them, with the optimality gap: ``baselines.py``
 - learning curves of training runs from their evaluations.csv: ``curves.py``
 - a policy folder laid out as an RL Zoo run (for ``rl_zoo3.enjoy``): ``zoo_export.py``
 - warm starts: rollout -> steady stride -> footfall pattern -> optimiser guess, or a pattern

@@ -27,6 +27,9 @@ class PolicyRollout:
         gait: class of the last completed stride by :func:`quadgym.gait.analyse_gait`, or
             ``"none"`` if no stride completed.
         duty_factors, lags: of that stride (LH, RH, LF, RF; HL, PL, FL), NaN if none.
+        episode_return: the env rewards summed over the episode.
+        speed_error: the largest |stride distance / D' - 1| over the completed strides after
+            the first [1]; NaN if there are none.
     """
 
     steps: int
@@ -37,6 +40,8 @@ class PolicyRollout:
     gait: str
     duty_factors: tuple
     lags: tuple
+    episode_return: float = math.nan
+    speed_error: float = math.nan
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -164,12 +169,13 @@ def rollout(
     obs, _ = env.reset(seed=seed)
     if not deterministic:
         policy.set_random_seed(seed)
-    strides, steps, terminated = [], 0, False
+    strides, steps, terminated, total = [], 0, False, 0.0
     while max_steps is None or steps < max_steps:
         x = normalize.normalize_obs(obs[None])[0] if normalize is not None else obs
         action, _ = policy.predict(x, deterministic=deterministic)
-        obs, _, terminated, truncated, info = env.step(action)
+        obs, reward, terminated, truncated, info = env.step(action)
         steps += 1
+        total += float(reward)
         if "stride_cost_of_transport" in info:
             strides.append(info)
         if terminated or truncated:
@@ -179,9 +185,10 @@ def rollout(
     d = env.unwrapped.condition.stride_length
     if steady:
         cot = float(np.mean([s["stride_cost_of_transport"] for s in steady]))
-        speed = float(np.mean([s["stride_distance"] for s in steady])) / d
+        ratios = np.array([s["stride_distance"] for s in steady]) / d
+        speed, error = float(np.mean(ratios)), float(np.max(np.abs(ratios - 1.0)))
     else:
-        cot = speed = math.nan
+        cot = speed = error = math.nan
     gait, duty, lags = "none", (math.nan,) * 4, (math.nan,) * 3
     if strides:
         k = len(strides)
@@ -189,7 +196,9 @@ def rollout(
         gait = summary.gait
         duty = tuple(float(v) for v in summary.duty_factor.values())
         lags = (summary.hind_lag, summary.pair_lag, summary.fore_lag)
-    result = PolicyRollout(steps, bool(terminated), len(strides), cot, speed, gait, duty, lags)
+    result = PolicyRollout(
+        steps, bool(terminated), len(strides), cot, speed, gait, duty, lags, total, error
+    )
     return result, trajectory
 
 

@@ -2,7 +2,8 @@
 from a stored study's optima, ``quadgym loop`` alternates proposing, solving and cloning over a
 family of morphologies, ``quadgym compare`` compares
 a policy's warm starts with random multistart (at one condition, or with the cheap baselines
-over a speed sweep), ``quadgym evaluate`` runs a policy over speeds."""
+over a speed sweep), ``quadgym evaluate`` runs a policy over speeds, ``quadgym baselines``
+tables trained agents of the per-step env as the RL Zoo reports them."""
 
 from __future__ import annotations
 
@@ -548,6 +549,59 @@ def _curves(args) -> int:
     return 0
 
 
+def _baselines_parser(sub) -> None:
+    p = arguments.command(
+        sub,
+        "baselines",
+        help="trained agents' returns, speed, gait and optimality gap, per env id and algorithm",
+        description=(
+            "Run each agent's mean actions for one episode per reset seed 0..EPISODES-1 and "
+            "write DIR/episodes.csv, .md (one row per episode) and DIR/baselines.csv, .md (one "
+            "row per env id and algorithm: seeds, seeds whose every episode holds the speed, "
+            "return mean +- std per seed, steps, wall time, speed ratio, cost of transport, "
+            "optimality gap, gait classes). An agent is a `quadgym train` policy folder or an "
+            "RL Zoo run (`python -m rl_zoo3.train ... -f LOGS`); a folder holding several "
+            "is searched for them."
+        ),
+    )
+    p.add_argument("agents", type=Path, nargs="+", help="policy folders, zoo runs or log folders")
+    p.add_argument("--episodes", type=int, default=10, help="episodes per agent (reset seeds 0..)")
+    p.add_argument(
+        "--tolerance",
+        type=float,
+        default=0.05,
+        help="largest |stride distance / D' - 1| of a stride that holds the speed",
+    )
+    p.add_argument(
+        "--optimum",
+        type=float,
+        default=None,
+        help="the optimiser's J_tot at the condition; default: the env's reference stride's",
+    )
+    arguments.output_arguments(p, "runs/baselines/table", "table folder")
+    p.set_defaults(func=_baselines)
+
+
+def _baselines(args) -> int:
+    from quadgym.checks import check_range
+
+    check_range("--episodes", args.episodes, 1, 1000, open_low=False)
+    check_range("--tolerance", args.tolerance, 0.0, 1.0)
+    from tqdm import tqdm
+
+    from quadgym.app.report import markdown_table
+    from quadgym.train.baselines import evaluate_agent, find_agents, write_baselines
+
+    agents = find_agents(args.agents)
+    rows = []
+    for agent in tqdm(agents, desc="agents", unit="agent", disable=args.no_progress):
+        rows += evaluate_agent(agent, args.episodes, args.tolerance, args.optimum)
+    table = write_baselines(rows, args.out)
+    print(markdown_table(table))
+    print(f"tables: {args.out}/baselines.csv, .md; {args.out}/episodes.csv, .md")
+    return 0 if all(row["seeds_holding"] for row in table) else 1
+
+
 def _zoo_export_parser(sub) -> None:
     p = arguments.command(
         sub,
@@ -575,11 +629,13 @@ def _zoo_export(args) -> int:
 
 
 def add_commands(sub) -> None:
-    """Add train, clone, loop, compare, evaluate, curves and zoo-export to ``sub``."""
+    """Add train, clone, loop, compare, evaluate, baselines, curves and zoo-export to
+    ``sub``."""
     _train_parser(sub)
     _clone_parser(sub)
     _loop_parser(sub)
     _compare_parser(sub)
     _evaluate_parser(sub)
+    _baselines_parser(sub)
     _curves_parser(sub)
     _zoo_export_parser(sub)
