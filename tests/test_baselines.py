@@ -79,3 +79,17 @@ def test_a_log_folder_is_searched_for_its_agents(tmp_path):
         shutil.copytree(POLICIES / name, tmp_path / "ppo" / name)
     agents = find_agents([tmp_path])
     assert [Path(a.folder).name for a in agents] == ["dalmatian-v1", "labrador-v1"]
+
+
+def test_the_command_writes_the_tables(tmp_path, capsys):
+    from quadgym.app.cli import main
+
+    out = tmp_path / "table"
+    args = ["baselines", str(POLICIES / "labrador-v1"), "--episodes", "1", "--no-progress"]
+    assert main([*args, "--out", str(out)]) == 0
+    for name in ("baselines.csv", "baselines.md", "episodes.csv", "episodes.md"):
+        assert (out / name).is_file()
+    assert "| quadgym/Quadruped-Labrador-v1 | ppo | 1 | 1 |" in (out / "baselines.md").read_text()
+    with pytest.raises(SystemExit) as exc:
+        main([*args[:2], "--episodes", "0", "--out", str(out)])
+    assert exc.value.code == 2 and "--episodes" in capsys.readouterr().err
