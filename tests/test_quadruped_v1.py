@@ -236,7 +236,8 @@ def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_pa
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id]
     command += ["--gym-packages", "quadgym", "--num-threads", "1", "--seed", "0"]
     command += ["-conf", str(ROOT / "train" / "hyperparams" / f"{algo}.yml")]
-    command += ["-n", "128", "-f", str(tmp_path), "--eval-freq", "-1", "--hyperparams", *tiny]
+    command += ["-n", "128", "-f", str(tmp_path), "--eval-freq", "64", "--eval-episodes", "1"]
+    command += ["--hyperparams", *tiny]
     run = subprocess.run(
         command,
         capture_output=True,
@@ -255,3 +256,8 @@ def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_pa
     assert agent.env_kwargs["healthy_reward"] == 20.0 and agent.wall_seconds > 0
     (row,) = evaluate_agent(agent, episodes=1)
     assert row["algo"] == algo and row["strides"] >= 0
+    from quadgym.train.curves import read_evaluations
+
+    curves = read_evaluations(agent.folder)  # the zoo's evaluation episodes, in strides
+    assert curves["timesteps"] == [64.0, 128.0]
+    assert 0 < curves["strides"][-1] <= 20

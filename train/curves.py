@@ -1,6 +1,8 @@
 """Learning curves of training runs: cost of transport, speed ratio and strides survived
-against env steps, from each run folder's ``evaluations.csv`` (written by
-:mod:`quadgym.train.ppo`), one line per run (e.g. per seed)."""
+against env steps, one line per run (e.g. per seed), from each run folder's
+``evaluations.csv`` (written by :mod:`quadgym.train.ppo`) or, for an RL Zoo run, its
+``evaluations.npz`` (the zoo's evaluation episodes: returns and lengths, so strides survived
+only)."""
 
 from __future__ import annotations
 
@@ -18,20 +20,50 @@ CURVES = (
 
 
 def read_evaluations(folder: str | Path) -> dict[str, list[float]]:
-    """``timesteps`` and the :data:`CURVES` columns of ``folder/evaluations.csv`` as floats.
+    """``timesteps`` and the :data:`CURVES` columns of ``folder/evaluations.csv`` as floats;
+    for an RL Zoo run folder, from its ``evaluations.npz``: strides survived (the mean
+    evaluation episode length in strides), the other columns NaN.
 
     Raises:
-        ValueError: if the folder has no evaluations.csv or it holds no row.
+        ValueError: if the folder has neither or they hold no evaluation.
     """
-    path = Path(folder) / "evaluations.csv"
+    folder = Path(folder)
+    path = folder / "evaluations.csv"
     if not path.is_file():
-        raise ValueError(f"{folder} holds no evaluations.csv (a `quadgym train` run folder)")
+        if (folder / "evaluations.npz").is_file():
+            return _read_zoo_evaluations(folder)
+        raise ValueError(
+            f"{folder} holds no evaluations.csv (a `quadgym train` run folder) and no "
+            "evaluations.npz (an RL Zoo run folder)"
+        )
     with path.open() as fh:
         rows = list(csv.DictReader(fh))
     if not rows:
         raise ValueError(f"{path} holds no evaluation")
     names = ("timesteps", *(name for name, _ in CURVES))
     return {name: [float(row[name]) for row in rows] for name in names}
+
+
+def _read_zoo_evaluations(folder: Path) -> dict[str, list[float]]:
+    import gymnasium as gym
+    import numpy as np
+
+    from quadgym.train.baselines import Agent
+
+    data = np.load(folder / "evaluations.npz")
+    if data["timesteps"].size == 0:
+        raise ValueError(f"{folder / 'evaluations.npz'} holds no evaluation")
+    agent = Agent.read(folder)
+    env = gym.make(agent.env_id, **agent.env_kwargs)
+    strides = data["ep_lengths"].mean(axis=1) * env.unwrapped.dt_normalised
+    env.close()
+    nan = [float("nan")] * len(strides)
+    return {
+        "timesteps": [float(t) for t in data["timesteps"]],
+        "cost_of_transport": nan,
+        "speed_ratio": nan,
+        "strides": [float(n) for n in strides],
+    }
 
 
 def learning_curves(folders, labels=None, optimum: float | None = None):

@@ -528,10 +528,11 @@ def _curves_parser(sub) -> None:
         help="learning curves of training runs (cost of transport, speed ratio, strides)",
         description=(
             "Plot each run folder's evaluations.csv (written by `quadgym train`): cost of "
-            "transport, speed ratio and strides survived against env steps, one line per run."
+            "transport, speed ratio and strides survived against env steps, one line per run. "
+            "An RL Zoo run folder gives its evaluations.npz: strides survived only."
         ),
     )
-    p.add_argument("runs", type=Path, nargs="+", help="`quadgym train` run folders")
+    p.add_argument("runs", type=Path, nargs="+", help="`quadgym train` or RL Zoo run folders")
     p.add_argument(
         "--optimum", type=float, default=None, help="the optimiser's J_tot, drawn as a line"
     )
