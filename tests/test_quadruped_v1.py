@@ -261,3 +261,6 @@ def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_pa
     curves = read_evaluations(agent.folder)  # the zoo's evaluation episodes, in strides
     assert curves["timesteps"] == [64.0, 128.0]
     assert 0 < curves["strides"][-1] <= 20
+    from quadgym.train.curves import learning_curves
+
+    assert len(learning_curves([agent.folder]).axes) == 1  # strides only: no empty axes

@@ -9,6 +9,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["CURVES", "learning_curves", "read_evaluations"]
 
 #: The columns drawn, each with its axis label.
@@ -46,7 +48,6 @@ def read_evaluations(folder: str | Path) -> dict[str, list[float]]:
 
 def _read_zoo_evaluations(folder: Path) -> dict[str, list[float]]:
     import gymnasium as gym
-    import numpy as np
 
     from quadgym.train.baselines import Agent
 
@@ -67,7 +68,8 @@ def _read_zoo_evaluations(folder: Path) -> dict[str, list[float]]:
 
 
 def learning_curves(folders, labels=None, optimum: float | None = None):
-    """A figure of the :data:`CURVES` against env steps, one line per run folder.
+    """A figure of the :data:`CURVES` against env steps, one line per run folder; a curve that
+    no run records (e.g. cost of transport of RL Zoo runs) gets no axis.
 
     Args:
         folders: run folders with evaluations.csv.
@@ -80,16 +82,23 @@ def learning_curves(folders, labels=None, optimum: float | None = None):
     labels = labels or [f.name for f in folders]
     if len(labels) != len(folders):
         raise ValueError(f"labels must give one entry per folder ({len(folders)})")
-    fig, axes = plt.subplots(1, len(CURVES), figsize=(4 * len(CURVES), 3.4))
-    for folder, label in zip(folders, labels, strict=True):
-        data = read_evaluations(folder)
-        for ax, (name, _) in zip(axes, CURVES, strict=True):
-            ax.plot(data["timesteps"], data[name], marker=".", label=label)
-    for ax, (_, title) in zip(axes, CURVES, strict=True):
-        ax.set(xlabel="env steps", ylabel=title)
-    if optimum is not None:
-        axes[0].axhline(optimum, color="grey", ls=":", label=f"optimum {optimum:.4g}")
-    axes[1].axhline(1.0, color="grey", ls=":")
-    axes[0].legend(fontsize="small")
+    data = [read_evaluations(folder) for folder in folders]
+    # the axes some run has a value for (an RL Zoo run's evaluations give strides only)
+    curves = [(n, t) for n, t in CURVES if any(np.isfinite(d[n]).any() for d in data)]
+    fig, axes = plt.subplots(1, len(curves), figsize=(4 * len(curves), 3.4), squeeze=False)
+    axes = dict(zip((n for n, _ in curves), axes[0], strict=True))
+    for run, label in zip(data, labels, strict=True):
+        for name, ax in axes.items():
+            ax.plot(run["timesteps"], run[name], marker=".", label=label)
+    for name, title in curves:
+        axes[name].set(xlabel="env steps", ylabel=title)
+        axes[name].ticklabel_format(axis="x", style="sci", scilimits=(0, 3))
+    if optimum is not None and "cost_of_transport" in axes:
+        axes["cost_of_transport"].axhline(
+            optimum, color="grey", ls=":", label=f"optimum {optimum:.4g}"
+        )
+    if "speed_ratio" in axes:
+        axes["speed_ratio"].axhline(1.0, color="grey", ls=":")
+    next(iter(axes.values())).legend(fontsize="small")
     fig.tight_layout()
     return fig
