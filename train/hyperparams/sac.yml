@@ -5,11 +5,12 @@
 # id, so that both algorithms learn the same reward.
 
 # The per-step env as a stabilisation task around the preset's optimum (v1). Measured with
-# these settings, seed 0 only (150 k steps, 21-22 min on one core; 10 seeded mean-action
-# episodes): Labrador 20 strides in 10 of 10 episodes at 0.985 of the speed (8 of 10 with
-# every stride within 5 %), cost of transport 0.92 (optimality gap 2.1), trots and
-# asymmetric strides; Dalmatian 10 of 10, every stride within 5 %, 0.48 (gap 2.5), singlefoot.
-# SAC keeps the gait but not yet the cost at this budget; PPO (ppo.yml) gets within 1.05-1.5.
+# these settings, seeds 0, 1 and 2 (150 k steps, 24-25 min each on one core; `quadgym
+# baselines`, 10 seeded mean-action episodes per seed): 20 strides in 57 of 60 episodes, but
+# every stride within 5 % of D' in all 10 episodes for 1 of 3 seeds at the Labrador and 0 of 3
+# at the Dalmatian; cost of transport 1.6-1.75 (Labrador) and 3.7-4.5 (Dalmatian) times the
+# optimum's. SAC keeps the gait but not yet the stride or the cost at this budget; PPO
+# (ppo.yml) holds every stride at 1.05-1.5.
 quadgym/Quadruped-Labrador-v1: &quadruped_v1
   n_timesteps: 150000
   policy: MlpPolicy
