@@ -21,7 +21,7 @@ def _row(seed, holds, cot=0.5, ret=100.0, gait="trot", algo="sac"):
         "seed": seed,
         "timesteps": 1000,
         "wall_seconds": 120.0,
-        "return": ret,
+        "episode_return": ret,
         "strides": 20 if holds else 3,
         "holds_speed": holds,
         "speed_ratio": 1.0,
@@ -38,7 +38,7 @@ def test_a_seed_holds_only_if_every_episode_holds_and_figures_come_from_holding_
     by_algo = {r["algo"]: r for r in baseline_table(rows)}
     sac = by_algo["sac"]
     assert (sac["seeds"], sac["seeds_holding"]) == (2, 1)
-    assert sac["return"].startswith("301.0 +- 1.0, ")
+    assert sac["episode_return"].startswith("301.0 +- 1.0, ")
     # per-seed means over the holding episodes only: seed 0 0.55, seed 1 0.9 (not 2.95)
     assert sac["cost_of_transport"] == "0.550-0.900"
     assert sac["gaits"] == "trot 3"
@@ -55,7 +55,7 @@ def test_the_shipped_agent_holds_the_speed_at_the_gap_of_its_reference():
     assert row["speed_error"] < 0.05
     assert row["optimum"] == pytest.approx(0.44053, abs=1e-5)  # the reference stride's J_tot
     assert row["gap"] == pytest.approx(row["cost_of_transport"] / row["optimum"])
-    assert 300 < row["return"] < 400
+    assert 300 < row["episode_return"] < 400
     (strict,) = evaluate_agent(agent, episodes=1, tolerance=row["speed_error"] / 2)
     assert not strict["holds_speed"]
 

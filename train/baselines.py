@@ -210,7 +210,7 @@ def evaluate_agent(
 
     Returns:
         Rows of the agent's env_id, algo, seed, timesteps, wall_seconds, the episode's reset
-        seed, return, strides, fell, holds_speed, speed_ratio, speed_error,
+        seed (episode), episode_return, strides, fell, holds_speed, speed_ratio, speed_error,
         cost_of_transport, optimum, gap and the last stride's gait columns.
 
     Raises:
@@ -237,7 +237,7 @@ def evaluate_agent(
                 "timesteps": agent.timesteps,
                 "wall_seconds": agent.wall_seconds,
                 "episode": seed,
-                "return": r.episode_return,
+                "episode_return": r.episode_return,
                 "strides": r.strides,
                 "fell": r.terminated,
                 "holds_speed": bool(
@@ -268,7 +268,7 @@ def baseline_table(rows: list[dict]) -> list[dict]:
     """One row per env id and algorithm from :func:`evaluate_agent`'s episode rows.
 
     Columns: env_id, algo, seeds (trained), seeds_holding (seeds whose every episode holds
-    the speed), return (mean +- std over each seed's episodes, per seed), timesteps,
+    the speed), episode_return (mean +- std over each seed's episodes, per seed), timesteps,
     wall_minutes, strides (mean over all episodes), and over the episodes that held the speed:
     speed_ratio, cost_of_transport, gap (ranges of the per-seed means) and gaits (the last
     strides' classes, by count).
@@ -292,9 +292,9 @@ def baseline_table(rows: list[dict]) -> list[dict]:
                 "algo": key[1],
                 "seeds": len(seeds),
                 "seeds_holding": sum(all(r["holds_speed"] for r in rs) for rs in per_seed.values()),
-                "return": ", ".join(
-                    f"{np.mean([r['return'] for r in rs]):.1f} +- "
-                    f"{np.std([r['return'] for r in rs]):.1f}"
+                "episode_return": ", ".join(
+                    f"{np.mean([r['episode_return'] for r in rs]):.1f} +- "
+                    f"{np.std([r['episode_return'] for r in rs]):.1f}"
                     for rs in per_seed.values()
                 ),
                 "timesteps": _span([float(r["timesteps"]) for r in group], 0),
