@@ -139,8 +139,7 @@ class Agent:
     def load(self):
         """(model, normalize): the model on the CPU and its observation statistics
         (``training`` off), or None for ``normalize``."""
-        from stable_baselines3.common.env_util import make_vec_env
-        from stable_baselines3.common.vec_env import VecNormalize
+        from quadgym.train.ppo import load_statistics
 
         module, name = ALGORITHMS[self.algo].split(":")
         try:
@@ -150,11 +149,7 @@ class Agent:
         model = algorithm.load(self.model, device="cpu")
         if self.normalize is None:
             return model, None
-        venv = make_vec_env(self.env_id, n_envs=1, env_kwargs=self.env_kwargs)
-        normalize = VecNormalize.load(str(self.normalize), venv)
-        normalize.training = False
-        normalize.norm_reward = False
-        return model, normalize
+        return model, load_statistics(self.normalize, self.env_id, self.env_kwargs)
 
 
 def _trained_steps(args: dict, hyper: dict) -> int:
@@ -165,13 +160,12 @@ def _trained_steps(args: dict, hyper: dict) -> int:
 
 def _monitor_seconds(folder: Path) -> float:
     """The largest ``t`` of the folder's monitor files: the training wall time [s]."""
-    last = math.nan
+    ends = []
     for path in folder.glob("*.monitor.csv"):
         with path.open() as fh:
             rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
-        if rows:
-            last = max(float(rows[-1]["t"]), 0.0 if math.isnan(last) else last)
-    return last
+        ends += [float(rows[-1]["t"])] if rows else []
+    return max(ends, default=math.nan)
 
 
 def find_agents(paths) -> list[Agent]:

@@ -30,7 +30,7 @@ import quadgym  # noqa: F401  (registers the env ids)
 from quadgym.train.config import TrainConfig, check_policy_folder, git_revision
 from quadgym.train.evaluate import rollout
 
-__all__ = ["GaitEvaluation", "load_policy", "train"]
+__all__ = ["GaitEvaluation", "load_policy", "load_statistics", "train"]
 
 _CHECKPOINT = re.compile(r"ppo_(\d+)_steps\.zip$")
 
@@ -183,9 +183,16 @@ def load_policy(folder: str | Path):
     folder = Path(folder)
     check_policy_folder(folder)
     config = TrainConfig.read(folder / "config.yml")
-    env = make_vec_env(config.env_id, n_envs=1, env_kwargs=config.env_kwargs)
-    normalize = VecNormalize.load(str(folder / "vecnormalize.pkl"), env)
-    normalize.training = False
-    normalize.norm_reward = False
+    normalize = load_statistics(folder / "vecnormalize.pkl", config.env_id, config.env_kwargs)
     model = PPO.load(folder / "policy.zip", device="cpu")
     return model, normalize, config
+
+
+def load_statistics(path: str | Path, env_id: str, env_kwargs: dict) -> VecNormalize:
+    """The observation statistics saved at ``path`` for ``env_id``, frozen (``training`` and
+    reward normalisation off), as evaluation uses them."""
+    env = make_vec_env(env_id, n_envs=1, env_kwargs=env_kwargs)
+    normalize = VecNormalize.load(str(path), env)
+    normalize.training = False
+    normalize.norm_reward = False
+    return normalize
