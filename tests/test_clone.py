@@ -66,7 +66,10 @@ def test_demonstrations_take_each_conditions_valid_optimum(tmp_path):
 def test_demonstrations_refuse_a_speed_without_optimum(tmp_path):
     with pytest.raises(ValueError, match="no valid optimum at speeds"):
         demonstrations(_study(tmp_path), speeds=[2.0])
-    with pytest.raises(ValueError, match="is no study: expected a `quadgym sweep` folder"):
+    with pytest.raises(
+        ValueError,
+        match="is no study: expected a `quadgym sweep` or `quadgym compare --speeds` folder",
+    ):
         demonstrations(tmp_path / "empty")
 
 
@@ -85,6 +88,50 @@ def test_one_results_store_is_a_study_of_its_optimum(tmp_path):
     empty.write(solve_record(0, 0.1, valid=False))
     with pytest.raises(ValueError, match="holds no valid optimum"):
         demonstrations(empty.root)
+
+
+def _store(root: Path, name: str, cost: float, seed: int = 3, polished: bool = False):
+    """A results store at ``root`` with one valid solve of the stored stride ``name`` at
+    J_tot ``cost`` (in ``refined/`` if ``polished``)."""
+    store = ResultStore(root)
+    store.solves.mkdir(parents=True, exist_ok=True)
+    (store.root / "run.json").write_text("{}")
+    folder = ResultStore(root, "refined") if polished else store
+    folder.solves.mkdir(parents=True, exist_ok=True)
+    folder.write(solve_record(seed, cost, valid=True, refined_from=cost if polished else None))
+    shutil.copyfile(DATA / f"{name}.npz", folder.solution_path(seed))
+
+
+def test_a_comparison_gives_each_condition_the_best_of_its_methods(tmp_path):
+    conditions = tmp_path / "comparison" / "conditions" / "dog"
+    _store(conditions / "a" / "random", "dalmatian_singlefoot", 0.4)
+    _store(conditions / "a" / "policy", "dalmatian_singlefoot", 0.3, seed=1)
+    _store(conditions / "a" / "templates", "dalmatian_singlefoot", 0.2, seed=2)
+    _store(conditions / "b" / "random", "labrador_trot", 0.5)
+    demos = demonstrations(tmp_path / "comparison")
+    assert [(d.key, d.seed, d.cost_of_transport) for d in demos] == [
+        ("dog/a/templates", 2, 0.2),
+        ("dog/b/random", 3, 0.5),
+    ]
+
+
+def test_a_polished_optimum_wins_over_cheaper_multistart_solves_of_other_stores(tmp_path):
+    _store(tmp_path / "one", "dalmatian_singlefoot", 0.3)
+    _store(tmp_path / "two", "dalmatian_singlefoot", 0.35, seed=7, polished=True)
+    (demo,) = demonstrations([tmp_path / "one", tmp_path / "two"])
+    assert (demo.seed, demo.cost_of_transport, demo.polished) == (7, 0.35, True)
+    _store(tmp_path / "three", "dalmatian_singlefoot", 0.33, seed=8, polished=True)
+    (demo,) = demonstrations([tmp_path / "one", tmp_path / "two", tmp_path / "three"])
+    assert (demo.seed, demo.key) == (8, str(tmp_path / "three"))
+
+
+def test_studies_of_one_condition_give_one_demonstration_and_others_add_theirs(tmp_path):
+    study = _study(tmp_path / "study")
+    _store(tmp_path / "cheaper", "labrador_trot", 0.1, seed=9)
+    demos = demonstrations([study, tmp_path / "cheaper"])
+    assert [(d.seed, d.cost_of_transport) for d in demos] == [(3, 0.4), (9, 0.1)]
+    with pytest.raises(ValueError, match="no valid optimum at speeds"):
+        demonstrations([study, tmp_path / "cheaper"], speeds=[2.0])
 
 
 def test_cloned_policy_proposes_the_optima_patterns(cloned):

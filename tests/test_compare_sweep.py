@@ -283,3 +283,32 @@ def test_the_files_are_written_when_no_method_has_a_valid_solve(tmp_path):
     assert "\n| 1 | 2.4 | nan | 1 | 0 | nan | none | nan | nan | nan | nan | nan |" in table
     assert table.endswith("- policy not available at U'_H = 1.5: no policy\n")
     assert (tmp_path / "sweep_comparison.png").stat().st_size > 10_000
+
+
+def test_the_notes_sum_solves_to_within_one_percent_and_bound_the_speeds_missed():
+    from quadgym.train.sweep_table import MethodAtSpeed, solve_totals, sweep_rows
+
+    def cells(count, guesses):
+        return MethodAtSpeed(guesses=guesses, guesses_to_reference=count)
+
+    nan = math.nan
+    results = [
+        {"random": cells(7, 100), "policy": cells(1, 5), "templates": cells(nan, 5)},
+        {"random": cells(nan, 100), "policy": cells(2, 5), "templates": cells(1, 5)},
+    ]
+    rows = sweep_rows([1.0, 1.5], [2.4, 3.08], [0.4, 0.45], results, [nan, nan])
+    notes = solve_totals(rows)
+    assert notes == [
+        "random: within 1 % at 1 of 2 speeds in 7 solves; at least 108 to reach every speed "
+        "(each speed missed counted as its solves + 1)",
+        "policy: within 1 % at 2 of 2 speeds in 3 solves",
+        "templates: within 1 % at 1 of 2 speeds in 1 solve; at least 7 to reach every speed "
+        "(each speed missed counted as its solves + 1)",
+        "random multistart needed at least 36.0x the solves of policy to come within 1 % at "
+        "every speed",
+    ]
+    results[1]["random"] = cells(5, 100)
+    rows = sweep_rows([1.0, 1.5], [2.4, 3.08], [0.4, 0.45], results, [nan, nan])
+    assert solve_totals(rows)[-1] == (
+        "random multistart needed 4.0x the solves of policy to come within 1 % at every speed"
+    )

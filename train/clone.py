@@ -70,6 +70,7 @@ class Demonstration:
         trajectory: its dense stride (:class:`quadgym.trajectory.Trajectory`), with the
             morphology and condition it solves: the env is stepped at those.
         pattern: the footfall pattern it shows (:class:`AsymmetricFootfallPattern`).
+        polished: whether the optimum is a polishing re-solve (``refined/``).
     """
 
     key: str
@@ -78,6 +79,7 @@ class Demonstration:
     cost_of_transport: float
     trajectory: object
     pattern: object
+    polished: bool = False
 
     def action(self) -> np.ndarray:
         """(13,) the pattern as an action of ``quadgym/FootfallAsymmetric-v0``."""
@@ -103,13 +105,16 @@ def _close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-6)
 
 
-def demonstrations(source: str | Path, speeds=None, threshold: float = 0.01):
-    """The optima of a stored study as :class:`Demonstration` objects, sorted by speed.
+def demonstrations(sources, speeds=None, threshold: float = 0.01):
+    """The optima of stored studies as :class:`Demonstration` objects, one per condition,
+    sorted by speed.
 
     Args:
-        source: one of
+        sources: one path, or several, each one of
             - a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``refined``): each
               condition's pseudo-global optimum;
+            - a ``quadgym compare --speeds`` folder (``conditions/<key>/<method>/``): each
+              method's optimum at each condition;
             - a ``quadgym loop`` folder (``loop.json``): each training condition's best optimum
               over the rounds (:func:`quadgym.train.loop.training_optima`); held-out conditions
               never;
@@ -118,24 +123,46 @@ def demonstrations(source: str | Path, speeds=None, threshold: float = 0.01):
         speeds: only the conditions at these U'_H (None: every condition).
         threshold: contact threshold of the pattern's footfalls [m g].
 
+    Where several stores hold the same problem (one body and condition: the methods of a
+    comparison, or the same condition in two studies), the demonstration is their best: the
+    valid polished re-solve of lowest J_tot over all of them, else the valid multistart solve
+    of lowest J_tot (the rule of :func:`quadgym.optim.record.best`).
+
     Raises:
-        ValueError: if ``source`` is none of these or holds no valid optimum, or a wanted speed
+        ValueError: if a source is none of these or holds no valid optimum, or a wanted speed
             has no valid optimum.
     """
-    optima = _optima(Path(source))
-    found = [demonstration_from_record(root, rec, key, threshold) for key, root, rec in optima]
+    sources = [sources] if isinstance(sources, str | Path) else list(sources)
+    found = []
+    for source in sources:
+        optima = _optima(Path(source))
+        if not optima:
+            raise ValueError(f"study {source} holds no valid optimum")
+        found += [demonstration_from_record(root, rec, key, threshold) for key, root, rec in optima]
+    found = _best_per_problem(found)
     if speeds is not None:
         found = [d for d in found if any(_close(d.speed, s) for s in speeds)]
         missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
         if missing:
-            raise ValueError(f"study {source} has no valid optimum at speeds {missing}")
-    if not found:
-        raise ValueError(f"study {source} holds no valid optimum")
+            raise ValueError(f"studies {sources} have no valid optimum at speeds {missing}")
     return sorted(found, key=lambda d: d.speed)
 
 
+def _best_per_problem(demos: list[Demonstration]) -> list[Demonstration]:
+    """One demonstration per body and condition: polished ones before multistart ones, then
+    the lowest J_tot (ties: the first given)."""
+    groups: dict = {}
+    for demo in demos:
+        problem = (demo.trajectory.morphology, demo.trajectory.condition)
+        groups.setdefault(problem, []).append(demo)
+    return [
+        min(group, key=lambda d: (not d.polished, d.cost_of_transport)) for group in groups.values()
+    ]
+
+
 def _optima(source: Path) -> list:
-    """(key, store, record) of each optimum of ``source`` (see :func:`demonstrations`)."""
+    """(key, store, record) of each store's optimum in ``source`` (see :func:`demonstrations`);
+    stores without a valid solve are left out."""
     if (source / "loop.json").is_file():
         from quadgym.train.loop import training_optima
 
@@ -147,8 +174,9 @@ def _optima(source: Path) -> list:
         keys = [str(root.relative_to(source / CONDITIONS)) for root in roots]
     if not roots:
         raise ValueError(
-            f"{source} is no study: expected a `quadgym sweep` folder ({CONDITIONS}/**/run.json), "
-            "a `quadgym loop` folder (loop.json) or a results store (run.json)"
+            f"{source} is no study: expected a `quadgym sweep` or `quadgym compare --speeds` "
+            f"folder ({CONDITIONS}/**/run.json), a `quadgym loop` folder (loop.json) or a "
+            "results store (run.json)"
         )
     optima = []
     for key, root in zip(keys, roots, strict=True):
@@ -183,6 +211,7 @@ def demonstration_from_record(
         record.cost_of_transport,
         trajectory,
         pattern,
+        record.folder == REFINED,
     )
 
 

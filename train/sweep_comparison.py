@@ -68,6 +68,7 @@ from quadgym.train.sweep_table import (
     MethodAtSpeed,
     method_at_speed,
     settle_reference,
+    solve_totals,
     sweep_rows,
     write_sweep_comparison,
 )
@@ -390,7 +391,7 @@ def run_sweep_comparison(
         f"{method} not available at U'_H = {s.point.condition.speed}: {reason}"
         for s in speeds
         for method, reason in s.unavailable.items()
-    ]
+    ] + solve_totals(rows)
     write_sweep_comparison(out, rows, notes)
     return SweepComparison(rows, results, [s.reused for s in speeds], notes, out)
 

@@ -29,6 +29,7 @@ __all__ = [
     "next_to_polish",
     "reference_cost",
     "settle_reference",
+    "solve_totals",
     "sweep_rows",
     "write_sweep_comparison",
 ]
@@ -174,6 +175,47 @@ def sweep_rows(
         row["policy_cost_of_transport"] = policy_cost
         rows.append(row)
     return rows
+
+
+def solve_totals(rows: list[dict]) -> list[str]:
+    """Each method's solves to within 1 % summed over the speeds, as notes of the table.
+
+    Per method with solves: the speeds it reached and its summed ``_guesses_to_reference``
+    there; where it missed a speed, a lower bound on the solves it needs to reach every speed,
+    counting each speed missed as the solves it was given plus one. Then, for each warm-start
+    method that reached every speed, the ratio of random multistart's sum (or its lower bound)
+    to that method's.
+    """
+    notes, totals = [], {}
+    for method in METHODS:
+        given = [row[f"{method}_guesses"] for row in rows]
+        if not any(given):
+            continue
+        counts = [row[f"{method}_guesses_to_reference"] for row in rows]
+        reached = [int(c) for c in counts if math.isfinite(c)]
+        missed = [g for c, g in zip(counts, given, strict=True) if not math.isfinite(c)]
+        exact, bound = sum(reached), sum(reached) + sum(g + 1 for g in missed)
+        totals[method] = (not missed, bound)
+        note = (
+            f"{method}: within 1 % at {len(reached)} of {len(rows)} speeds in {exact} "
+            f"solve{'' if exact == 1 else 's'}"
+        )
+        if missed:
+            note += (
+                f"; at least {bound} to reach every speed (each speed missed counted as its "
+                "solves + 1)"
+            )
+        notes.append(note)
+    if "random" in totals:
+        complete, bound = totals["random"]
+        for method in ("policy", "continuation", "templates"):
+            if method in totals and totals[method][0] and totals[method][1] > 0:
+                ratio = bound / totals[method][1]
+                notes.append(
+                    f"random multistart needed {'' if complete else 'at least '}{ratio:.1f}x "
+                    f"the solves of {method} to come within 1 % at every speed"
+                )
+    return notes
 
 
 def _figure(rows: list[dict], path: Path) -> None:

@@ -85,14 +85,16 @@ def _clone_parser(sub) -> None:
         type=Path,
         nargs="+",
         required=True,
-        help="one or more studies: `quadgym sweep` folders (each condition), `quadgym loop` "
-        "folders (each training condition, never a held-out one) or `quadgym solve` folders",
+        help="one or more studies: `quadgym sweep` folders (each condition), `quadgym compare "
+        "--speeds` folders (each condition, the best of its methods), `quadgym loop` folders "
+        "(each training condition, never a held-out one) or `quadgym solve` folders; where "
+        "several hold one condition, its best optimum is cloned",
     )
     p.add_argument(
         "--speeds",
         default=None,
         help="clone from the studies' optima at these U'_H only (comma list or start:stop:step; "
-        "default: every condition; each study must hold each speed)",
+        "default: every condition; each speed must have a valid optimum in some study)",
     )
     p.add_argument(
         "--env",
@@ -130,7 +132,7 @@ def _clone(args) -> int:
     )
     config = load_config(args.env, args.hyperparams or DEFAULT_HYPERPARAMS, seed=args.seed)
     speeds = None if args.speeds is None else parse_speeds(args.speeds)
-    demos = [d for study in args.study for d in demonstrations(study, speeds)]
+    demos = demonstrations(args.study, speeds)
     _, _, error = clone(config, demos, args.out, settings)
     print(f"cloned from {len(demos)} optima; mean squared error of the fit {error:.2e}")
     print(f"policy: {args.out}; its demonstrations: {args.out / 'demonstrations.csv'}")
