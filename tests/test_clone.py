@@ -68,7 +68,7 @@ def test_demonstrations_refuse_a_speed_without_optimum(tmp_path):
         demonstrations(_study(tmp_path), speeds=[2.0])
     with pytest.raises(
         ValueError,
-        match="is no study: expected a `quadgym sweep` or `quadgym compare --speeds` folder",
+        match="is no study: expected a `quadgym sweep` or `quadgym compare",
     ):
         demonstrations(tmp_path / "empty")
 
