@@ -157,6 +157,67 @@ def test_cloned_policy_proposes_the_optima_patterns(cloned):
         assert np.isfinite(rollout.cost_of_transport) or rollout.strides < 2
 
 
+def test_neighbour_speeds_alternate_above_and_below_inside_the_range():
+    from quadgym.train.propose import neighbour_speeds
+
+    assert neighbour_speeds(1.0, 0.3, 2.8, 4) == [1.1, 0.9, 1.2, 0.8]
+    assert neighbour_speeds(0.3, 0.3, 2.8, 3) == [0.4, 0.5, 0.6]  # the range's low end
+    assert neighbour_speeds(2.8, 0.3, 2.8, 2, step=0.25) == [2.55, 2.3]
+    assert neighbour_speeds(1.0, 0.95, 1.1, 5) == [1.1]  # no more inside the range
+    assert neighbour_speeds(1.0, 0.3, 2.8, 4, step=0.0) == []
+
+
+def test_a_speed_conditioned_pattern_policy_proposes_its_neighbouring_speeds_patterns(cloned):
+    """Proposal 0 is the mean pattern at the condition; proposals 1.. the mean patterns at
+    U'_H + 0.1, - 0.1, + 0.2, ..., each built at the condition's own speed and stride."""
+    from dataclasses import replace
+
+    from guess_checks import assert_conventions
+
+    from quadgym.envs.gait_generator import feedforward_stride
+    from quadgym.morphology import PRESETS
+    from quadgym.train.compare import policy_warm_starts
+    from quadgym.train.evaluate import env_at
+    from quadgym.train.ppo import load_policy
+
+    root, demos, config, *_ = cloned
+    loaded = load_policy(root / "policy")
+    model, normalize, _ = loaded
+    t = demos[1].trajectory  # the Labrador trot, on its own stride (not the relation's)
+    m, c = t.morphology, t.condition
+    starts = policy_warm_starts(root / "policy", m, c, 4, loaded)
+    queries = [p.query_speed for p in starts.proposals]
+    assert queries == pytest.approx([c.speed, c.speed + 0.1, c.speed - 0.1, c.speed + 0.2])
+    relation = PRESETS["malinois"].stride
+    for proposal in starts.proposals:
+        built = proposal.stride.condition
+        assert proposal.deterministic and (built.speed, built.stride_length) == (
+            c.speed,
+            c.stride_length,
+        )
+        assert_conventions(proposal.guess, c.stride_length)
+        # the pattern the policy gives at the query speed, on the condition's stride scale
+        stride = c.stride_length * relation(proposal.query_speed) / relation(c.speed)
+        query = env_at(
+            config.env_id,
+            config.env_kwargs,
+            m,
+            replace(c, speed=proposal.query_speed, stride_length=stride),
+        )
+        obs, _ = query.reset(seed=0)
+        action, _ = model.predict(normalize.normalize_obs(obs[None])[0], deterministic=True)
+        pattern = query.unwrapped.pattern_type.from_action(np.clip(action, -1.0, 1.0))
+        expected = feedforward_stride(pattern, m, c)
+        np.testing.assert_array_equal(proposal.stride.force, expected.force)
+    forces = [p.stride.force.tobytes() for p in starts.proposals]
+    assert len(set(forces)) == len(forces)
+    samples = policy_warm_starts(root / "policy", m, c, 3, loaded, speed_step=0.0)
+    assert [p.query_speed for p in samples.proposals] == [c.speed, None, None]
+    assert not samples.proposals[1].deterministic
+    with pytest.raises(ValueError, match="speed_step"):
+        policy_warm_starts(root / "policy", m, c, 3, loaded, speed_step=-0.1)
+
+
 def test_clone_writes_a_policy_folder_and_refuses_to_overwrite(cloned):
     root, demos, config, *_ = cloned
     folder = root / "policy"
@@ -179,17 +240,19 @@ def test_clone_settings_refuse_bad_values(field, value):
 
 @pytest.mark.parametrize(
     ("name", "count", "tolerance", "share"),
-    [("malinois-clone", 10, 0.02, 1.0), ("general", 37, 0.05, 0.75)],
+    [("malinois-clone", 10, 0.04, 1.0), ("general", 37, 0.05, 0.75)],
 )
 def test_a_shipped_clone_reproduces_its_proposals_and_its_optima_patterns(
     name, count, tolerance, share
 ):
-    """train/policies/malinois-clone (quadgym clone --study runs/malinois-study --speeds
-    0.425:2.675:0.25) and train/policies/general (the general proposer, cloned from optima of
-    9 bodies): proposals repeat under a seed, and at the conditions it was cloned at its mean
-    pattern's lags and duty factors are the optimum's (demonstrations.csv) within
-    ``tolerance`` at a ``share`` of them (the general proposer's fit of 37 optima of many
-    bodies is looser: median 0.02, worst 0.17 in Hind Lag)."""
+    """train/policies/malinois-clone (``quadgym clone --study runs/compare-sweep/train-speeds``:
+    the best optimum of every method at 10 Malinois speeds) and train/policies/general (the
+    general proposer, cloned from optima of 9 bodies): proposals repeat under a seed, and at
+    the conditions it was cloned at its mean pattern's lags and duty factors are the optimum's
+    (demonstrations.csv) within ``tolerance`` at a ``share`` of them (the Malinois clone's fit
+    is 0.033 at worst, at U'_H 2.425, loosening with speed from 0.002 at 0.425; the general
+    proposer's fit of 37 optima of many bodies is looser: median 0.02, worst 0.17 in Hind
+    Lag)."""
     import csv
 
     from quadgym.morphology import PRESETS, Condition, Morphology

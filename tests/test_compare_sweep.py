@@ -23,7 +23,13 @@ from quadgym.optim.validate import Tolerances
 from quadgym.train import sweep_comparison
 from quadgym.train.continuation import continuation_seeds, stretched
 from quadgym.train.sweep_comparison import compare_sweep
-from quadgym.train.sweep_table import METHOD_COLUMNS, METHODS, method_at_speed, next_to_polish
+from quadgym.train.sweep_table import (
+    METHOD_COLUMNS,
+    METHODS,
+    method_at_speed,
+    next_to_polish,
+    solve_totals,
+)
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
 #: Two speeds: the shipped Malinois policy (U'_H 0.4-1.2) applies at the first only.
@@ -92,11 +98,12 @@ def test_the_table_has_a_row_per_speed_and_a_column_set_per_method(run):
     # the policy applies at U'_H 1.0 only, and says why not at 1.5
     assert slow["policy_guesses"] == 2 and math.isfinite(slow["policy_cost_of_transport"])
     assert fast["policy_guesses"] == 0 and fast["policy_polished_gait"] == "not available"
-    assert result.notes == [
+    assert result.notes[0] == (
         "policy not available at U'_H = 1.5: speed U'_H = 1.5 is outside the policy's "
         "trained speed_range [0.4, 1.2]"
-    ]
-    assert "- policy not available at U'_H = 1.5" in markdown[-1]
+    )
+    assert result.notes[1:] == solve_totals(result.rows)  # then the sums of solves
+    assert [line[2:] for line in markdown[-len(result.notes) :]] == result.notes
     for row in result.rows:
         assert row["random_guesses"] == 2 and row["random_k_guesses"] == 2
         assert row["continuation_guesses"] == 2 and row["templates_guesses"] == 2
@@ -286,7 +293,7 @@ def test_the_files_are_written_when_no_method_has_a_valid_solve(tmp_path):
 
 
 def test_the_notes_sum_solves_to_within_one_percent_and_bound_the_speeds_missed():
-    from quadgym.train.sweep_table import MethodAtSpeed, solve_totals, sweep_rows
+    from quadgym.train.sweep_table import MethodAtSpeed, sweep_rows
 
     def cells(count, guesses):
         return MethodAtSpeed(guesses=guesses, guesses_to_reference=count)

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from quadgym.checks import check_count
-from quadgym.morphology import Condition, Morphology
+from quadgym.checks import check_count, check_range
+from quadgym.morphology import PRESETS, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
@@ -174,7 +174,11 @@ def compare(
     random_job = replace(template, store=str(out / "random"))
     multistart(random_job, random, first_seed=0, jobs=jobs, progress=progress)
     warm_job = replace(template, store=str(out / "warm"))
-    ResultStore(out / "warm").check_run({"warm_starts": len(proposals)})
+    queries = [getattr(p, "query_speed", None) for p in proposals]
+    description = {"warm_starts": len(proposals)}
+    if any(q is not None for q in queries):  # the speeds whose mean patterns were proposed
+        description["query_speeds"] = queries
+    ResultStore(out / "warm").check_run(description)
     solve_guesses(warm_job, {i: p.guess for i, p in enumerate(proposals)}, jobs)
     random_records = ResultStore(out / "random").records()[:random]
     warm_records = ResultStore(out / "warm").records()[: len(proposals)]
@@ -402,11 +406,23 @@ class PolicyWarmStarts:
 
 
 def policy_warm_starts(
-    folder: str | Path, morphology: Morphology, condition: Condition, count: int, loaded=None
+    folder: str | Path,
+    morphology: Morphology,
+    condition: Condition,
+    count: int,
+    loaded=None,
+    speed_step: float | None = None,
 ) -> PolicyWarmStarts:
     """``count`` warm starts of a trained policy: its patterns
     (:func:`~quadgym.train.propose.pattern_warm_starts`) for a policy of 13-entry patterns of any
     gait, strides of its rollouts (:func:`~quadgym.train.propose.warm_starts`) otherwise.
+
+    A speed-conditioned pattern policy proposes its mean pattern at the condition, then its mean
+    patterns at the neighbouring speeds of its trained range
+    (:func:`~quadgym.train.propose.neighbour_speeds`, ``speed_step`` apart; each on the
+    condition's stride relation, D' scaled as the condition's is against D'(U'_H) = 1.04 +
+    1.36 U'_H), each built at the condition itself; ``speed_step`` 0 gives samples of its
+    action distribution instead.
 
     Args:
         folder: the policy folder (policy.zip, vecnormalize.pkl, config.yml).
@@ -414,19 +430,48 @@ def policy_warm_starts(
         count: proposals wanted, >= 1.
         loaded: what :func:`quadgym.train.ppo.load_policy` returned for ``folder`` (to load a
             policy once for many conditions); None: load it.
+        speed_step: spacing of the neighbouring speeds [U'_H], >= 0; None:
+            :data:`~quadgym.train.propose.NEIGHBOUR_STEP`.
 
     Raises:
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range,
             or the policy completes no usable stride there.
     """
-    from quadgym.train.evaluate import env_at
+    from quadgym.train.evaluate import env_at, trained_speed_range
     from quadgym.train.ppo import load_policy
-    from quadgym.train.propose import pattern_warm_starts, proposes_patterns, warm_starts
+    from quadgym.train.propose import (
+        NEIGHBOUR_STEP,
+        neighbour_speeds,
+        pattern_warm_starts,
+        proposes_patterns,
+        warm_starts,
+    )
 
+    speed_step = NEIGHBOUR_STEP if speed_step is None else speed_step
+    check_range("speed_step", speed_step, 0.0, 10.0, open_low=False)
     model, normalize, config = loaded or load_policy(folder)
     env = env_at(config.env_id, config.env_kwargs, morphology, condition)
     if proposes_patterns(env):
-        proposals = pattern_warm_starts(model, env, count, normalize=normalize)
+        trained = trained_speed_range(config.env_id, config.env_kwargs)
+        speeds = (
+            []
+            if trained is None
+            else neighbour_speeds(condition.speed, *trained, count - 1, speed_step)
+        )
+        relation = PRESETS["malinois"].stride  # D'(U'_H) of the stride-relation envs
+        scale = condition.stride_length / relation(condition.speed)
+        neighbours = [
+            env_at(
+                config.env_id,
+                config.env_kwargs,
+                morphology,
+                replace(condition, speed=u, stride_length=scale * relation(u)),
+            )
+            for u in speeds
+        ]
+        proposals = pattern_warm_starts(
+            model, env, count, normalize=normalize, neighbours=neighbours
+        )
     else:
         proposals = warm_starts(model, env, count, normalize=normalize)
     if not proposals:

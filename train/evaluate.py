@@ -11,7 +11,14 @@ import numpy as np
 from quadgym.gait import analyse_gait
 from quadgym.trajectory import LIMBS, Trajectory
 
-__all__ = ["PolicyRollout", "env_at", "rollout", "speed_figure", "speed_table"]
+__all__ = [
+    "PolicyRollout",
+    "env_at",
+    "rollout",
+    "speed_figure",
+    "speed_table",
+    "trained_speed_range",
+]
 
 
 @dataclass(frozen=True)
@@ -91,6 +98,20 @@ def env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
             )
         kwargs["speed_range"] = (u, u)
     return gym.make(env_id, **kwargs)
+
+
+def trained_speed_range(env_id: str, env_kwargs: dict) -> tuple[float, float] | None:
+    """The (low, high) U'_H range a policy of ``env_id`` with ``env_kwargs`` was trained over,
+    or None for an env at one speed."""
+    if _draws_body(env_id):
+        import inspect
+
+        from quadgym.envs.footfall_morphology_v0 import FootfallMorphologyEnv
+
+        default = inspect.signature(FootfallMorphologyEnv).parameters["speed_range"].default
+        return tuple(env_kwargs.get("speed_range") or default)
+    speeds = env_kwargs.get("speed_range")
+    return None if speeds is None else tuple(speeds)
 
 
 def _draws_body(env_id: str) -> bool:

@@ -14,7 +14,11 @@ patterns themselves instead (:func:`pattern_warm_starts`): its action at the con
 observation, as a stride built from the pattern
 (:func:`quadgym.envs.gait_generator.feedforward_stride`), the path the gait templates take
 (:mod:`quadgym.train.templates`), because the env's generator does not hold the gallops and the
-bound that such a policy may propose: their rollouts fall within the first stride.
+bound that such a policy may propose: their rollouts fall within the first stride. A
+speed-conditioned policy also proposes the patterns it gives at neighbouring speeds
+(:func:`neighbour_speeds`), each built at the condition's own speed and stride: a policy fitted
+to optima of different gaits on either side of a gait transition interpolates between them
+there, and its patterns a little below and above the speed are those gaits themselves.
 """
 
 from __future__ import annotations
@@ -28,8 +32,14 @@ from quadgym.optim.guess import Guess, guess_from_trajectory
 from quadgym.train.evaluate import PolicyRollout, rollout
 from quadgym.trajectory import Trajectory
 
+#: Spacing [U'_H] of the neighbouring speeds whose patterns a speed-conditioned pattern policy
+#: also proposes (:func:`neighbour_speeds`).
+NEIGHBOUR_STEP = 0.1
+
 __all__ = [
+    "NEIGHBOUR_STEP",
     "Proposal",
+    "neighbour_speeds",
     "pattern_warm_starts",
     "proposes_patterns",
     "propose",
@@ -40,7 +50,12 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Proposal:
-    """One warm start: the guess, the stride it came from and the rollout it is part of."""
+    """One warm start: the guess, the stride it came from and the rollout it is part of.
+
+    ``query_speed``: for a pattern policy's proposal, the U'_H of the observation whose mean
+    action it is (the condition's own, or a neighbouring speed's); None for a sample or a
+    rollout's stride.
+    """
 
     guess: Guess
     stride: Trajectory
@@ -48,6 +63,7 @@ class Proposal:
     seed: int
     start: float
     deterministic: bool = True
+    query_speed: float | None = None
 
 
 def stride_windows(trajectory: Trajectory, threshold: float = 0.01, skip: float = 1.0):
@@ -141,25 +157,45 @@ def proposes_patterns(env) -> bool:
     return getattr(env.unwrapped, "pattern_type", None) is AsymmetricFootfallPattern
 
 
+def neighbour_speeds(
+    speed: float, low: float, high: float, count: int, step: float = NEIGHBOUR_STEP
+) -> list[float]:
+    """``count`` speeds around ``speed`` inside [``low``, ``high``]: speed + step,
+    speed - step, speed + 2 step, speed - 2 step, ..., skipping those outside the range
+    (fewer when the range holds fewer; none when ``step`` is 0)."""
+    if step <= 0.0:
+        return []
+    found, j = [], 1
+    while len(found) < count and j * step <= high - low:
+        for u in (speed + j * step, speed - j * step):
+            if low - 1e-9 <= u <= high + 1e-9 and len(found) < count:
+                found.append(round(u, 12))
+        j += 1
+    return found
+
+
 def pattern_warm_starts(
-    policy, env, count: int, normalize=None, threshold: float = 0.01
+    policy, env, count: int, normalize=None, threshold: float = 0.01, neighbours=()
 ) -> list[Proposal]:
     """``count`` proposals of a footfall-pattern policy as the strides its patterns describe.
 
-    Proposal k takes the policy's action at ``env.reset(seed=k)``: its mean action for k = 0, a
-    sample of its action distribution (seeded by k) otherwise; the action's pattern becomes a
-    stride by :func:`~quadgym.envs.gait_generator.feedforward_stride` at the env's morphology
-    and condition, and the stride a guess. Each proposal's ``rollout`` is the mean-action
-    episode under seed 0: the policy's own cost of transport in simulation.
+    Proposal 0 is the policy's mean action at ``env.reset(seed=0)``; then, one per env of
+    ``neighbours`` (the same policy's env at other speeds, e.g. :func:`neighbour_speeds`), the
+    mean action at that env's ``reset(seed=0)`` observation; the rest are samples of the
+    policy's action distribution at ``env.reset(seed=k)`` (seeded by k). Each action's
+    pattern becomes a stride by :func:`~quadgym.envs.gait_generator.feedforward_stride` at
+    ``env``'s morphology and condition, and the stride a guess. Each proposal's ``rollout`` is
+    the mean-action episode under seed 0: the policy's own cost of transport in simulation.
     """
     from quadgym.envs.gait_generator import feedforward_stride
 
     summary, _ = rollout(policy, env, 0, normalize=normalize)
     unwrapped = env.unwrapped
+    queries = [(env, True), *((other, True) for other in neighbours)][:count]
+    queries += [(env, False)] * (count - len(queries))
     proposals = []
-    for seed in range(count):
-        deterministic = seed == 0
-        obs, _ = env.reset(seed=seed)
+    for seed, (query, deterministic) in enumerate(queries):
+        obs, _ = query.reset(seed=0 if deterministic else seed)
         if not deterministic:
             policy.set_random_seed(seed)
         x = normalize.normalize_obs(obs[None])[0] if normalize is not None else obs
@@ -167,7 +203,8 @@ def pattern_warm_starts(
         pattern = unwrapped.pattern_type.from_action(np.clip(action, -1.0, 1.0))
         stride = feedforward_stride(pattern, unwrapped.morphology, unwrapped.condition)
         guess = guess_from_trajectory(stride, threshold=threshold)
-        proposals.append(Proposal(guess, stride, summary, seed, 0.0, deterministic))
+        speed = query.unwrapped.condition.speed if deterministic else None
+        proposals.append(Proposal(guess, stride, summary, seed, 0.0, deterministic, speed))
     return proposals
 
 

@@ -201,7 +201,10 @@ def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None
     except ValueError as err:
         speed.unavailable["policy"] = str(err)
         return
-    _check(job.store, {**run_description(job), "method": "policy", "policy": str(folder)})
+    from quadgym.train.propose import NEIGHBOUR_STEP
+
+    description = {"method": "policy", "policy": str(folder), "speed_step": NEIGHBOUR_STEP}
+    _check(job.store, {**run_description(job), **description})
     info_path = Path(job.store) / "policy.json"
     info = json.loads(info_path.read_text()) if info_path.is_file() else None
     done = ResultStore(job.store).completed()

@@ -7,12 +7,14 @@ revision that trained it) and ``evaluations.csv``. ``quadgym train`` retrains th
 Malinois policy is speed-conditioned (``speed_range`` in its config: U'_H in [0.4, 1.2]).
 
 ``malinois-clone/`` is no PPO run: a policy of ``quadgym/FootfallAsymmetric-Malinois-v0``
-(footfall patterns of any gait, U'_H 0.3-2.8) cloned from the pseudo-global optima of the
-Malinois speed study at the 10 speeds 0.425, 0.675, ..., 2.675 (``quadgym clone --study
-runs/malinois-study --speeds 0.425:2.675:0.25``, :mod:`quadgym.train.clone`; its
-``demonstrations.csv`` lists them), so the 11 speeds 0.3, 0.55, ..., 2.8 of the comparison
-over speeds are ones it never saw. ``quadgym compare --policy train/policies/malinois-clone``
-uses it.
+(footfall patterns of any gait, U'_H 0.3-2.8) cloned from the best optimum that any method
+found at each of the 10 Malinois speeds 0.425, 0.675, ..., 2.675: random multistart (60
+guesses), the earlier clone's proposals, continuation and the gait templates, compared there
+by ``quadgym compare --speeds 0.425:2.675:0.25`` (``quadgym clone --study
+runs/compare-sweep/train-speeds``, :mod:`quadgym.train.clone`; its ``demonstrations.csv``
+lists each optimum and the method that found it), so the 11 speeds 0.3, 0.55, ..., 2.8 of the
+comparison over speeds are ones it never saw. ``quadgym compare --policy
+train/policies/malinois-clone`` uses it.
 
 ``general/`` is the general proposer: a policy of ``quadgym/FootfallMorphology-v0`` (any body
 in m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36
