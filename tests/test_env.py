@@ -1,5 +1,6 @@
 """Tests of the MuJoCo Gymnasium environment (quadgym.envs)."""
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -158,6 +159,24 @@ def test_optimum_through_the_env_rules_for_one_stride():
     assert stride["stride_cost_of_transport"] == pytest.approx(j_opt, rel=0.02)  # 0.6 %
     assert stride["stride_distance"] == pytest.approx(env.condition.stride_length, rel=0.05)
     assert analyse_gait(env.trajectory()).gait == "trot"
+
+
+def test_a_stride_that_does_not_advance_has_no_cost_of_transport():
+    """A cost per distance is undefined over a stride the trunk did not advance: NaN, never a
+    negative or unbounded figure (the stride's start is moved ahead of the trunk by hand)."""
+    from quadgym.envs.open_loop import OpenLoop
+    from quadgym.optim.solution_file import load_trajectory
+
+    env = QuadrupedEnv(preset="labrador")
+    loop = OpenLoop(env, load_trajectory(DATA / "labrador_trot.npz"))
+    env.reset(options=loop.reset_options())
+    for k in range(49):
+        env.step(loop.action(k))
+    env._stride_start_x = env._legs.x_position + 1.0  # the trunk ends 1 l_B behind it
+    *_, info = env.step(loop.action(49))
+    assert info["stride_distance"] < 0.0
+    for name in ("stride_cost_of_transport", "stride_work", "stride_force_rate"):
+        assert math.isnan(info[name]), name
 
 
 def test_stride_cost_is_the_shared_cost_function_of_the_rollout():

@@ -119,7 +119,8 @@ class QuadrupedEnv(gym.Env):
     ``x_position`` [l_B], ``x_velocity`` [l_B/T], ``time`` [T], ``work`` and ``force_rate``
     (the step's cost parts, per D') and, on the step that completes a stride (t' reaches an
     integer), ``stride_cost_of_transport`` (that stride's work + force-rate cost divided by the
-    distance actually travelled, as :func:`quadgym.cost.cost_of_transport` does),
+    distance actually travelled, as :func:`quadgym.cost.cost_of_transport` does; NaN, as the
+    work and force-rate figures, for a stride over which the trunk did not advance),
     ``stride_work``, ``stride_force_rate`` and ``stride_distance``.
 
     ## Starting state
@@ -376,11 +377,12 @@ class QuadrupedEnv(gym.Env):
         if self._legs.time + 1e-9 < self._stride_index + 1:
             return {}
         distance = x - self._stride_start_x
+        per = 1.0 / distance if distance > 0.0 else math.nan  # undefined unless it advanced
         figures = {
             "stride_distance": distance,
-            "stride_work": self._stride_work / distance,
-            "stride_force_rate": self._stride_rate / distance,
-            "stride_cost_of_transport": (self._stride_work + self._stride_rate) / distance,
+            "stride_work": self._stride_work * per,
+            "stride_force_rate": self._stride_rate * per,
+            "stride_cost_of_transport": (self._stride_work + self._stride_rate) * per,
         }
         self._stride_index += 1
         self._stride_work = self._stride_rate = 0.0
