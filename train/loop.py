@@ -600,10 +600,11 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
     """Propose, solve and polish at one condition in round ``r`` (resumable)."""
     m, c = point.morphology, point.condition
     job = spec.job(m, c, out / f"round_{r}" / point.key)
+    from quadgym.train.propose import NEIGHBOUR_STEP
+
     policy = str(folder) if r == 0 else f"round_{r}/policy"
-    ResultStore(job.store).check_run(
-        {**run_description(job), "method": "loop", "round": r, "policy": policy}
-    )
+    description = {"method": "loop", "round": r, "policy": policy, "speed_step": NEIGHBOUR_STEP}
+    ResultStore(job.store).check_run({**run_description(job), **description})
     info = _propose_and_solve(spec, job, folder, loader, jobs)
     records = _records(job, info)
     reference = spec.references[point.key] if point.heldout else None
