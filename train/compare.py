@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.checks import check_count, check_range
-from quadgym.morphology import PRESETS, Condition, Morphology
+from quadgym.morphology import Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
@@ -174,7 +174,7 @@ def compare(
     random_job = replace(template, store=str(out / "random"))
     multistart(random_job, random, first_seed=0, jobs=jobs, progress=progress)
     warm_job = replace(template, store=str(out / "warm"))
-    queries = [getattr(p, "query_speed", None) for p in proposals]
+    queries = [p.query_speed for p in proposals]
     description = {"warm_starts": len(proposals)}
     if any(q is not None for q in queries):  # the speeds whose mean patterns were proposed
         description["query_speeds"] = queries
@@ -458,7 +458,8 @@ def policy_warm_starts(
             if trained is None
             else neighbour_speeds(condition.speed, *trained, count - 1, speed_step)
         )
-        relation = PRESETS["malinois"].stride  # D'(U'_H) of the stride-relation envs
+        from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION as relation
+
         scale = condition.stride_length / relation(condition.speed)
         neighbours = [
             env_at(

@@ -104,12 +104,7 @@ def trained_speed_range(env_id: str, env_kwargs: dict) -> tuple[float, float] | 
     """The (low, high) U'_H range a policy of ``env_id`` with ``env_kwargs`` was trained over,
     or None for an env at one speed."""
     if _draws_body(env_id):
-        import inspect
-
-        from quadgym.envs.footfall_morphology_v0 import FootfallMorphologyEnv
-
-        default = inspect.signature(FootfallMorphologyEnv).parameters["speed_range"].default
-        return tuple(env_kwargs.get("speed_range") or default)
+        return _drawn_range(env_kwargs, "speed_range")
     speeds = env_kwargs.get("speed_range")
     return None if speeds is None else tuple(speeds)
 
@@ -125,16 +120,25 @@ def _draws_body(env_id: str) -> bool:
     return isinstance(creator, type) and issubclass(creator, FootfallMorphologyEnv)
 
 
-def _drawn_body_env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
-    """:func:`env_at` for an env that draws the body: every range pinned (a, a)."""
+def _drawn_range(env_kwargs: dict, name: str) -> tuple[float, float]:
+    """The range ``name`` of an env that draws the body: ``env_kwargs``'s, else its default."""
     import inspect
 
-    from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION, FootfallMorphologyEnv
+    from quadgym.envs.footfall_morphology_v0 import FootfallMorphologyEnv
+
+    value = (
+        env_kwargs.get(name) or inspect.signature(FootfallMorphologyEnv).parameters[name].default
+    )
+    return tuple(value)
+
+
+def _drawn_body_env_at(env_id: str, env_kwargs: dict, morphology, condition) -> gym.Env:
+    """:func:`env_at` for an env that draws the body: every range pinned (a, a)."""
+    from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION
 
     u = condition.speed
-    defaults = inspect.signature(FootfallMorphologyEnv).parameters
     scale = condition.stride_length / STRIDE_RELATION(u)
-    low, high = env_kwargs.get("stride_scale_range") or defaults["stride_scale_range"].default
+    low, high = _drawn_range(env_kwargs, "stride_scale_range")
     if not low - 1e-9 <= scale <= high + 1e-9:
         raise ValueError(
             f"stride_length D' = {condition.stride_length} is {scale:.4g} times {env_id}'s "
@@ -154,7 +158,7 @@ def _drawn_body_env_at(env_id: str, env_kwargs: dict, morphology, condition) -> 
         ("fore_leg_range", "fore_leg_length l'_Fmax", morphology.fore_leg_length),
         ("speed_range", "speed U'_H", u),
     ):
-        low, high = env_kwargs.get(name) or defaults[name].default
+        low, high = _drawn_range(env_kwargs, name)
         if not low <= value <= high:
             raise ValueError(
                 f"{label} = {value} is outside the policy's trained {name} [{low}, {high}]"
