@@ -70,11 +70,13 @@ def store_solution(
     start: float,
     guess: str | None = None,
     refined_from: Refinement | None = None,
+    relaxation_scale: float = 1.0,
 ) -> SolveRecord:
     """Validate and analyse ``solution``, write its record and solution file to ``store``.
 
-    ``start`` is the job's :func:`time.perf_counter` at its start; ``guess`` and
-    ``refined_from`` are the record's (:class:`~quadgym.optim.record.SolveRecord`).
+    ``start`` is the job's :func:`time.perf_counter` at its start; ``guess``,
+    ``refined_from`` and ``relaxation_scale`` are the record's
+    (:class:`~quadgym.optim.record.SolveRecord`).
 
     A stride that loads a limb through both footholds at once is no trajectory
     (:class:`~quadgym.optim.stride_trajectory.ContactOverlapError`): it is stored invalid, with
@@ -97,6 +99,7 @@ def store_solution(
         seconds=time.perf_counter() - start,
         guess=guess,
         refined_from=refined_from,
+        relaxation_scale=relaxation_scale,
     )
     meta = {
         "morphology": asdict(m),

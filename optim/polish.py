@@ -8,8 +8,17 @@ valid solutions are re-solved on ``intervals`` (:data:`POLISH_INTERVALS`) with
 default the intervals go where the coarse solve's discretisation error is (``mesh="error"``)
 and the re-solve starts from the multipliers stored with the coarse solve
 (:mod:`quadgym.optim.multipliers`). Solves that fail only the mesh-error check are polished
-too (:func:`polishable`). Results go to ``refined/`` in the store, one record per seed,
-written as each completes, skipped when present (resumable).
+too (:func:`polishable`).
+
+A re-solve that fails only the relaxed complementarity checks (Eq 7, 8 or 10, which the NLP
+holds through the slacks of Eq 22-24) is solved again on its mesh with the relaxation weights
+c_3 raised by the factors of :data:`TIGHTENING` in turn, until it passes
+(:func:`quadgym.optim.solve.tighten`); the record keeps the factor
+(``relaxation_scale``). This departs from the paper, which states no tolerance on the
+complementarity conditions (README, "Deviations from the paper"). Results go to ``refined/``
+in the store, one record per seed, written as each completes, skipped when finished
+(resumable): a record that an earlier version stored untightened is tightened from its
+stored re-solve (:func:`needs_polishing`).
 """
 
 from __future__ import annotations
@@ -23,7 +32,7 @@ from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
 from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution_file import load_multipliers, load_stride
-from quadgym.optim.solve import refine
+from quadgym.optim.solve import StrideSolution, parameter_vector, refine, tighten
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import validate
@@ -31,6 +40,8 @@ from quadgym.optim.validate import validate
 __all__ = [
     "POLISH_INTERVALS",
     "PolishJob",
+    "TIGHTENING",
+    "needs_polishing",
     "polish",
     "polish_jobs",
     "polish_seeds",
@@ -47,6 +58,16 @@ REFINED = "refined"
 #: 12-19 s). Each refinement still lowers J_tot by 0.2-0.5 %, so the finest of those.
 POLISH_INTERVALS = 96
 
+#: Factors on the last stage's relaxation weights c_3 (Eq 25) of the re-solves that tighten a
+#: polished solve failing only the relaxed checks, tried in turn until it passes. Measured on
+#: the five polished optima of Malinois U'_H = 2.8, each failing Eq 7 by 1.15-1.94e-3 at the
+#: paper's weights: x 2 made the three that failed only Eq 7 valid (J_tot +0.8-1.0 %); the
+#: two that also failed Eq 21 (p q, not relaxed) stayed invalid at x 2-16.
+TIGHTENING = (2.0, 4.0, 8.0)
+
+#: The validity checks whose conditions the NLP relaxes by s_a, s_b, s_c (Eq 22-24).
+_RELAXED_CHECKS = ("reach", "order", "ventral")
+
 
 @dataclass(frozen=True)
 class PolishJob:
@@ -57,12 +78,15 @@ class PolishJob:
     at c'_1D = 3e-5 has J_tot 0.0848 and mesh error 1.07e-3 on 48 intervals, 0.0845 and
     1.7e-4 on 96). ``mesh``: where the intervals go, ``"error"`` (where the coarse solve's
     discretisation error is) or ``"uniform"`` (:func:`quadgym.optim.solve.refine`).
+    ``tightening``: the factors on c_3 tried in turn while the re-solve fails only the relaxed
+    checks (:data:`TIGHTENING`; empty for none).
     """
 
     job: Job
     intervals: int = POLISH_INTERVALS
     max_intervals: int = 96
     mesh: str = "error"
+    tightening: tuple[float, ...] = TIGHTENING
 
     def structures(self) -> tuple[NLPStructure, ...]:
         """The NLP structure of the first re-solve (for :func:`pool_map` to build first)."""
@@ -70,12 +94,34 @@ class PolishJob:
 
 
 def run_polish(task: PolishJob) -> SolveRecord:
-    """Refine one stored solution, validate, analyse and store it under refined/."""
+    """Refine one stored solution (or tighten its earlier re-solve), validate, analyse and
+    store it under refined/."""
     start = time.perf_counter()
+    job = task.job
+    refined = ResultStore(job.store, REFINED)
+    earlier = refined.records_by_seed().get(job.seed)
+    if earlier is None:
+        coarse = ResultStore(job.store).records_by_seed()[job.seed]
+        solution, scale = _refined(task), 1.0
+        origin, seconds = Refinement(coarse.mesh_intervals, coarse.cost_of_transport), 0.0
+    else:
+        solution, scale = _stored(job, earlier), earlier.relaxation_scale
+        origin, seconds = earlier.refined_from, earlier.seconds
+    for factor in (f for f in task.tightening if f > scale):
+        if not _fails_only(_RELAXED_CHECKS, job, solution):
+            break
+        solution = tighten(solution, job.morphology, job.condition, factor, job.settings)
+        scale = factor
+    return store_solution(
+        job, refined, solution, start - seconds, refined_from=origin, relaxation_scale=scale
+    )
+
+
+def _refined(task: PolishJob) -> StrideSolution:
+    """The stored multistart solve of ``task.job.seed`` refined on the task's mesh."""
     job = task.job
     path = ResultStore(job.store).solution_path(job.seed)
     stride, multipliers = load_stride(path), load_multipliers(path)
-    coarse = ResultStore(job.store).records_by_seed()[job.seed]
     intervals = task.intervals
     while True:
         solution = refine(
@@ -87,12 +133,21 @@ def run_polish(task: PolishJob) -> SolveRecord:
             task.mesh,
             multipliers,
         )
-        if 2 * intervals > task.max_intervals or not _fails_only_mesh_error(job, solution):
-            break
+        if 2 * intervals > task.max_intervals or not _fails_only(("mesh_error",), job, solution):
+            return solution
         intervals *= 2
-    origin = Refinement(coarse.mesh_intervals, coarse.cost_of_transport)
-    return store_solution(
-        job, ResultStore(job.store, REFINED), solution, start, refined_from=origin
+
+
+def _stored(job: Job, record: SolveRecord) -> StrideSolution:
+    """The re-solve stored in refined/ for ``record``, as the solution its solve returned."""
+    path = ResultStore(job.store, REFINED).solution_path(job.seed)
+    stride = load_stride(path)
+    last = job.settings.stages[-1]
+    stage = replace(last, c3=tuple(record.relaxation_scale * c for c in last.c3))
+    parameters = parameter_vector(job.morphology, job.condition, stage, stride.widths)
+    structure = job.settings.refine_structure(len(stride.widths))
+    return StrideSolution(
+        stride, structure, parameters, list(record.stages), load_multipliers(path)
     )
 
 
@@ -117,38 +172,59 @@ def polish(
 def polish_seeds(
     template: Job, seeds, intervals: int = POLISH_INTERVALS, jobs: int = 1
 ) -> dict[int, SolveRecord]:
-    """Refine the stored solves of ``seeds`` in ``template.store`` that are not yet refined.
+    """Refine the stored solves of ``seeds`` in ``template.store`` that :func:`needs_polishing`.
 
     Returns the refined records of ``seeds`` (stored in ``refined/``), keyed by seed.
     """
     wanted = set(seeds)
-    refined = ResultStore(template.store, REFINED).completed()
-    todo = [PolishJob(replace(template, seed=s), intervals) for s in sorted(wanted - refined)]
+    todo = [
+        PolishJob(replace(template, seed=s), intervals)
+        for s in _unfinished(template, sorted(wanted))
+    ]
     pool_map(run_polish, todo, jobs)
     done = ResultStore(template.store, REFINED).records_by_seed()
     return {s: r for s, r in done.items() if s in wanted}
 
 
 def polish_jobs(template: Job, top: int = 5, intervals: int = POLISH_INTERVALS) -> list[PolishJob]:
-    """The re-solves :func:`polish` runs: the ``top`` best polishable seeds not yet refined."""
-    refined = ResultStore(template.store, REFINED).completed()
+    """The re-solves :func:`polish` runs: the ``top`` best polishable seeds not yet finished."""
     return [
         PolishJob(replace(template, seed=s), intervals)
-        for s in _top_seeds(template, top)
-        if s not in refined
+        for s in _unfinished(template, _top_seeds(template, top))
     ]
 
 
-def _fails_only_mesh_error(job: Job, solution) -> bool:
+def needs_polishing(record: SolveRecord | None, tightening: tuple[float, ...] = TIGHTENING) -> bool:
+    """Whether a seed whose refined/ record is ``record`` (None: none yet) has a re-solve to
+    run: none stored, or one that fails only the relaxed checks and was not yet tightened by
+    the largest factor of ``tightening``."""
+    if record is None:
+        return True
+    relaxed_only = not record.valid and _only(_RELAXED_CHECKS, record.validity.reasons)
+    return relaxed_only and record.relaxation_scale < max(tightening, default=1.0)
+
+
+def _unfinished(template: Job, seeds) -> list[int]:
+    """The ``seeds``, in their order, whose re-solve :func:`needs_polishing`."""
+    refined = ResultStore(template.store, REFINED).records_by_seed()
+    return [s for s in seeds if needs_polishing(refined.get(s))]
+
+
+def _fails_only(checks: tuple[str, ...], job: Job, solution: StrideSolution) -> bool:
+    """Whether ``solution`` is invalid by some of ``checks`` alone."""
     validity = validate(solution, job.morphology, job.condition, job.tolerances)
-    return not validity.valid and all(r.startswith("mesh_error") for r in validity.reasons)
+    return not validity.valid and _only(checks, validity.reasons)
+
+
+def _only(checks: tuple[str, ...], reasons) -> bool:
+    return all(r.split()[0] in checks for r in reasons)
 
 
 def polishable(record: SolveRecord) -> bool:
     """Valid, or failing only the discretisation-error check, which refinement is there to cure
     (at low force-rate penalties the forces are near impulsive, and every solve on the
     multistart's mesh fails that check alone: measured for the Dalmatian at c'_1D = 3e-5)."""
-    return record.valid or all(r.startswith("mesh_error") for r in record.validity.reasons)
+    return record.valid or _only(("mesh_error",), record.validity.reasons)
 
 
 def _top_seeds(template: Job, top: int) -> list[int]:

@@ -15,6 +15,9 @@ The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the
     guess               "random" or "given" for a multistart solve, null for a re-solve
     refined_from        null, or for a re-solve on a finer mesh the solve it started from:
                         {mesh_intervals, cost_of_transport}
+    relaxation_scale    factor on the last stage's relaxation weights c_3 (Eq 25) of the
+                        final solve (quadgym.optim.solve.tighten); absent before it
+                        existed: read as 1
     valid               the verdict                          (repeats validity.valid)
     cost_of_transport   J_tot, Eq 19                         (repeats validity.cost's)
     validity            quadgym.optim.validate.Validity: solver_success, mesh_error,
@@ -156,6 +159,9 @@ class SolveRecord:
         seconds: wall time of the whole job, validation and storing included [s].
         guess: "random" or "given" for a multistart solve, None for a re-solve.
         refined_from: for a re-solve on a finer mesh, the solve it started from.
+        relaxation_scale: factor on the last stage's relaxation weights c_3 (Eq 25) of the
+            final solve: 1 for the paper's, more where polishing tightened the relaxation
+            (:func:`quadgym.optim.solve.tighten`).
     """
 
     seed: int
@@ -167,6 +173,7 @@ class SolveRecord:
     seconds: float
     guess: str | None = None
     refined_from: Refinement | None = None
+    relaxation_scale: float = 1.0
 
     @property
     def valid(self) -> bool:
@@ -237,6 +244,7 @@ class SolveRecord:
                 "seed": self.seed,
                 "guess": self.guess,
                 "refined_from": None if self.refined_from is None else asdict(self.refined_from),
+                "relaxation_scale": self.relaxation_scale,
                 "valid": self.valid,
                 "cost_of_transport": self.cost_of_transport,
                 "validity": self.validity.as_dict(),
@@ -340,6 +348,7 @@ def _read(data: dict) -> SolveRecord:
         refined_from=None
         if refined is None
         else Refinement(int(refined["mesh_intervals"]), _float(refined["cost_of_transport"])),
+        relaxation_scale=float(data.get("relaxation_scale", 1.0)),
     )
 
 

@@ -8,11 +8,13 @@ the mesh may be redistributed to equalise the estimated discretisation error.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from quadgym.checks import check_range
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
@@ -35,6 +37,7 @@ __all__ = [
     "WARM_STAGES",
     "refine",
     "solve_stride",
+    "tighten",
 ]
 
 
@@ -480,3 +483,49 @@ def refine(
         index, stage, locked.stride, morphology, condition, settings, warm=locked
     )
     return current.solution([*reports, first, second])
+
+
+def tighten(
+    solution: StrideSolution,
+    morphology: Morphology,
+    condition: Condition,
+    factor: float,
+    settings: SolverSettings | None = None,
+) -> StrideSolution:
+    """Solve the last stage again on ``solution``'s mesh with its relaxation weights c_3
+    (Eq 25) times ``factor``, from the solution's stride and multipliers.
+
+    A step further along the paper's continuation, which raises c_3 from stage to stage: a
+    larger c_3 leaves less slack in Eq 22-24, so less violation of Eq 7, 8 and 10 (measured at
+    Malinois U'_H = 2.8, the polished trot: Eq 7 product 1.15e-3 at the paper's weights, 6.0e-4
+    at x 2 and 1.6e-4 at x 10, J_tot 0.5768, 0.5817, 0.5884). The returned solution's
+    ``reports`` are ``solution``'s followed by this solve's.
+    """
+    check_range("factor", factor, 1.0, math.inf)
+    settings = settings or SolverSettings()
+    last = settings.stages[-1]
+    stage = replace(
+        last,
+        intervals=len(solution.stride.widths),
+        redistributions=0,
+        c3=tuple(factor * c for c in last.c3),
+    )
+    structure = stage.structure(settings.degree)
+    if solution.structure != structure or solution.multipliers is None:
+        raise ValueError(
+            "tighten needs a solution of the last stage's NLP with its multipliers, got "
+            f"{solution.structure} with{'out' if solution.multipliers is None else ''} multipliers"
+        )
+    multipliers = solution.multipliers
+    start = _Iterate(solution.stride, structure, None, multipliers.bounds, multipliers.constraints)
+    current, report = _solve_on_mesh(
+        len(settings.stages) + 2,
+        stage,
+        solution.stride,
+        morphology,
+        condition,
+        settings,
+        warm=start,
+        warm_options=settings.carried_start,
+    )
+    return current.solution([*solution.reports, report])

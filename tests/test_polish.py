@@ -1,8 +1,13 @@
-"""Which solves polishing re-solves."""
+"""Which solves polishing re-solves, on which mesh, and how it tightens the relaxation."""
+
+from dataclasses import replace
+from pathlib import Path
 
 from solve_records import solve_record
 
-from quadgym.optim.polish import polishable
+from quadgym.optim.polish import needs_polishing, polishable
+
+DATA = Path(__file__).parent / "data"
 
 
 def _record(valid, reasons):
@@ -29,17 +34,21 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
     records = {3: solve_record(3, 0.2)}
     monkeypatch.setattr(polish, "load_stride", lambda path: "stride")
     monkeypatch.setattr(polish, "load_multipliers", lambda path: "multipliers")
-    monkeypatch.setattr(polish.ResultStore, "records_by_seed", lambda self: records)
+    monkeypatch.setattr(
+        polish.ResultStore,
+        "records_by_seed",
+        lambda self: records if self.solves.name == "solves" else {},
+    )
 
     def refine(stride, m, c, n, settings, mesh, multipliers):
         assert (stride, mesh, multipliers) == ("stride", "error", "multipliers")
         return meshes.append(n) or n
 
     monkeypatch.setattr(polish, "refine", refine)
-    monkeypatch.setattr(polish, "_fails_only_mesh_error", lambda job, solution: solution < 96)
     monkeypatch.setattr(
-        polish, "store_solution", lambda job, store, solution, start, refined_from: solution
+        polish, "_fails_only", lambda checks, job, n: checks == ("mesh_error",) and n < 96
     )
+    monkeypatch.setattr(polish, "store_solution", lambda job, store, solution, *a, **k: solution)
     assert polish.run_polish(polish.PolishJob(job, 48)) == 96
     assert meshes == [48, 96]
     meshes.clear()
@@ -50,8 +59,6 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
 def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     """Refining the stored Dalmatian optimum onto 24 error-driven intervals: finer where its
     own discretisation error is large, the same gait and J_tot within 1 %."""
-    from pathlib import Path
-
     import numpy as np
 
     from quadgym import Condition, Morphology
@@ -61,7 +68,7 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     from quadgym.optim.transcription import NLPStructure
     from quadgym.optim.validate import validate
 
-    path = Path(__file__).parent / "data" / "dalmatian_singlefoot.npz"
+    path = DATA / "dalmatian_singlefoot.npz"
     meta = read_metadata(path)
     m, c = Morphology(**meta["morphology"]), Condition(**meta["condition"])
     stride = load_stride(path)
@@ -81,3 +88,58 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     validity = validate(solution, m, c)
     assert validity.valid, validity.reasons
     assert abs(validity.cost.total / meta["cost_of_transport"] - 1) < 0.01
+
+
+def _refined(reasons, scale=1.0, valid=False):
+    record = solve_record(0, 0.2, valid=valid, reasons=reasons, refined_from=0.21)
+    return replace(record, relaxation_scale=scale)
+
+
+def test_a_re_solve_failing_only_relaxed_checks_is_polished_again_until_tightened_most():
+    assert needs_polishing(None)
+    assert not needs_polishing(_refined([], valid=True))
+    assert needs_polishing(_refined(["reach 1.15e-03 > 1e-03"]))
+    assert needs_polishing(_refined(["reach 1.2e-03 > 1e-03", "ventral 2e-03 > 1e-03"], 4.0))
+    assert not needs_polishing(_refined(["reach 1.15e-03 > 1e-03"], 8.0))
+    assert not needs_polishing(_refined(["reach 1.15e-03 > 1e-03"]), tightening=())
+    # Eq 21 (p q) is not relaxed, so a larger c_3 cannot cure it.
+    assert not needs_polishing(_refined(["reach 1.29e-03 > 1e-03", "pq 1.79e-03 > 1e-03"]))
+    assert not needs_polishing(_refined(["mesh_error 2.56e-03 > 1e-03"]))
+
+
+def test_polishing_tightens_a_re_solve_that_fails_only_eq_7(tmp_path):
+    """The polished Malinois trot at U'_H = 2.8, stored before polishing tightened the
+    relaxation: it fails Eq 7 by 1.15e-3 at the paper's c_3. Polishing its seed again re-solves
+    it with c_3 x 2 from its stored multipliers: valid, the Eq 7 product and the overlength
+    (from the dense trajectory, not the NLP) lower, J_tot up by less than 2 %, its origin and
+    earlier stages kept; then the seed is finished."""
+    import shutil
+
+    from quadgym import Condition, Morphology
+    from quadgym.optim.job import Job
+    from quadgym.optim.polish import REFINED, polish_seeds
+    from quadgym.optim.record import SolveRecord
+    from quadgym.optim.solution_file import read_metadata
+    from quadgym.optim.store import ResultStore
+
+    path = DATA / "malinois_trot_2p8.npz"
+    meta = read_metadata(path)
+    before = SolveRecord.from_dict(meta)
+    assert before.validity.reasons == ("reach 1.15e-03 > 1e-03",)
+    refined = ResultStore(tmp_path, REFINED)
+    refined.write(before)
+    shutil.copy(path, refined.solution_path(before.seed))
+    job = Job(Morphology(**meta["morphology"]), Condition(**meta["condition"]), 0, str(tmp_path))
+
+    after = polish_seeds(job, [before.seed])[before.seed]
+    assert after.valid, after.validity.reasons
+    assert after.relaxation_scale == 2.0
+    assert after.validity.reach < 0.7 * before.validity.reach
+    assert after.validity.overlength < before.validity.overlength
+    assert before.cost_of_transport < after.cost_of_transport < 1.02 * before.cost_of_transport
+    assert after.refined_from == before.refined_from
+    assert after.stages[: len(before.stages)] == before.stages
+    assert len(after.stages) == len(before.stages) + 1
+    assert after.seconds > before.seconds
+    assert SolveRecord.read(refined.record_path(before.seed)) == after
+    assert not needs_polishing(after)

@@ -3,6 +3,7 @@
 import json
 import math
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -33,6 +34,15 @@ def test_a_record_survives_its_json_round_trip():
     assert (data["iterations"], data["solver_seconds"]) == (100, 5.0)
     assert SolveRecord.from_json(record.to_json()) == record
     assert record.folder == "refined" and solve_record(0, 0.3).folder == "solves"
+
+
+def test_the_relaxation_scale_round_trips_and_reads_as_1_where_absent():
+    record = replace(solve_record(3, 0.25, refined_from=0.26), relaxation_scale=2.0)
+    assert json.loads(record.to_json())["relaxation_scale"] == 2.0
+    assert SolveRecord.from_json(record.to_json()) == record
+    data = json.loads(record.to_json())
+    del data["relaxation_scale"]
+    assert SolveRecord.from_dict(data).relaxation_scale == 1.0
 
 
 def test_non_finite_numbers_are_stored_as_null_and_read_back_as_nan():
