@@ -231,6 +231,7 @@ class SolveRecord:
                 "force_rate": cost.force_rate,
                 "force_rate_share": cost.force_rate_share,
                 "overlength": self.validity.overlength,
+                "relaxation_scale": self.relaxation_scale,
                 **{key: gait[key] for key in _GAIT_ENTRY},
             }
         )
@@ -382,6 +383,7 @@ ENTRY_COLUMNS = (
     "force_rate",
     "force_rate_share",
     "overlength",
+    "relaxation_scale",
     *(
         column
         for key in _GAIT_ENTRY

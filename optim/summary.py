@@ -80,6 +80,7 @@ def gait_table(summary: dict) -> str:
         joined(("stiffness_fore", "stiffness_hind")),
         ("contact_threshold [m g]", f"{best['contact_threshold']}"),
         ("overlength (l'/l'_max - 1 while loaded, Eq 7; reported)", fmt(best.get("overlength"))),
+        ("relaxation_scale (c_3 of Eq 25 / the paper's)", f"{best.get('relaxation_scale', 1.0):g}"),
         ("seed / folder", f"{best['seed']} / {best['folder']}"),
     ]
     lines = ["| quantity | value |", "| --- | --- |"] + [f"| {a} | {b} |" for a, b in rows]

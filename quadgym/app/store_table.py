@@ -107,7 +107,8 @@ class Optimum:
         seed, folder ("refined" or "solves": the record used), mesh_intervals, cost_of_transport
             (J_tot, Eq 19), work and force_rate (its parts, Eq 17, 18), force_rate_share (of
             J_tot), overlength (the largest l'/l'_max - 1 of a loaded leg, Eq 7; None for a
-            record written before it was reported), gait (Hildebrand class), mechanics ("walk"
+            record written before it was reported), relaxation_scale (the factor on c_3, Eq 25,
+            of its final solve), gait (Hildebrand class), mechanics ("walk"
             or "run"), hind_lag, pair_lag, fore_lag (HL, PL, FL after the left/right
             transformation), forelimbs_swapped,
             duty_factor_<limb>, grf_humps_fore/_hind, stiffness_fore/_hind (k' [m g]) and
@@ -135,6 +136,7 @@ class Optimum:
     force_rate: float
     force_rate_share: float
     overlength: float | None
+    relaxation_scale: float
     gait: str
     mechanics: str
     hind_lag: float | None
