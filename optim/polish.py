@@ -15,7 +15,7 @@ holds through the slacks of Eq 22-24) is solved again on its mesh with the relax
 c_3 raised by the factors of :data:`TIGHTENING` in turn, until it passes
 (:func:`quadgym.optim.solve.tighten`); the record keeps the factor
 (``relaxation_scale``). This departs from the paper, which states no tolerance on the
-complementarity conditions (README, "Deviations from the paper"). Results go to ``refined/``
+complementarity conditions (deviation 12). Results go to ``refined/``
 in the store, one record per seed, written as each completes, skipped when finished
 (resumable): a record that an earlier version stored untightened is tightened from its
 stored re-solve (:func:`needs_polishing`).
