@@ -1,7 +1,7 @@
 """Slow scientific checks against the paper (run with ``python -m pytest -m slow``).
 
 Each runs real multistarts or fine meshes and takes minutes on 2 cores; their measured figures
-are reported in the README's Status section.
+are reported in the README's "Results against the paper".
 """
 
 import os
@@ -81,5 +81,6 @@ def test_labrador_optimum_is_a_single_hump_trot(tmp_path):
     assert summary["valid_guesses"] >= 35
     assert best["mechanics"] == "run"
     assert best["grf_humps"] == {"fore": 1, "hind": 1}
-    # Measured: PL 0.559, inside the trot class (7/16, 9/16] by 0.004 (README, Status).
+    # Measured: PL 0.559, inside the trot class (7/16, 9/16] by 0.004 (README, "Results
+    # against the paper").
     assert best["gait"] == "trot"
