@@ -437,6 +437,7 @@ def policy_warm_starts(
         ValueError: if the condition's speed lies outside a speed-conditioned policy's range,
             or the policy completes no usable stride there.
     """
+    from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION as relation
     from quadgym.train.evaluate import env_at, trained_speed_range
     from quadgym.train.ppo import load_policy
     from quadgym.train.propose import (
@@ -458,8 +459,6 @@ def policy_warm_starts(
             if trained is None
             else neighbour_speeds(condition.speed, *trained, count - 1, speed_step)
         )
-        from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION as relation
-
         scale = condition.stride_length / relation(condition.speed)
         neighbours = [
             env_at(

@@ -69,6 +69,7 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
 from quadgym.train.clone import CloneSettings
 from quadgym.train.compare import solve_guesses, write_table
+from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.sweep_table import method_at_speed, next_to_polish
 
 __all__ = [
@@ -600,8 +601,6 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
     """Propose, solve and polish at one condition in round ``r`` (resumable)."""
     m, c = point.morphology, point.condition
     job = spec.job(m, c, out / f"round_{r}" / point.key)
-    from quadgym.train.propose import NEIGHBOUR_STEP
-
     policy = str(folder) if r == 0 else f"round_{r}/policy"
     description = {"method": "loop", "round": r, "policy": policy, "speed_step": NEIGHBOUR_STEP}
     ResultStore(job.store).check_run({**run_description(job), **description})

@@ -62,6 +62,7 @@ from quadgym.train.continuation import (
     continuation_seeds,
     continuation_sources,
 )
+from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.reference_study import read_study, reuse_study
 from quadgym.train.sweep_table import (
     METHODS,
@@ -201,8 +202,6 @@ def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None
     except ValueError as err:
         speed.unavailable["policy"] = str(err)
         return
-    from quadgym.train.propose import NEIGHBOUR_STEP
-
     description = {"method": "policy", "policy": str(folder), "speed_step": NEIGHBOUR_STEP}
     _check(job.store, {**run_description(job), **description})
     info_path = Path(job.store) / "policy.json"
