@@ -14,11 +14,14 @@ A re-solve that fails only the relaxed complementarity checks (Eq 7, 8 or 10, wh
 holds through the slacks of Eq 22-24) is solved again on its mesh with the relaxation weights
 c_3 raised by the factors of :data:`TIGHTENING` in turn, until it passes
 (:func:`quadgym.optim.solve.tighten`); the record keeps the factor
-(``relaxation_scale``). This departs from the paper, which states no tolerance on the
-complementarity conditions (deviation 12). Results go to ``refined/``
-in the store, one record per seed, written as each completes, skipped when finished
-(resumable): a record that an earlier version stored untightened is tightened from its
-stored re-solve (:func:`needs_polishing`).
+(``relaxation_scale``). One that also or only fails Eq 21 (p q = 0) has stopped with p or q
+a little above zero where the other is large: it is first solved again at the same weights
+with IPOPT's complementarity tolerance at :data:`COMPLEMENTARITY_TOLERANCE`, which cures
+Eq 21, and tightened from there, every re-solve at that tolerance. This departs from the
+paper, which states no tolerance on the complementarity conditions (deviation 12). Results go
+to ``refined/`` in the store, one record per seed, written as each completes, skipped when
+finished (resumable): a record that an earlier version stored untightened is tightened from
+its stored re-solve (:func:`needs_polishing`).
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ from quadgym.optim.transcription import NLPStructure
 from quadgym.optim.validate import validate
 
 __all__ = [
+    "COMPLEMENTARITY_TOLERANCE",
     "POLISH_INTERVALS",
     "PolishJob",
     "TIGHTENING",
@@ -65,8 +69,20 @@ POLISH_INTERVALS = 96
 #: two that also failed Eq 21 (p q, not relaxed) stayed invalid at x 2-16.
 TIGHTENING = (2.0, 4.0, 8.0)
 
+#: IPOPT's ``compl_inf_tol`` in the re-solves of a polished solve failing Eq 21 (p q = 0).
+#: IPOPT stops once every product of a variable's distance to its bound and the bound's
+#: multiplier is below 1e-4 (its default), and where the power is strongly negative the
+#: multiplier of p's bound is small, so p can stop well above zero: measured at Malinois
+#: U'_H = 2.8, a polished trot stopped with p = 3.9e-4 where q = 3.37 (p q = 1.3e-3, invalid).
+#: Re-solved at 1e-8 from its multipliers, p q fell to 1.4e-5 in 14 iterations, J_tot
+#: 0.57784 -> 0.57775; on four such strides p q fell to 1.2-2.0e-5, and J_tot moved 0.01-0.13 %.
+COMPLEMENTARITY_TOLERANCE = 1e-8
+
 #: The validity checks whose conditions the NLP relaxes by s_a, s_b, s_c (Eq 22-24).
 _RELAXED_CHECKS = ("reach", "order", "ventral")
+
+#: The checks whose failure polishing re-solves on the same mesh: the relaxed ones and Eq 21.
+_CURABLE_CHECKS = (*_RELAXED_CHECKS, "pq")
 
 
 @dataclass(frozen=True)
@@ -79,7 +95,7 @@ class PolishJob:
     1.7e-4 on 96). ``mesh``: where the intervals go, ``"error"`` (where the coarse solve's
     discretisation error is) or ``"uniform"`` (:func:`quadgym.optim.solve.refine`).
     ``tightening``: the factors on c_3 tried in turn while the re-solve fails only the relaxed
-    checks (:data:`TIGHTENING`; empty for none).
+    checks and Eq 21 (:data:`TIGHTENING`; empty for none).
     """
 
     job: Job
@@ -107,10 +123,16 @@ def run_polish(task: PolishJob) -> SolveRecord:
     else:
         solution, scale = _stored(job, earlier), earlier.relaxation_scale
         origin, seconds = earlier.refined_from, earlier.seconds
-    for factor in (f for f in task.tightening if f > scale):
-        if not _fails_only(_RELAXED_CHECKS, job, solution):
+    ipopt: tuple[tuple[str, object], ...] = ()
+    for factor in (scale, *(f for f in task.tightening if f > scale)):
+        failed = _failed_checks(job, solution)
+        if not failed or not set(failed) <= set(_CURABLE_CHECKS):
             break
-        solution = tighten(solution, job.morphology, job.condition, factor, job.settings)
+        if "pq" in failed:
+            ipopt = (("compl_inf_tol", COMPLEMENTARITY_TOLERANCE),)
+        elif factor == scale:  # the same weights again cure Eq 21 only
+            continue
+        solution = tighten(solution, job.morphology, job.condition, factor, job.settings, ipopt)
         scale = factor
     return store_solution(
         job, refined, solution, start - seconds, refined_from=origin, relaxation_scale=scale
@@ -196,12 +218,12 @@ def polish_jobs(template: Job, top: int = 5, intervals: int = POLISH_INTERVALS) 
 
 def needs_polishing(record: SolveRecord | None, tightening: tuple[float, ...] = TIGHTENING) -> bool:
     """Whether a seed whose refined/ record is ``record`` (None: none yet) has a re-solve to
-    run: none stored, or one that fails only the relaxed checks and was not yet tightened by
-    the largest factor of ``tightening``."""
+    run: none stored, or one that fails only the relaxed checks and Eq 21 and was not yet
+    tightened by the largest factor of ``tightening``."""
     if record is None:
         return True
-    relaxed_only = not record.valid and _only(_RELAXED_CHECKS, record.validity.reasons)
-    return relaxed_only and record.relaxation_scale < max(tightening, default=1.0)
+    curable = not record.valid and _only(_CURABLE_CHECKS, record.validity.reasons)
+    return curable and record.relaxation_scale < max(tightening, default=1.0)
 
 
 def _unfinished(template: Job, seeds) -> list[int]:
@@ -210,14 +232,25 @@ def _unfinished(template: Job, seeds) -> list[int]:
     return [s for s in seeds if needs_polishing(refined.get(s))]
 
 
+def _failed_checks(job: Job, solution: StrideSolution) -> tuple[str, ...]:
+    """The names of the checks that ``solution`` fails (none when valid)."""
+    validity = validate(solution, job.morphology, job.condition, job.tolerances)
+    return tuple(_check_name(r) for r in validity.reasons)
+
+
 def _fails_only(checks: tuple[str, ...], job: Job, solution: StrideSolution) -> bool:
     """Whether ``solution`` is invalid by some of ``checks`` alone."""
-    validity = validate(solution, job.morphology, job.condition, job.tolerances)
-    return not validity.valid and _only(checks, validity.reasons)
+    failed = _failed_checks(job, solution)
+    return bool(failed) and set(failed) <= set(checks)
 
 
 def _only(checks: tuple[str, ...], reasons) -> bool:
-    return all(r.split()[0] in checks for r in reasons)
+    return all(_check_name(r) in checks for r in reasons)
+
+
+def _check_name(reason: str) -> str:
+    """The check a validity reason names (its first word: "reach 1.15e-03 > 1e-03")."""
+    return reason.split()[0]
 
 
 def polishable(record: SolveRecord) -> bool:

@@ -491,9 +491,11 @@ def tighten(
     condition: Condition,
     factor: float,
     settings: SolverSettings | None = None,
+    ipopt: tuple[tuple[str, object], ...] = (),
 ) -> StrideSolution:
     """Solve the last stage again on ``solution``'s mesh with its relaxation weights c_3
-    (Eq 25) times ``factor``, from the solution's stride and multipliers.
+    (Eq 25) times ``factor`` (>= 1), from the solution's stride and multipliers, with the
+    settings' ``carried_start`` options and the further IPOPT options ``ipopt``.
 
     A step further along the paper's continuation, which raises c_3 from stage to stage: a
     larger c_3 leaves less slack in Eq 22-24, so less violation of Eq 7, 8 and 10 (measured at
@@ -501,7 +503,7 @@ def tighten(
     at x 2 and 1.6e-4 at x 10, J_tot 0.5768, 0.5817, 0.5884). The returned solution's
     ``reports`` are ``solution``'s followed by this solve's.
     """
-    check_range("factor", factor, 1.0, math.inf)
+    check_range("factor", factor, 1.0, math.inf, open_low=False)
     settings = settings or SolverSettings()
     last = settings.stages[-1]
     stage = replace(
@@ -526,6 +528,6 @@ def tighten(
         condition,
         settings,
         warm=start,
-        warm_options=settings.carried_start,
+        warm_options=settings.carried_start + tuple(ipopt),
     )
     return current.solution([*solution.reports, report])

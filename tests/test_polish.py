@@ -1,11 +1,19 @@
 """Which solves polishing re-solves, on which mesh, and how it tightens the relaxation."""
 
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
+import pytest
 from solve_records import solve_record
 
-from quadgym.optim.polish import needs_polishing, polishable
+from quadgym import Condition, Morphology
+from quadgym.optim.job import Job
+from quadgym.optim.polish import REFINED, needs_polishing, polish_seeds, polishable
+from quadgym.optim.record import SolveRecord
+from quadgym.optim.solution_file import read_metadata
+from quadgym.optim.solve import tighten
+from quadgym.optim.store import ResultStore
 
 DATA = Path(__file__).parent / "data"
 
@@ -26,7 +34,6 @@ def test_valid_solves_and_those_failing_only_the_mesh_error_are_polished():
 def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_intervals(monkeypatch):
     import quadgym.optim.polish as polish
     from quadgym import preset
-    from quadgym.optim.job import Job
 
     p = preset("dalmatian")
     job = Job(p.morphology, p.condition(), seed=3, store="unused")
@@ -45,9 +52,7 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
         return meshes.append(n) or n
 
     monkeypatch.setattr(polish, "refine", refine)
-    monkeypatch.setattr(
-        polish, "_fails_only", lambda checks, job, n: checks == ("mesh_error",) and n < 96
-    )
+    monkeypatch.setattr(polish, "_failed_checks", lambda job, n: ("mesh_error",) * (n < 96))
     monkeypatch.setattr(polish, "store_solution", lambda job, store, solution, *a, **k: solution)
     assert polish.run_polish(polish.PolishJob(job, 48)) == 96
     assert meshes == [48, 96]
@@ -61,9 +66,8 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     own discretisation error is large, the same gait and J_tot within 1 %."""
     import numpy as np
 
-    from quadgym import Condition, Morphology
     from quadgym.optim.discretisation_error import discretisation_errors
-    from quadgym.optim.solution_file import load_stride, read_metadata
+    from quadgym.optim.solution_file import load_stride
     from quadgym.optim.solve import PAPER_STAGES, parameter_vector, refine
     from quadgym.optim.transcription import NLPStructure
     from quadgym.optim.validate import validate
@@ -102,9 +106,12 @@ def test_a_re_solve_failing_only_relaxed_checks_is_polished_again_until_tightene
     assert needs_polishing(_refined(["reach 1.2e-03 > 1e-03", "ventral 2e-03 > 1e-03"], 4.0))
     assert not needs_polishing(_refined(["reach 1.15e-03 > 1e-03"], 8.0))
     assert not needs_polishing(_refined(["reach 1.15e-03 > 1e-03"]), tightening=())
-    # Eq 21 (p q) is not relaxed, so a larger c_3 cannot cure it.
-    assert not needs_polishing(_refined(["reach 1.29e-03 > 1e-03", "pq 1.79e-03 > 1e-03"]))
+    # Eq 21 (p q) is cured by a tighter complementarity tolerance, with or without c_3 raised.
+    assert needs_polishing(_refined(["reach 1.29e-03 > 1e-03", "pq 1.79e-03 > 1e-03"]))
+    assert needs_polishing(_refined(["pq 1.30e-03 > 1e-03"]))
+    assert not needs_polishing(_refined(["pq 1.30e-03 > 1e-03"], 8.0))
     assert not needs_polishing(_refined(["mesh_error 2.56e-03 > 1e-03"]))
+    assert not needs_polishing(_refined(["overlap 2.1e-02 > 1e-02", "reach 1.2e-03 > 1e-03"]))
 
 
 def test_polishing_tightens_a_re_solve_that_fails_only_eq_7(tmp_path):
@@ -113,25 +120,8 @@ def test_polishing_tightens_a_re_solve_that_fails_only_eq_7(tmp_path):
     it with c_3 x 2 from its stored multipliers: valid, the Eq 7 product and the overlength
     (from the dense trajectory, not the NLP) lower, J_tot up by less than 2 %, its origin and
     earlier stages kept; then the seed is finished."""
-    import shutil
-
-    from quadgym import Condition, Morphology
-    from quadgym.optim.job import Job
-    from quadgym.optim.polish import REFINED, polish_seeds
-    from quadgym.optim.record import SolveRecord
-    from quadgym.optim.solution_file import read_metadata
-    from quadgym.optim.store import ResultStore
-
-    path = DATA / "malinois_trot_2p8.npz"
-    meta = read_metadata(path)
-    before = SolveRecord.from_dict(meta)
+    before, after = _polish_stored(tmp_path, "malinois_trot_2p8.npz")
     assert before.validity.reasons == ("reach 1.15e-03 > 1e-03",)
-    refined = ResultStore(tmp_path, REFINED)
-    refined.write(before)
-    shutil.copy(path, refined.solution_path(before.seed))
-    job = Job(Morphology(**meta["morphology"]), Condition(**meta["condition"]), 0, str(tmp_path))
-
-    after = polish_seeds(job, [before.seed])[before.seed]
     assert after.valid, after.validity.reasons
     assert after.relaxation_scale == 2.0
     assert after.validity.reach < 0.7 * before.validity.reach
@@ -141,5 +131,42 @@ def test_polishing_tightens_a_re_solve_that_fails_only_eq_7(tmp_path):
     assert after.stages[: len(before.stages)] == before.stages
     assert len(after.stages) == len(before.stages) + 1
     assert after.seconds > before.seconds
-    assert SolveRecord.read(refined.record_path(before.seed)) == after
+    stored = SolveRecord.read(ResultStore(tmp_path, REFINED).record_path(before.seed))
+    assert stored == after
     assert not needs_polishing(after)
+
+
+def _polish_stored(tmp_path, name):
+    """Store the refined record and stride of ``DATA / name`` in a fresh store under
+    ``tmp_path`` and polish its seed again; returns the record before and after."""
+    path = DATA / name
+    meta = read_metadata(path)
+    before = SolveRecord.from_dict(meta)
+    refined = ResultStore(tmp_path, REFINED)
+    refined.write(before)
+    shutil.copy(path, refined.solution_path(before.seed))
+    job = Job(Morphology(**meta["morphology"]), Condition(**meta["condition"]), 0, str(tmp_path))
+    return before, polish_seeds(job, [before.seed])[before.seed]
+
+
+def test_polishing_cures_eq_21_with_a_tighter_complementarity_tolerance(tmp_path):
+    """A polished Malinois trot at U'_H = 2.8 that IPOPT left with p q = 1.3e-3 (p = 3.9e-4
+    where q = 3.37, within IPOPT's default complementarity tolerance): re-solved at the same
+    weights with COMPLEMENTARITY_TOLERANCE, Eq 21 holds to 1e-4 and the NLP objective falls
+    by less than 1 %;
+    Eq 7 then fails just (1.02e-3), so c_3 x 2 follows: valid, J_tot up by less than 2 %, one
+    stage per re-solve appended."""
+    before, after = _polish_stored(tmp_path, "malinois_trot_2p8_pq.npz")
+    assert before.validity.reasons == ("pq 1.30e-03 > 1e-03",)
+    assert after.valid, after.validity.reasons
+    assert after.validity.pq < 1e-4
+    assert after.relaxation_scale == 2.0
+    assert len(after.stages) == len(before.stages) + 2
+    cured = after.stages[len(before.stages)]  # the re-solve at the paper's weights
+    assert 0.99 * before.stages[-1].objective < cured.objective < before.stages[-1].objective
+    assert before.cost_of_transport < after.cost_of_transport < 1.02 * before.cost_of_transport
+
+
+def test_tighten_refuses_a_factor_below_one():
+    with pytest.raises(ValueError, match=r"factor must lie in \[1.0, inf\)"):
+        tighten(None, None, None, 0.5)
