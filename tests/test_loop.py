@@ -3,6 +3,7 @@ round end to end, its table and next policy (cloned from training optima only), 
 env of a drawn body pinned to one condition, bad input."""
 
 import csv
+import json
 import math
 import shutil
 import time
@@ -163,6 +164,35 @@ def test_a_rerun_solves_and_clones_nothing(looped, monkeypatch):
     assert again.rows == result.rows
 
 
+def test_random_guesses_at_training_conditions_teach_beside_the_proposals(looped, tmp_path):
+    """With random = 1 each training condition also solves one random guess (round 0: seed
+    0) in its random/ store, held-out ones none, and the clone's demonstrations are the best
+    over proposals and random guesses."""
+    root, policy, *_ = looped
+    out = tmp_path / "out"
+    run_loop(_spec(random=1), out, policy, progress=False)
+    optima = {}
+    for m, c in TRAINING:
+        proposals = out / "round_0" / condition_key(m, c)
+        guessed = proposals / "random"
+        assert ResultStore(guessed).completed() == {0}
+        solves = [*ResultStore(proposals).records(), *ResultStore(guessed).records()]
+        polished = [
+            *ResultStore(proposals, "refined").records(),
+            *ResultStore(guessed, "refined").records(),
+        ]
+        top = best(solves, polished)
+        if top is not None:
+            optima[condition_key(m, c)] = top.cost_of_transport
+    assert not (out / "round_0" / HELDOUT_KEY / "random").exists()
+    with (out / "round_1" / "policy" / "demonstrations.csv").open() as fh:
+        demos = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
+    assert optima and demos == pytest.approx(optima)
+    assert json.loads((out / "loop.json").read_text())["random"] == 1
+    # a loop without random guesses describes itself as before they existed
+    assert "random" not in json.loads((root / "out" / "loop.json").read_text())
+
+
 def test_env_at_pins_a_drawn_body_to_the_condition():
     m, c = Morphology(0.64, 0.97, 0.88, body_length=0.5), relation_condition(1.1)
     drawn = env_at(ENV, {"speed_range": [0.3, 2.8]}, m, c)
@@ -229,6 +259,7 @@ def test_training_morphologies_fill_the_ranges_reproducibly():
     [
         ({"rounds": 0}, "rounds"),
         ({"warm": 0}, "warm"),
+        ({"random": -1}, "random must be an integer >= 0"),
         ({"polish": -1}, "polish"),
         ({"polish_intervals": 1}, "polish_intervals"),
         ({"training": ()}, "training"),
@@ -280,6 +311,7 @@ def test_run_loop_refuses_a_folder_without_a_policy(tmp_path):
     ("argv", "message"),
     [
         (["--warm", "0"], "--warm must be an integer >= 1"),
+        (["--random", "-1"], "--random must be an integer >= 0"),
         (["--heldout", "0.6,0.9,0.8"], "--heldout must be a semicolon list"),
         (["--reference", "0.3;0.4"], "--reference must give 1 entries"),
         (["--train-speeds", "fast"], "--train-speeds"),

@@ -11,7 +11,10 @@ cloned; round r > 0: the one cloned after round r - 1), and:
    (:func:`~quadgym.train.compare.solve_guesses`) and **polishes** the ``polish`` best of each
    condition on ``polish_intervals`` mesh intervals; at a held-out condition also each new best
    solve, in proposal order, until one comes within 1 % of the condition's reference J_tot, the
-   count of :mod:`quadgym.train.sweep_table`;
+   count of :mod:`quadgym.train.sweep_table`; at a training condition it also solves
+   :attr:`LoopSpec.random` random guesses (round r: seeds r N .. r N + N - 1) and polishes
+   their ``polish`` best, so that a demonstration can come from outside the basins the
+   proposer already proposes in;
 3. **records** per held-out condition the best polished J_tot (Eq 19) of its proposals, its
    relative gap to the reference, (J_tot - reference) / reference, and the solves to within
    1 % of the reference (``guesses_to_reference``; NaN if never), as a row of the table;
@@ -33,6 +36,8 @@ Layout of ``out``::
       round_<r>/<key>/          one results store per condition (``key``: condition_key) and
                                 round, with proposals.json (proposals solved, the policy's own
                                 cost of transport in simulation, why none if none)
+      round_<r>/<key>/random/   the round's random guesses at a training condition (a results
+                                store; with LoopSpec.random > 0)
       round_<r+1>/policy/       the policy cloned after round r (policy.zip, vecnormalize.pkl,
                                 config.yml, demonstrations.csv: its training optima)
       loop.csv, loop.md         a row per round and held-out condition (columns: LoopRow)
@@ -61,7 +66,7 @@ from quadgym.checks import check_count
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.multistart import multistart, run_description, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, REFINED, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
@@ -94,6 +99,8 @@ BODY_RANGES = {
 }
 #: The file of the proposals solved at a condition of a round.
 PROPOSALS = "proposals.json"
+#: The folder of a training condition's random guesses of a round (a results store).
+RANDOM = "random"
 
 
 def _stride_relation():
@@ -221,6 +228,8 @@ class LoopSpec:
             held-out condition.
         rounds: rounds R, >= 1.
         warm: proposals K per condition per round, >= 1.
+        random: random guesses N solved at each training condition per round, >= 0 (held-out
+            conditions never get any: they judge the proposals alone).
         polish: re-solve the ``polish`` best solves of each condition and round, >= 0, on
             ``polish_intervals`` (>= 2) mesh intervals; held-out conditions re-solve what their
             count to the reference needs too.
@@ -236,6 +245,7 @@ class LoopSpec:
     references: Mapping[str, float]
     rounds: int = 3
     warm: int = 5
+    random: int = 0
     polish: int = 1
     polish_intervals: int = POLISH_INTERVALS
     settings: SolverSettings = field(default_factory=SolverSettings)
@@ -251,6 +261,7 @@ class LoopSpec:
         for name, value, low in (
             ("rounds", self.rounds, 1),
             ("warm", self.warm, 1),
+            ("random", self.random, 0),
             ("polish", self.polish, 0),
             ("polish_intervals", self.polish_intervals, 2),
             ("seed", self.seed, 0),
@@ -305,12 +316,15 @@ class LoopSpec:
                 for m, c in items
             ]
 
+        # "random" only where used, so that a loop folder written before it had it resumes
+        random = {"random": self.random} if self.random else {}
         return _plain(
             {
                 "training": pairs(self.training),
                 "heldout": pairs(self.heldout),
                 "references": self.references,
                 "warm": self.warm,
+                **random,
                 "polish": self.polish,
                 "polish_intervals": self.polish_intervals,
                 "settings": repr(self.settings),
@@ -421,6 +435,24 @@ class _Policies:
         return self.loaded[folder]
 
 
+def _random_guesses(
+    spec: LoopSpec, r: int, morphology: Morphology, condition: Condition, store: Path, jobs: int
+) -> tuple[list[SolveRecord], list[SolveRecord]]:
+    """Round ``r``'s :attr:`LoopSpec.random` random guesses at a training condition, solved
+    into ``store`` and their ``polish`` best polished (resumable); their records and
+    re-solves."""
+    if not spec.random:
+        return [], []
+    job = spec.job(morphology, condition, store)
+    first = r * spec.random
+    multistart(job, spec.random, first_seed=first, jobs=jobs, progress=False)
+    seeds = range(first, first + spec.random)
+    records = [x for x in ResultStore(store).records() if x.seed in seeds]
+    polish_seeds(job, top_polishable(records, spec.polish), spec.polish_intervals, jobs)
+    polished = [x for x in ResultStore(store, REFINED).records() if x.seed in seeds]
+    return records, polished
+
+
 def _propose_and_solve(spec: LoopSpec, job: Job, folder: Path, policies, jobs: int) -> dict:
     """Solve the policy's K proposals at ``job``'s condition (resumable); proposals.json."""
     from quadgym.train.compare import policy_warm_starts
@@ -500,6 +532,10 @@ def training_optima(
             seeds = range(json.loads(path.read_text())["proposals"])
             solves += [(root, x) for x in ResultStore(root).records() if x.seed in seeds]
             polished += [(root, x) for x in ResultStore(root, REFINED).records() if x.seed in seeds]
+            guessed = root / RANDOM
+            if guessed.is_dir():
+                solves += [(guessed, x) for x in ResultStore(guessed).records()]
+                polished += [(guessed, x) for x in ResultStore(guessed, REFINED).records()]
         top = best([x for _, x in solves], [x for _, x in polished])
         if top is not None:
             root = next(root for root, x in (*polished, *solves) if x is top)
@@ -611,10 +647,11 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
     if records:
         write_summary(ResultStore(job.store))
     seconds = sum(x.seconds for x in (*records, *refined.values()))
-    top = best(records, refined.values())
-    cost = top.cost_of_transport if top else math.nan
     if not point.heldout:
-        return _Outcome(None, cost, seconds)
+        guessed, polished = _random_guesses(spec, r, m, c, Path(job.store) / RANDOM, jobs)
+        seconds += sum(x.seconds for x in (*guessed, *polished))
+        top = best([*records, *guessed], [*refined.values(), *polished])
+        return _Outcome(None, top.cost_of_transport if top else math.nan, seconds)
     cells = method_at_speed(records, refined, reference)
     polished = cells.polished_cost_of_transport
     row = LoopRow(
@@ -636,7 +673,8 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
         policy_cost_of_transport=info.get("policy_cost_of_transport") or math.nan,
         demonstrations=0,
     )
-    return _Outcome(row, cost, seconds)
+    top = best(records, refined.values())
+    return _Outcome(row, top.cost_of_transport if top else math.nan, seconds)
 
 
 def run_loop(

@@ -169,6 +169,14 @@ def _loop_parser(sub) -> None:
     p.add_argument("--rounds", type=int, default=3, help="rounds R")
     p.add_argument("--warm", type=int, default=5, help="proposals K per condition and round")
     p.add_argument(
+        "--random",
+        type=int,
+        default=0,
+        help="random guesses N solved at each training condition per round beside the "
+        "proposals (round r: seeds r N .. r N + N - 1; their optima teach too; held-out "
+        "conditions get none)",
+    )
+    p.add_argument(
         "--polish",
         type=int,
         default=1,
@@ -284,6 +292,7 @@ def _loop(args) -> int:
     for flag, value, low in (
         ("--rounds", args.rounds, 1),
         ("--warm", args.warm, 1),
+        ("--random", args.random, 0),
         ("--polish", args.polish, 0),
         ("--polish-mesh", args.polish_mesh, 2),
         ("--train-morphologies", args.train_morphologies, 1),
@@ -309,6 +318,7 @@ def _loop(args) -> int:
         {condition_key(m, c): j for (m, c), j in zip(heldout, references, strict=True)},
         rounds=args.rounds,
         warm=args.warm,
+        random=args.random,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
         clone=CloneSettings(
