@@ -240,19 +240,18 @@ def test_clone_settings_refuse_bad_values(field, value):
 
 @pytest.mark.parametrize(
     ("name", "count", "tolerance", "share"),
-    [("malinois-clone", 10, 0.04, 1.0), ("general", 37, 0.05, 0.75)],
+    [("malinois-clone", 10, 0.04, 1.0), ("general", 27, 0.04, 1.0)],
 )
 def test_a_shipped_clone_reproduces_its_proposals_and_its_optima_patterns(
     name, count, tolerance, share
 ):
     """train/policies/malinois-clone (``quadgym clone --study runs/compare-sweep/train-speeds``:
     the best optimum of every method at 10 Malinois speeds) and train/policies/general (the
-    general proposer, cloned from optima of 9 bodies): proposals repeat under a seed, and at
+    general proposer, cloned from 27 optima of 9 bodies): proposals repeat under a seed, and at
     the conditions it was cloned at its mean pattern's lags and duty factors are the optimum's
     (demonstrations.csv) within ``tolerance`` at a ``share`` of them (the Malinois clone's fit
     is 0.033 at worst, at U'_H 2.425, loosening with speed from 0.002 at 0.425; the general
-    proposer's fit of 37 optima of many bodies is looser: median 0.02, worst 0.17 in Hind
-    Lag)."""
+    proposer's: median 0.009, worst 0.036, in Hind Lag at Malinois U'_H 2.05)."""
     import csv
 
     from quadgym.morphology import PRESETS, Condition, Morphology
