@@ -63,10 +63,11 @@ REFINED = "refined"
 POLISH_INTERVALS = 96
 
 #: Factors on the last stage's relaxation weights c_3 (Eq 25) of the re-solves that tighten a
-#: polished solve failing only the relaxed checks, tried in turn until it passes. Measured on
-#: the five polished optima of Malinois U'_H = 2.8, each failing Eq 7 by 1.15-1.94e-3 at the
-#: paper's weights: x 2 made the three that failed only Eq 7 valid (J_tot +0.8-1.0 %); the
-#: two that also failed Eq 21 (p q, not relaxed) stayed invalid at x 2-16.
+#: polished solve failing only the relaxed checks (and Eq 21), tried in turn until it passes.
+#: Measured on the five polished optima of Malinois U'_H = 2.8, each failing Eq 7 by
+#: 1.15-1.94e-3 at the paper's weights: x 2 made the three that failed only Eq 7 valid (J_tot
+#: +0.8-1.0 %); the two that also failed Eq 21 stayed invalid at x 2-16 until their re-solves
+#: ran at COMPLEMENTARITY_TOLERANCE.
 TIGHTENING = (2.0, 4.0, 8.0)
 
 #: IPOPT's ``compl_inf_tol`` in the re-solves of a polished solve failing Eq 21 (p q = 0).
