@@ -18,14 +18,18 @@ train/policies/malinois-clone`` uses it.
 
 ``general/`` is the general proposer: a policy of ``quadgym/FootfallMorphology-v0`` (any body
 in m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36
-U'_H) with s 0.7-1.2) cloned from 37 optima: the Malinois speed study's 21 and those of the
-16 training conditions (8 Latin-hypercube bodies at U'_H 0.5 and 1.8) of a ``quadgym loop``
-run (``quadgym clone --study runs/malinois-study runs/loop/dogs --env
-quadgym/FootfallMorphology-v0``), every one on the stride relation; ``demonstrations.csv``
-lists each with its body and condition. No Dalmatian, Labrador or Ridgeback mix optimum and
-no held-out body of the loop is among them. :func:`default_policy` proposes
-with it wherever no preset policy was trained at the condition, e.g. ``quadgym compare
---fore-mass ... --hind-leg ... --fore-leg ... --speed ... --stride ...``.
+U'_H) with s 0.7-1.2) cloned from 27 optima, every one on the stride relation: the best of
+every method at the 11 Malinois speeds of the comparison over speeds, and at 16 training
+conditions (the 8 Latin-hypercube bodies of ``quadgym loop``'s ``training_morphologies(8)``
+at U'_H 0.5 and 1.8), each solved by every method of ``quadgym compare --speeds 0.5,1.8
+--random 20 --warm 5`` with the general proposer before this one proposing (``quadgym clone
+--study runs/compare-sweep/clone2-nb-100 runs/general/mF* --env
+quadgym/FootfallMorphology-v0``; the README gives the commands); ``demonstrations.csv``
+lists each with its body, condition and the method that found it. No Dalmatian, Labrador
+or Ridgeback mix optimum and no held-out body of the loop is among them.
+:func:`default_policy` proposes with it wherever no preset policy was trained at the
+condition, e.g. ``quadgym compare --fore-mass ... --hind-leg ... --fore-leg ... --speed ...
+--stride ...``.
 
 ``labrador-v1/`` and ``dalmatian-v1/`` are no proposers: PPO agents (seed 1, 1.5 M steps) of
 the per-step env ``quadgym/Quadruped-<Preset>-v1``, which adds the agent's action to the
