@@ -448,9 +448,8 @@ def _random_guesses(
     multistart(job, spec.random, first_seed=first, jobs=jobs, progress=False)
     seeds = range(first, first + spec.random)
     records = [x for x in ResultStore(store).records() if x.seed in seeds]
-    polish_seeds(job, top_polishable(records, spec.polish), spec.polish_intervals, jobs)
-    polished = [x for x in ResultStore(store, REFINED).records() if x.seed in seeds]
-    return records, polished
+    top = top_polishable(records, spec.polish)
+    return records, list(polish_seeds(job, top, spec.polish_intervals, jobs).values())
 
 
 def _propose_and_solve(spec: LoopSpec, job: Job, folder: Path, policies, jobs: int) -> dict:
