@@ -25,7 +25,12 @@ from quadgym.optim.record import best  # noqa: E402
 from quadgym.optim.solve import SolverSettings  # noqa: E402
 from quadgym.optim.store import ResultStore  # noqa: E402
 from quadgym.optim.validate import Tolerances  # noqa: E402
-from quadgym.train.clone import CloneSettings, clone, demonstration_from_record  # noqa: E402
+from quadgym.train.clone import (  # noqa: E402
+    CloneSettings,
+    clone,
+    demonstration_from_record,
+    demonstrations,
+)
 from quadgym.train.config import load_config  # noqa: E402
 from quadgym.train.evaluate import env_at  # noqa: E402
 from quadgym.train.loop import (  # noqa: E402
@@ -78,7 +83,8 @@ def _round0_policy(root: Path) -> Path:
 
 
 def _spec(**changes) -> LoopSpec:
-    return LoopSpec(TRAINING, HELDOUT, {HELDOUT_KEY: REFERENCE}, **{**TINY, **changes})
+    conditions = {"training": TRAINING, "heldout": HELDOUT, "references": {HELDOUT_KEY: REFERENCE}}
+    return LoopSpec(**{**conditions, **TINY, **changes})
 
 
 def _records(out: Path) -> dict[Path, float]:
@@ -138,8 +144,6 @@ def test_the_next_policy_is_cloned_from_training_optima_only(looped):
 
 
 def test_a_loop_folder_is_a_study_of_its_training_optima_only(looped):
-    from quadgym.train.clone import demonstrations
-
     root, *_ = looped
     with (root / "out" / "round_1" / "policy" / "demonstrations.csv").open() as fh:
         cloned = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
@@ -327,3 +331,39 @@ def test_loop_command_refuses_bad_input(tmp_path, capsys, argv, message):
         main(["loop", *args, "--out", str(tmp_path / "out"), "--no-progress"])
     assert exit_.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_teachers_teach_every_clone_beside_the_training_optima(looped, tmp_path):
+    """A loop at one training condition, taught also by a stored study (the tiny loop's
+    folder: optima at both training conditions), clones from the study's optimum at the
+    other condition too, and records the study in loop.json."""
+    root, policy, *_ = looped
+    teacher = root / "out"
+    out = tmp_path / "out"
+    run_loop(_spec(training=TRAINING[:1], teachers=[teacher]), out, policy, progress=False)
+    with (out / "round_1" / "policy" / "demonstrations.csv").open() as fh:
+        cloned = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
+    own = best(
+        ResultStore(out / "round_0" / condition_key(*TRAINING[0])).records(),
+        ResultStore(out / "round_0" / condition_key(*TRAINING[0]), "refined").records(),
+    )
+    taught = {d.key: d.cost_of_transport for d in demonstrations(teacher)}
+    other = condition_key(*TRAINING[1])
+    assert cloned[other] == pytest.approx(taught[other])
+    mine = [cost for key, cost in cloned.items() if key != other]  # the one problem both solve
+    assert mine == pytest.approx([min(own.cost_of_transport, taught[condition_key(*TRAINING[0])])])
+    assert json.loads((out / "loop.json").read_text())["teachers"] == [str(teacher.resolve())]
+    assert "teachers" not in json.loads((teacher / "loop.json").read_text())
+
+
+def test_teachers_must_not_solve_a_held_out_condition(looped, tmp_path):
+    root, policy, *_ = looped
+    spec = _spec(
+        training=TRAINING[:1],
+        heldout=TRAINING[1:],
+        references={condition_key(*TRAINING[1]): 1.0},
+        teachers=[root / "out"],
+    )
+    with pytest.raises(ValueError, match="teachers must not solve a held-out condition"):
+        run_loop(spec, tmp_path / "out", policy, progress=False)
+    assert not (tmp_path / "out").exists()

@@ -53,6 +53,7 @@ from quadgym.train.config import TrainConfig, git_revision
 __all__ = [
     "CloneSettings",
     "Demonstration",
+    "best_per_problem",
     "clone",
     "demonstration_data",
     "demonstration_from_record",
@@ -139,7 +140,7 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01):
         if not optima:
             raise ValueError(f"study {source} holds no valid optimum")
         found += [demonstration_from_record(root, rec, key, threshold) for key, root, rec in optima]
-    found = _best_per_problem(found)
+    found = best_per_problem(found)
     if speeds is not None:
         found = [d for d in found if any(_close(d.speed, s) for s in speeds)]
         missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
@@ -148,7 +149,7 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01):
     return sorted(found, key=lambda d: d.speed)
 
 
-def _best_per_problem(demos: list[Demonstration]) -> list[Demonstration]:
+def best_per_problem(demos: list[Demonstration]) -> list[Demonstration]:
     """One demonstration per body and condition: polished ones before multistart ones, then
     the lowest J_tot (ties: the first given)."""
     groups: dict = {}

@@ -20,8 +20,9 @@ cloned; round r > 0: the one cloned after round r - 1), and:
    1 % of the reference (``guesses_to_reference``; NaN if never), as a row of the table;
 4. **clones** the next policy (:func:`~quadgym.train.clone.clone`, the round-0 policy's env and
    network) from the best valid optimum found so far, in any round, at each TRAINING condition
-   (:func:`quadgym.optim.record.best` over the rounds' solves: polished re-solves first);
-   held-out conditions never teach.
+   (:func:`quadgym.optim.record.best` over the rounds' solves: polished re-solves first), and
+   from the optima of the stored studies in :attr:`LoopSpec.teachers`, if any (the best per
+   problem where a study and the loop solve the same one); held-out conditions never teach.
 
 A body-conditioned policy (``quadgym/FootfallMorphology-v0``) proposes for any morphology in
 its ranges, so training conditions are (morphology, speed) pairs over a family of dogs
@@ -86,6 +87,7 @@ __all__ = [
     "relation_condition",
     "run_loop",
     "store_reference",
+    "teacher_demonstrations",
     "training_morphologies",
     "training_optima",
 ]
@@ -238,6 +240,9 @@ class LoopSpec:
         clone: how each round's policy is cloned (its ``seed`` is replaced by ``seed + r``
             for the policy cloned after round r).
         seed: seeds the clones (above).
+        teachers: stored studies (any source :func:`quadgym.train.clone.demonstrations`
+            reads: sweep, comparison, loop folders or results stores) whose optima teach every
+            clone beside the training conditions'; none may solve a held-out condition.
     """
 
     training: Sequence[tuple[Morphology, Condition]]
@@ -253,9 +258,11 @@ class LoopSpec:
     contact_threshold: float = 0.01
     clone: CloneSettings = field(default_factory=CloneSettings)
     seed: int = 0
+    teachers: Sequence[str | Path] = ()
 
     def __post_init__(self):
         object.__setattr__(self, "training", tuple(map(tuple, self.training)))
+        object.__setattr__(self, "teachers", tuple(str(Path(t)) for t in self.teachers))
         object.__setattr__(self, "heldout", tuple(map(tuple, self.heldout)))
         object.__setattr__(self, "references", dict(self.references))
         for name, value, low in (
@@ -316,8 +323,11 @@ class LoopSpec:
                 for m, c in items
             ]
 
-        # "random" only where used, so that a loop folder written before it had it resumes
+        # "random" and "teachers" only where used, so that loop folders written before they
+        # existed resume
         random = {"random": self.random} if self.random else {}
+        teachers = [str(Path(t).resolve()) for t in self.teachers]
+        teachers = {"teachers": teachers} if teachers else {}
         return _plain(
             {
                 "training": pairs(self.training),
@@ -325,6 +335,7 @@ class LoopSpec:
                 "references": self.references,
                 "warm": self.warm,
                 **random,
+                **teachers,
                 "polish": self.polish,
                 "polish_intervals": self.polish_intervals,
                 "settings": repr(self.settings),
@@ -542,9 +553,38 @@ def training_optima(
     return optima
 
 
-def _clone_next(spec: LoopSpec, out: Path, r: int, config, optima) -> Path:
-    """The policy cloned after round ``r`` from ``optima`` (kept if it exists)."""
-    from quadgym.train.clone import clone, demonstration_from_record
+def teacher_demonstrations(spec: LoopSpec) -> list:
+    """The demonstrations of :attr:`LoopSpec.teachers` (:func:`quadgym.train.clone.demonstrations`).
+
+    Raises:
+        ValueError: if a teacher is no study, or solves a held-out condition (any body
+            length: l_B sets physical units only).
+    """
+    from quadgym.train.clone import demonstrations
+
+    if not spec.teachers:
+        return []
+    demos = demonstrations(spec.teachers, threshold=spec.contact_threshold)
+    heldout = {_unit_key(m, c) for m, c in spec.heldout}
+    taught = sorted(
+        d.key
+        for d in demos
+        if _unit_key(d.trajectory.morphology, d.trajectory.condition) in heldout
+    )
+    if taught:
+        raise ValueError(f"teachers must not solve a held-out condition: {taught}")
+    return demos
+
+
+def _unit_key(morphology: Morphology, condition: Condition) -> str:
+    """:func:`condition_key` at l_B = 1."""
+    return condition_key(replace(morphology, body_length=1.0), condition)
+
+
+def _clone_next(spec: LoopSpec, out: Path, r: int, config, optima, teachers) -> Path:
+    """The policy cloned after round ``r`` from ``optima`` and the ``teachers``'
+    demonstrations (kept if it exists)."""
+    from quadgym.train.clone import best_per_problem, clone, demonstration_from_record
 
     folder = out / f"round_{r + 1}" / "policy"
     if (folder / "policy.zip").is_file():
@@ -558,6 +598,7 @@ def _clone_next(spec: LoopSpec, out: Path, r: int, config, optima) -> Path:
         demonstration_from_record(root, record, key, spec.contact_threshold)
         for key, root, record in optima
     ]
+    demos = best_per_problem([*demos, *teachers])
     partial = folder.with_name(".policy.partial")
     shutil.rmtree(partial, ignore_errors=True)
     clone(config, demos, partial, replace(spec.clone, seed=spec.seed + r))
@@ -696,7 +737,8 @@ def run_loop(
     Raises:
         ValueError: if ``round0_policy`` is no policy folder, a condition is not one its env
             takes (a body or speed outside its trained ranges, a stride off its relation),
-            ``out`` holds another loop, or no training condition has a valid optimum to clone.
+            a teacher is no study or solves a held-out condition, ``out`` holds another loop,
+            or no training condition has a valid optimum to clone.
     """
     from torch.utils.tensorboard import SummaryWriter
 
@@ -709,6 +751,7 @@ def run_loop(
             raise ValueError(f"round0_policy {round0} is no policy folder (no {name})")
     config = TrainConfig.read(round0 / "config.yml")
     _check_conditions(spec, config)
+    teachers = teacher_demonstrations(spec)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     _check_description(out, spec.description(round0))
@@ -728,7 +771,7 @@ def run_loop(
                     outcomes.append(_round_at(spec, out, r, policies[-1], point, loader, jobs))
                 bar.set_postfix_str("cloning")
                 optima = training_optima(out, spec.training_keys(), r)
-                policies.append(_clone_next(spec, out, r, config, optima))
+                policies.append(_clone_next(spec, out, r, config, optima, teachers))
                 mine = [replace(o.row, demonstrations=len(optima)) for o in outcomes if o.row]
                 rows += mine
                 _write(out, rows)

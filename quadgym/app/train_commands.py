@@ -148,9 +148,10 @@ def _loop_parser(sub) -> None:
             "The optimiser teaching the proposer (quadgym.train.loop): each round the current "
             "footfall-pattern policy proposes K warm starts at every training and held-out "
             "condition, they are solved and polished, and a new policy is cloned from the best "
-            "valid optimum found so far at each training condition (never a held-out one). "
-            "Training conditions: --train-morphologies bodies by a seeded Latin hypercube over "
-            "m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, each at every "
+            "valid optimum found so far at each training condition (never a held-out one) "
+            "and, with --teachers, from stored studies' optima. Training conditions: "
+            "--train-morphologies bodies by a seeded Latin hypercube over m'_F 0.55-0.70, "
+            "l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, each at every "
             "--train-speeds U'_H; all conditions stride by D' = 1.04 + 1.36 U'_H. Writes "
             "DIR/loop.csv, .md and .png (per round and held-out condition: the best polished "
             "warm J_tot, its relative gap to the reference, the solves to within 1 % of it), "
@@ -214,6 +215,16 @@ def _loop_parser(sub) -> None:
         help="reference J_tot per held-out condition, a semicolon list in --heldout's order, "
         "each a number or a `quadgym solve` store or `quadgym compare` folder of that "
         "condition (its best valid optimum, polished first)",
+    )
+    p.add_argument(
+        "--teachers",
+        type=Path,
+        nargs="+",
+        default=[],
+        metavar="STUDY",
+        help="stored studies whose optima teach every clone beside the training conditions' "
+        "(as `quadgym clone --study` reads them: sweep, comparison or loop folders, results "
+        "stores); none may solve a held-out condition",
     )
     p.add_argument("--c1d", type=float, default=3e-3, help="c'_1D of every condition")
     p.add_argument("--seed", type=int, default=0, help="seed of the Latin hypercube and clones")
@@ -328,6 +339,7 @@ def _loop(args) -> int:
             proposal_std=args.proposal_std,
         ),
         seed=args.seed,
+        teachers=args.teachers,
         **arguments.solver_options(args),
     )
     result = run_loop(spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress)
