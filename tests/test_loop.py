@@ -168,33 +168,40 @@ def test_a_rerun_solves_and_clones_nothing(looped, monkeypatch):
     assert again.rows == result.rows
 
 
-def test_random_guesses_at_training_conditions_teach_beside_the_proposals(looped, tmp_path):
-    """With random = 1 each training condition also solves one random guess (round 0: seed
-    0) in its random/ store, held-out ones none, and the clone's demonstrations are the best
-    over proposals and random guesses."""
+def test_random_guesses_and_templates_at_training_conditions_teach_beside_the_proposals(
+    looped, tmp_path
+):
+    """With random = 1 and templates = 1 each training condition also solves one random
+    guess (round 0: seed 0) in its random/ store and the template suited first in its
+    templates/ store, held-out ones neither, and the clone's demonstrations are the best over
+    proposals, random guesses and templates."""
+    from quadgym.train.templates import suited_templates
+
     root, policy, *_ = looped
     out = tmp_path / "out"
-    run_loop(_spec(random=1), out, policy, progress=False)
+    run_loop(_spec(random=1, templates=1), out, policy, progress=False)
     optima = {}
     for m, c in TRAINING:
         proposals = out / "round_0" / condition_key(m, c)
-        guessed = proposals / "random"
-        assert ResultStore(guessed).completed() == {0}
-        solves = [*ResultStore(proposals).records(), *ResultStore(guessed).records()]
-        polished = [
-            *ResultStore(proposals, "refined").records(),
-            *ResultStore(guessed, "refined").records(),
-        ]
+        stores = [proposals, proposals / "random", proposals / "templates"]
+        for store in stores[1:]:
+            assert ResultStore(store).completed() == {0}
+        run = json.loads((proposals / "templates" / "run.json").read_text())
+        assert run["templates"] == suited_templates(m, c)
+        solves = [x for store in stores for x in ResultStore(store).records()]
+        polished = [x for store in stores for x in ResultStore(store, "refined").records()]
         top = best(solves, polished)
         if top is not None:
             optima[condition_key(m, c)] = top.cost_of_transport
-    assert not (out / "round_0" / HELDOUT_KEY / "random").exists()
+    for name in ("random", "templates"):
+        assert not (out / "round_0" / HELDOUT_KEY / name).exists()
     with (out / "round_1" / "policy" / "demonstrations.csv").open() as fh:
         demos = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
     assert optima and demos == pytest.approx(optima)
-    assert json.loads((out / "loop.json").read_text())["random"] == 1
-    # a loop without random guesses describes itself as before they existed
-    assert "random" not in json.loads((root / "out" / "loop.json").read_text())
+    described = json.loads((out / "loop.json").read_text())
+    assert (described["random"], described["templates"]) == (1, 1)
+    # a loop without them describes itself as before they existed
+    assert not {"random", "templates"} & set(json.loads((root / "out" / "loop.json").read_text()))
 
 
 def test_env_at_pins_a_drawn_body_to_the_condition():
@@ -264,6 +271,8 @@ def test_training_morphologies_fill_the_ranges_reproducibly():
         ({"rounds": 0}, "rounds"),
         ({"warm": 0}, "warm"),
         ({"random": -1}, "random must be an integer >= 0"),
+        ({"templates": -1}, "templates must be an integer >= 0"),
+        ({"templates": 7}, r"templates must be an integer in \[0, 6\]"),
         ({"polish": -1}, "polish"),
         ({"polish_intervals": 1}, "polish_intervals"),
         ({"training": ()}, "training"),
@@ -316,6 +325,7 @@ def test_run_loop_refuses_a_folder_without_a_policy(tmp_path):
     [
         (["--warm", "0"], "--warm must be an integer >= 1"),
         (["--random", "-1"], "--random must be an integer >= 0"),
+        (["--templates", "7"], "--templates must be at most 6"),
         (["--heldout", "0.6,0.9,0.8"], "--heldout must be a semicolon list"),
         (["--reference", "0.3;0.4"], "--reference must give 1 entries"),
         (["--train-speeds", "fast"], "--train-speeds"),

@@ -12,9 +12,9 @@ cloned; round r > 0: the one cloned after round r - 1), and:
    condition on ``polish_intervals`` mesh intervals; at a held-out condition also each new best
    solve, in proposal order, until one comes within 1 % of the condition's reference J_tot, the
    count of :mod:`quadgym.train.sweep_table`; at a training condition it also solves
-   :attr:`LoopSpec.random` random guesses (round r: seeds r N .. r N + N - 1) and polishes
-   their ``polish`` best, so that a demonstration can come from outside the basins the
-   proposer already proposes in;
+   :attr:`LoopSpec.random` random guesses (round r: seeds r N .. r N + N - 1) and, in round 0,
+   :attr:`LoopSpec.templates` gait templates, and polishes the ``polish`` best of each, so
+   that a demonstration can come from outside the basins the proposer already proposes in;
 3. **records** per held-out condition the best polished J_tot (Eq 19) of its proposals, its
    relative gap to the reference, (J_tot - reference) / reference, and the solves to within
    1 % of the reference (``guesses_to_reference``; NaN if never), as a row of the table;
@@ -39,6 +39,8 @@ Layout of ``out``::
                                 cost of transport in simulation, why none if none)
       round_<r>/<key>/random/   the round's random guesses at a training condition (a results
                                 store; with LoopSpec.random > 0)
+      round_0/<key>/templates/  the gait templates' solves at a training condition (a results
+                                store; with LoopSpec.templates > 0)
       round_<r+1>/policy/       the policy cloned after round r (policy.zip, vecnormalize.pkl,
                                 config.yml, demonstrations.csv: its training optima)
       loop.csv, loop.md         a row per round and held-out condition (columns: LoopRow)
@@ -64,6 +66,7 @@ import numpy as np
 from tqdm import tqdm
 
 from quadgym.checks import check_count
+from quadgym.envs.gait_templates import GAIT_TEMPLATES
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
@@ -103,6 +106,10 @@ BODY_RANGES = {
 PROPOSALS = "proposals.json"
 #: The folder of a training condition's random guesses of a round (a results store).
 RANDOM = "random"
+#: The folder of a training condition's gait-template solves in round 0 (a results store).
+TEMPLATES = "templates"
+#: The explorers' folders of a training condition's round (results stores).
+EXPLORERS = (RANDOM, TEMPLATES)
 
 
 def _stride_relation():
@@ -232,6 +239,9 @@ class LoopSpec:
         warm: proposals K per condition per round, >= 1.
         random: random guesses N solved at each training condition per round, >= 0 (held-out
             conditions never get any: they judge the proposals alone).
+        templates: gait templates solved at each training condition in round 0 (the first
+            ``templates`` of :func:`quadgym.train.templates.suited_templates`; templates do
+            not change between rounds), 0 .. 6; held-out conditions never get any.
         polish: re-solve the ``polish`` best solves of each condition and round, >= 0, on
             ``polish_intervals`` (>= 2) mesh intervals; held-out conditions re-solve what their
             count to the reference needs too.
@@ -251,6 +261,7 @@ class LoopSpec:
     rounds: int = 3
     warm: int = 5
     random: int = 0
+    templates: int = 0
     polish: int = 1
     polish_intervals: int = POLISH_INTERVALS
     settings: SolverSettings = field(default_factory=SolverSettings)
@@ -269,6 +280,7 @@ class LoopSpec:
             ("rounds", self.rounds, 1),
             ("warm", self.warm, 1),
             ("random", self.random, 0),
+            ("templates", self.templates, 0),
             ("polish", self.polish, 0),
             ("polish_intervals", self.polish_intervals, 2),
             ("seed", self.seed, 0),
@@ -298,6 +310,11 @@ class LoopSpec:
                 f"references must give one J_tot per held-out key {heldout}, got "
                 f"{sorted(self.references)}"
             )
+        if self.templates > len(GAIT_TEMPLATES):
+            raise ValueError(
+                f"templates must be an integer in [0, {len(GAIT_TEMPLATES)}] (the gait "
+                f"templates), got {self.templates}"
+            )
         for key, value in self.references.items():
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ValueError(f"references[{key!r}] must be a J_tot > 0, got {value!r}")
@@ -323,9 +340,9 @@ class LoopSpec:
                 for m, c in items
             ]
 
-        # "random" and "teachers" only where used, so that loop folders written before they
-        # existed resume
-        random = {"random": self.random} if self.random else {}
+        # "random", "templates" and "teachers" only where used, so that loop folders written
+        # before they existed resume
+        explorers = {name: getattr(self, name) for name in EXPLORERS if getattr(self, name)}
         teachers = [str(Path(t).resolve()) for t in self.teachers]
         teachers = {"teachers": teachers} if teachers else {}
         return _plain(
@@ -334,7 +351,7 @@ class LoopSpec:
                 "heldout": pairs(self.heldout),
                 "references": self.references,
                 "warm": self.warm,
-                **random,
+                **explorers,
                 **teachers,
                 "polish": self.polish,
                 "polish_intervals": self.polish_intervals,
@@ -446,21 +463,32 @@ class _Policies:
         return self.loaded[folder]
 
 
-def _random_guesses(
-    spec: LoopSpec, r: int, morphology: Morphology, condition: Condition, store: Path, jobs: int
+def _explore(
+    spec: LoopSpec, r: int, morphology: Morphology, condition: Condition, root: Path, jobs: int
 ) -> tuple[list[SolveRecord], list[SolveRecord]]:
-    """Round ``r``'s :attr:`LoopSpec.random` random guesses at a training condition, solved
-    into ``store`` and their ``polish`` best polished (resumable); their records and
+    """Round ``r``'s explorers at a training condition (resumable): :attr:`LoopSpec.random`
+    random guesses in ``root/random`` and, in round 0, :attr:`LoopSpec.templates` gait
+    templates in ``root/templates``, each store's ``polish`` best polished; their records and
     re-solves."""
-    if not spec.random:
-        return [], []
-    job = spec.job(morphology, condition, store)
-    first = r * spec.random
-    multistart(job, spec.random, first_seed=first, jobs=jobs, progress=False)
-    seeds = range(first, first + spec.random)
-    records = [x for x in ResultStore(store).records() if x.seed in seeds]
-    top = top_polishable(records, spec.polish)
-    return records, list(polish_seeds(job, top, spec.polish_intervals, jobs).values())
+    from quadgym.train.templates import solve_templates
+
+    explored = []  # (job, its records)
+    if spec.random:
+        job = spec.job(morphology, condition, root / RANDOM)
+        first = r * spec.random
+        multistart(job, spec.random, first_seed=first, jobs=jobs, progress=False)
+        seeds = range(first, first + spec.random)
+        explored.append((job, [x for x in ResultStore(job.store).records() if x.seed in seeds]))
+    if spec.templates and r == 0:
+        job = spec.job(morphology, condition, root / TEMPLATES)
+        seeds = solve_templates(job, spec.templates, jobs)
+        explored.append((job, [x for x in ResultStore(job.store).records() if x.seed in seeds]))
+    records, refined = [], []
+    for job, mine in explored:
+        top = top_polishable(mine, spec.polish)
+        records += mine
+        refined += polish_seeds(job, top, spec.polish_intervals, jobs).values()
+    return records, refined
 
 
 def _propose_and_solve(spec: LoopSpec, job: Job, folder: Path, policies, jobs: int) -> dict:
@@ -542,10 +570,10 @@ def training_optima(
             seeds = range(json.loads(path.read_text())["proposals"])
             solves += [(root, x) for x in ResultStore(root).records() if x.seed in seeds]
             polished += [(root, x) for x in ResultStore(root, REFINED).records() if x.seed in seeds]
-            guessed = root / RANDOM
-            if guessed.is_dir():
-                solves += [(guessed, x) for x in ResultStore(guessed).records()]
-                polished += [(guessed, x) for x in ResultStore(guessed, REFINED).records()]
+            for guessed in (root / name for name in EXPLORERS):
+                if guessed.is_dir():
+                    solves += [(guessed, x) for x in ResultStore(guessed).records()]
+                    polished += [(guessed, x) for x in ResultStore(guessed, REFINED).records()]
         top = best([x for _, x in solves], [x for _, x in polished])
         if top is not None:
             root = next(root for root, x in (*polished, *solves) if x is top)
@@ -688,7 +716,7 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
         write_summary(ResultStore(job.store))
     seconds = sum(x.seconds for x in (*records, *refined.values()))
     if not point.heldout:
-        guessed, polished = _random_guesses(spec, r, m, c, Path(job.store) / RANDOM, jobs)
+        guessed, polished = _explore(spec, r, m, c, Path(job.store), jobs)
         seconds += sum(x.seconds for x in (*guessed, *polished))
         top = best([*records, *guessed], [*refined.values(), *polished])
         return _Outcome(None, top.cost_of_transport if top else math.nan, seconds)

@@ -234,23 +234,12 @@ def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None
 
 
 def _templates(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
-    job = speed.jobs["templates"]
     try:
-        from quadgym.train.templates import suited_templates, template_guess
+        from quadgym.train.templates import solve_templates
     except ImportError as err:
         speed.unavailable["templates"] = f"needs the env extra ({err})"
         return
-    names = suited_templates(job.morphology, job.condition)
-    _check(job.store, {**run_description(job), "method": "templates", "templates": names})
-    names = names[: spec.warm]
-    done = ResultStore(job.store).completed()
-    guesses = {
-        i: template_guess(name, job.morphology, job.condition, job.contact_threshold)
-        for i, name in enumerate(names)
-        if i not in done
-    }
-    solve_guesses(job, guesses, jobs)
-    speed.seeds["templates"] = range(len(names))
+    speed.seeds["templates"] = solve_templates(speed.jobs["templates"], spec.warm, jobs)
 
 
 def _polished(job: Job, records: list[SolveRecord], top: int, intervals: int, jobs: int):

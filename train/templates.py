@@ -34,8 +34,11 @@ from __future__ import annotations
 from quadgym.envs.gait_templates import duty_factor, gait_template
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, guess_from_trajectory
+from quadgym.optim.job import Job
+from quadgym.optim.multistart import run_description
+from quadgym.optim.store import ResultStore
 
-__all__ = ["suited_templates", "template_guess"]
+__all__ = ["solve_templates", "suited_templates", "template_guess"]
 
 #: The running templates in order of preference, then the relabelled twins (module docstring).
 _RUNS = ("trot", "transverse_gallop", "bound")
@@ -67,3 +70,26 @@ def suited_templates(morphology: Morphology, condition: Condition) -> list[str]:
     if duty_factor(morphology, condition) > WALKING_DUTY_FACTOR:
         return [*walk, *_RUNS, *_TWINS]
     return [*_RUNS, *walk, *_TWINS]
+
+
+def solve_templates(job: Job, count: int, jobs: int = 1) -> range:
+    """Solve the first ``count`` of :func:`suited_templates` at ``job``'s condition as warm
+    starts into ``job.store`` (seed i: the i-th template), resumably; returns their seeds.
+
+    The store's run description lists every suited template in order, so a store of another
+    template order is refused.
+    """
+    from quadgym.train.compare import solve_guesses
+
+    names = suited_templates(job.morphology, job.condition)
+    description = {**run_description(job), "method": "templates", "templates": names}
+    ResultStore(job.store).check_run(description)
+    names = names[:count]
+    done = ResultStore(job.store).completed()
+    guesses = {
+        i: template_guess(name, job.morphology, job.condition, job.contact_threshold)
+        for i, name in enumerate(names)
+        if i not in done
+    }
+    solve_guesses(job, guesses, jobs)
+    return range(len(names))

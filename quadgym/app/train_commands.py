@@ -178,6 +178,14 @@ def _loop_parser(sub) -> None:
         "conditions get none)",
     )
     p.add_argument(
+        "--templates",
+        type=int,
+        default=0,
+        help="gait templates solved at each training condition in round 0 beside the proposals "
+        "(the first N of singlefoot walk, trot, transverse gallop, bound, pace, rotary gallop, "
+        "the walk after the bound at a running duty factor; their optima teach too), 0-6",
+    )
+    p.add_argument(
         "--polish",
         type=int,
         default=1,
@@ -290,6 +298,7 @@ def _references(text: str, heldout: list) -> list[float]:
 
 def _loop(args) -> int:
     from quadgym.checks import check_count, check_range
+    from quadgym.envs.gait_templates import GAIT_TEMPLATES
     from quadgym.optim.sweep import parse_list
     from quadgym.train.clone import CloneSettings
     from quadgym.train.loop import (
@@ -304,6 +313,7 @@ def _loop(args) -> int:
         ("--rounds", args.rounds, 1),
         ("--warm", args.warm, 1),
         ("--random", args.random, 0),
+        ("--templates", args.templates, 0),
         ("--polish", args.polish, 0),
         ("--polish-mesh", args.polish_mesh, 2),
         ("--train-morphologies", args.train_morphologies, 1),
@@ -311,6 +321,8 @@ def _loop(args) -> int:
         ("--jobs", args.jobs, 1),
     ):
         check_count(flag, value, low)
+    if args.templates > len(GAIT_TEMPLATES):
+        raise ValueError(f"--templates must be at most {len(GAIT_TEMPLATES)}, got {args.templates}")
     speeds = parse_list("--train-speeds", args.train_speeds)
     scales = parse_list("--train-stride-scales", args.train_stride_scales)
     for scale in scales:
@@ -330,6 +342,7 @@ def _loop(args) -> int:
         rounds=args.rounds,
         warm=args.warm,
         random=args.random,
+        templates=args.templates,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
         clone=CloneSettings(
