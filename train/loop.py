@@ -635,18 +635,30 @@ def _clone_next(spec: LoopSpec, out: Path, r: int, config, optima, teachers) -> 
 
 
 def _figure(rows: list[LoopRow], path: Path) -> None:
-    """Relative gap and solves to within 1 % against the round, a line per held-out key."""
+    """Relative gap and solves to within 1 % against the round, a line per held-out key; a
+    round whose proposals never came within 1 % is a cross on a "never" row above the rest.
+    The solves' lines are set a little apart along the round axis, so that equal counts stay
+    visible."""
     import matplotlib.pyplot as plt
 
+    counts = [row.guesses_to_reference for row in rows]
+    never = max((c for c in counts if math.isfinite(c)), default=0) + 1
     fig, (gaps, solves) = plt.subplots(1, 2, figsize=(11, 4.2), sharex=True)
-    for key in dict.fromkeys(row.condition for row in rows):
+    keys = list(dict.fromkeys(row.condition for row in rows))
+    for i, key in enumerate(keys):
         mine = [row for row in rows if row.condition == key]
         rounds = [row.round for row in mine]
-        gaps.plot(rounds, [row.relative_gap for row in mine], "o-", ms=4, label=key)
-        solves.plot(rounds, [row.guesses_to_reference for row in mine], "o-", ms=4, label=key)
+        (line,) = gaps.plot(rounds, [row.relative_gap for row in mine], "o-", ms=4, label=key)
+        count = [row.guesses_to_reference for row in mine]
+        shifted = [r + 0.03 * (i - (len(keys) - 1) / 2) for r in rounds]
+        solves.plot(shifted, count, "o-", ms=4, color=line.get_color(), label=key)
+        missed = [r for r, c in zip(shifted, count, strict=True) if not math.isfinite(c)]
+        solves.plot(missed, [never] * len(missed), "x", ms=7, color=line.get_color())
     gaps.axhline(0.01, color="grey", ls=":", lw=1, label="within 1 %")
     gaps.set(xlabel="round", ylabel="relative gap to the reference J_tot")
-    solves.set(xlabel="round", ylabel="solves to within 1 % of the reference")
+    solves.set(xlabel="round", ylabel="solves to within 1 % of the reference (x: never)")
+    ticks = [t for t in range(1, int(never)) if t == 1 or t % max(1, int(never) // 5) == 0]
+    solves.set_yticks([*ticks, never], [*map(str, ticks), "never"])
     gaps.xaxis.get_major_locator().set_params(integer=True)
     gaps.legend(fontsize=7)
     fig.suptitle("Held-out conditions: best polished warm J_tot against the reference")
