@@ -8,7 +8,13 @@ valid solutions are re-solved on ``intervals`` (:data:`POLISH_INTERVALS`) with
 default the intervals go where the coarse solve's discretisation error is (``mesh="error"``)
 and the re-solve starts from the multipliers stored with the coarse solve
 (:mod:`quadgym.optim.multipliers`). Solves that fail only the mesh-error check are polished
-too (:func:`polishable`).
+too (:func:`polishable`), and so are solves cheaper than all of those that fail only checks
+that a re-solve cures (:func:`curable`; :func:`top_polishable`): at the multistart's
+weights a solve can end with a relaxed condition a little outside its tolerance on a stride
+cheaper than every valid one (measured: all five proposals of a policy at m'_F 0.57,
+l'_H 1.06, l'_F 0.74, U'_H 1.8 ended at J_tot 0.5157-0.5184 failing only Eq 7, by
+1.2-1.3e-3; the best, re-solved and tightened, became a valid trot at 0.52455, the lowest
+polished optimum known there, from 50 random guesses).
 
 A re-solve that fails only the relaxed complementarity checks (Eq 7, 8 or 10, which the NLP
 holds through the slacks of Eq 22-24) is solved again on its mesh with the relaxation weights
@@ -26,6 +32,7 @@ its stored re-solve (:func:`needs_polishing`).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 
@@ -49,6 +56,8 @@ __all__ = [
     "polish",
     "polish_jobs",
     "polish_seeds",
+    "polishable",
+    "curable",
     "run_polish",
     "top_polishable",
 ]
@@ -261,6 +270,12 @@ def polishable(record: SolveRecord) -> bool:
     return record.valid or _only(("mesh_error",), record.validity.reasons)
 
 
+def curable(record: SolveRecord) -> bool:
+    """Valid, or failing only checks that :func:`run_polish` cures: the discretisation error
+    (by refinement), the relaxed conditions (Eq 7, 8, 10) and Eq 21 (by tightening)."""
+    return record.valid or _only(("mesh_error", *_CURABLE_CHECKS), record.validity.reasons)
+
+
 def _top_seeds(template: Job, top: int) -> list[int]:
     """Seeds of the ``top`` polishable solves of lowest J_tot in ``template.store``."""
     if not (isinstance(top, int) and top >= 0):
@@ -269,9 +284,14 @@ def _top_seeds(template: Job, top: int) -> list[int]:
 
 
 def top_polishable(records: list[SolveRecord], top: int) -> list[int]:
-    """Seeds of the ``top`` :func:`polishable` ``records`` of lowest J_tot (ties: seed order)."""
-    candidates = sorted(filter(polishable, records), key=_cost)
-    return [r.seed for r in candidates[:top]]
+    """Seeds of the ``top`` :func:`polishable` ``records`` of lowest J_tot, and of at most
+    ``top`` others, :func:`curable`, of lower J_tot than all of those (all curable ones when
+    none is polishable), lowest J_tot first (ties: seed order). The second kind never takes
+    the place of the first."""
+    first = sorted(filter(polishable, records), key=_cost)[:top]
+    bound = min(map(_cost, first), default=math.inf)
+    cheaper = (r for r in records if curable(r) and not polishable(r) and _cost(r) < bound)
+    return [r.seed for r in sorted([*first, *sorted(cheaper, key=_cost)[:top]], key=_cost)]
 
 
 def _cost(record: SolveRecord) -> float:

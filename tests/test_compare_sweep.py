@@ -202,10 +202,31 @@ def test_a_study_of_other_settings_is_refused(run, tmp_path):
     assert reuse_study(study, "malinois/U9.000_c1D3.0e-03", job, range(2), 8) == 0
 
 
+def test_the_count_also_checks_the_solves_polishing_takes_below_every_valid_one():
+    reach = ["reach 1.25e-03 > 1e-03"]
+    records = [
+        solve_record(0, 0.50, seconds=1.0),
+        solve_record(1, 0.47, valid=False, reasons=reach, seconds=2.0),  # below seed 0
+        solve_record(2, 0.48, valid=False, reasons=["mesh_error 2e-03 > 1e-03"], seconds=3.0),
+        solve_record(3, 0.46, valid=False, reasons=[*reach, "constraint 1e-02 > 1e-05"]),
+        solve_record(4, 0.49, seconds=4.0),  # above seed 2, polishable: not a new best
+    ]
+    polished = {0: solve_record(0, 0.49, refined_from=0.5)}
+    assert next_to_polish(records, polished, 0.47) == 1
+    polished[1] = solve_record(1, 0.49, valid=False, reasons=reach, refined_from=0.47)
+    assert next_to_polish(records, polished, 0.47) == 2  # seed 3 fails what no re-solve cures
+    polished[2] = solve_record(2, 0.474, refined_from=0.48)
+    cells = method_at_speed(records, polished, 0.47)
+    assert (cells.guesses_to_reference, cells.seconds_to_reference) == (3.0, 6.0)
+    polished[1] = solve_record(1, 0.4705, refined_from=0.47)
+    cells = method_at_speed(records, polished, 0.4705)
+    assert (cells.guesses_to_reference, cells.seconds_to_reference) == (2.0, 3.0)
+
+
 def test_solves_count_until_the_best_so_far_polished_is_within_one_percent():
     records = [
         solve_record(0, 0.50, seconds=1.0),
-        solve_record(1, 0.45, valid=False, seconds=2.0),
+        solve_record(1, 0.45, valid=False, reasons=["solver: Infeasible"], seconds=2.0),
         solve_record(2, 0.42, seconds=3.0),
         solve_record(3, 0.43, seconds=4.0),  # no better than seed 2: never polished
         solve_record(4, 0.40, seconds=5.0),

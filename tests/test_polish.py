@@ -9,7 +9,14 @@ from solve_records import solve_record
 
 from quadgym import Condition, Morphology
 from quadgym.optim.job import Job
-from quadgym.optim.polish import REFINED, needs_polishing, polish_seeds, polishable
+from quadgym.optim.polish import (
+    REFINED,
+    curable,
+    needs_polishing,
+    polish_seeds,
+    polishable,
+    top_polishable,
+)
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solution_file import read_metadata
 from quadgym.optim.solve import tighten
@@ -29,6 +36,25 @@ def test_valid_solves_and_those_failing_only_the_mesh_error_are_polished():
     assert not polishable(
         _record(False, ["mesh_error 6.18e-01 > 1e-03", "constraint 9.20e+00 > 1e-05"])
     )
+
+
+def test_solves_failing_only_what_a_re_solve_cures_are_polished_below_every_polishable_one():
+    reach = ["reach 1.25e-03 > 1e-03"]
+    assert curable(_record(False, [*reach, "pq 1.3e-03 > 1e-03", "mesh_error 2e-03 > 1e-03"]))
+    assert not curable(_record(False, [*reach, "solver: Maximum_Iterations_Exceeded"]))
+    records = [
+        solve_record(0, 0.50),
+        solve_record(1, 0.52, valid=False, reasons=["mesh_error 2e-03 > 1e-03"]),
+        solve_record(2, 0.47, valid=False, reasons=reach),
+        solve_record(3, 0.49, valid=False, reasons=["order 3e-03 > 1e-03"]),
+        solve_record(4, 0.51, valid=False, reasons=reach),  # above seed 0: not taken
+        solve_record(5, 0.40, valid=False, reasons=["constraint 1e-02 > 1e-05"]),
+        solve_record(6, 0.48, valid=False, reasons=["ventral 2e-03 > 1e-03"]),
+    ]
+    assert top_polishable(records, 2) == [2, 6, 0, 1]  # never in place of seeds 0 and 1
+    assert top_polishable(records, 1) == [2, 0]
+    assert top_polishable(records, 0) == []
+    assert top_polishable(records[2:], 2) == [2, 6]  # no polishable one: the cheapest curable
 
 
 def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_intervals(monkeypatch):

@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.optim.record import SolveRecord
-from quadgym.train.compare import WITHIN, anytime, write_table
+from quadgym.optim.polish import top_polishable
+from quadgym.train.compare import WITHIN, write_table
 
 __all__ = [
     "METHODS",
@@ -89,12 +90,10 @@ def _reach(records: list[SolveRecord], refined: dict[int, SolveRecord], referenc
     """(guesses, seconds, seed): where the method reached the reference (module docstring),
     or (NaN, NaN, the seed whose re-solve is needed to tell; None if none is)."""
     ordered = sorted(records, key=lambda r: r.seed)
-    running, seconds = anytime(ordered)
-    previous = math.inf
+    seconds = np.cumsum([r.seconds for r in ordered])
     for i, record in enumerate(ordered):
-        if running[i] >= previous:
-            continue
-        previous = running[i]  # record i is the new best valid solve
+        if record.seed not in top_polishable(ordered[: i + 1], 1):
+            continue  # not a solve that polishing would take after the first i + 1
         if record.seed not in refined:
             return math.nan, math.nan, record.seed
         polished = refined[record.seed]
