@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from quadgym.optim.record import SolveRecord
 from quadgym.optim.polish import top_polishable
+from quadgym.optim.record import SolveRecord
 from quadgym.train.compare import WITHIN, write_table
 
 __all__ = [
