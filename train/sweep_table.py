@@ -4,10 +4,12 @@ One row per speed: the reference J_tot (Eq 19: the lowest of every method's vali
 the polishing mesh), then for each method (:data:`METHODS`), its columns prefixed by the
 method's name (:data:`METHOD_COLUMNS`, docs/names.md), and the policy's own cost of transport
 in simulation. ``<method>_guesses_to_reference`` counts the solves, in the method's order,
-until its best valid solve so far on the multistart mesh, re-solved on the polishing mesh, is
-within :data:`~quadgym.train.compare.WITHIN` (1 %) of the reference: the solves a user of the
-method runs before polishing its best gives the reference's optimum; ``_seconds_to_reference``
-sums their solve times [s]. Both are NaN where the method never came that close.
+until one that polishing would take among the solves so far (the best polishable one, or a
+cheaper one failing only what a re-solve cures: :func:`quadgym.optim.polish.top_polishable`
+with ``top`` 1), re-solved on the polishing mesh, is valid and within
+:data:`~quadgym.train.compare.WITHIN` (1 %) of the reference: the solves a user of the method
+runs before polishing its best gives the reference's optimum; ``_seconds_to_reference`` sums
+their solve times [s]. Both are NaN where the method never came that close.
 """
 
 from __future__ import annotations
