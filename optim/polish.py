@@ -9,12 +9,12 @@ default the intervals go where the coarse solve's discretisation error is (``mes
 and the re-solve starts from the multipliers stored with the coarse solve
 (:mod:`quadgym.optim.multipliers`). Solves that fail only the mesh-error check are polished
 too (:func:`polishable`), and so are solves cheaper than all of those that fail only checks
-that a re-solve cures (:func:`curable`; :func:`top_polishable`): at the multistart's
-weights a solve can end with a relaxed condition a little outside its tolerance on a stride
-cheaper than every valid one (measured: all five proposals of a policy at m'_F 0.57,
-l'_H 1.06, l'_F 0.74, U'_H 1.8 ended at J_tot 0.5157-0.5184 failing only Eq 7, by
-1.2-1.3e-3; the best, re-solved and tightened, became a valid trot at 0.52455, the lowest
-polished optimum known there, from 50 random guesses).
+that a re-solve cures, and those by a small factor (:func:`curable`;
+:func:`top_polishable`): at the multistart's weights a solve can end with a relaxed
+condition a little outside its tolerance on a stride cheaper than every valid one (measured:
+all five proposals of a policy at m'_F 0.57, l'_H 1.06, l'_F 0.74, U'_H 1.8 ended at J_tot
+0.5157-0.5184 failing only Eq 7, by 1.2-1.3e-3; the best, re-solved and tightened, became a
+valid trot at 0.52455, the lowest polished optimum known there, from 50 random guesses).
 
 A re-solve that fails only the relaxed complementarity checks (Eq 7, 8 or 10, which the NLP
 holds through the slacks of Eq 22-24) is solved again on its mesh with the relaxation weights
@@ -49,6 +49,7 @@ from quadgym.optim.validate import validate
 
 __all__ = [
     "COMPLEMENTARITY_TOLERANCE",
+    "CURABLE_EXCESS",
     "POLISH_INTERVALS",
     "PolishJob",
     "TIGHTENING",
@@ -93,6 +94,14 @@ _RELAXED_CHECKS = ("reach", "order", "ventral")
 
 #: The checks whose failure polishing re-solves on the same mesh: the relaxed ones and Eq 21.
 _CURABLE_CHECKS = (*_RELAXED_CHECKS, "pq")
+
+#: How far past its tolerance a multistart solve may fail the checks that a re-solve cures for
+#: polishing to take it below every valid solve (:func:`curable`), as a factor on the
+#: tolerance. Measured on the 18 such solves of a Malinois comparison over 11 speeds
+#: (U'_H 1.8-2.8), all re-solved: the 11 failing Eq 7 alone, by 1.05-2.3 times its tolerance,
+#: became valid (c_3 x 1-2); the 7 failing Eq 7 and Eq 10 by 137-371 times stayed invalid at
+#: c_3 x 8, at J_tot 3.3-3.8.
+CURABLE_EXCESS = 10.0
 
 
 @dataclass(frozen=True)
@@ -271,9 +280,20 @@ def polishable(record: SolveRecord) -> bool:
 
 
 def curable(record: SolveRecord) -> bool:
-    """Valid, or failing only checks that :func:`run_polish` cures: the discretisation error
-    (by refinement), the relaxed conditions (Eq 7, 8, 10) and Eq 21 (by tightening)."""
-    return record.valid or _only(("mesh_error", *_CURABLE_CHECKS), record.validity.reasons)
+    """Valid, or failing only checks that :func:`run_polish` cures, the discretisation error
+    (by refinement), the relaxed conditions (Eq 7, 8, 10) and Eq 21 (by tightening), each by
+    at most :data:`CURABLE_EXCESS` times its tolerance."""
+    reasons = record.validity.reasons
+    return record.valid or (
+        _only(("mesh_error", *_CURABLE_CHECKS), reasons)
+        and all(_excess(r) <= CURABLE_EXCESS for r in reasons)
+    )
+
+
+def _excess(reason: str) -> float:
+    """A failed check's figure over its tolerance ("reach 1.15e-03 > 1e-03": 1.15)."""
+    _, value, _, tolerance = reason.split()
+    return float(value) / float(tolerance) if float(tolerance) > 0.0 else math.inf
 
 
 def _top_seeds(template: Job, top: int) -> list[int]:

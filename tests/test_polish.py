@@ -42,6 +42,8 @@ def test_solves_failing_only_what_a_re_solve_cures_are_polished_below_every_poli
     reach = ["reach 1.25e-03 > 1e-03"]
     assert curable(_record(False, [*reach, "pq 1.3e-03 > 1e-03", "mesh_error 2e-03 > 1e-03"]))
     assert not curable(_record(False, [*reach, "solver: Maximum_Iterations_Exceeded"]))
+    assert not curable(_record(False, ["reach 1.55e-01 > 1e-03", "ventral 1.78e-01 > 1e-03"]))
+    assert curable(_record(False, ["reach 1.00e-02 > 1e-03"]))  # CURABLE_EXCESS x the tolerance
     records = [
         solve_record(0, 0.50),
         solve_record(1, 0.52, valid=False, reasons=["mesh_error 2e-03 > 1e-03"]),
@@ -50,6 +52,7 @@ def test_solves_failing_only_what_a_re_solve_cures_are_polished_below_every_poli
         solve_record(4, 0.51, valid=False, reasons=reach),  # above seed 0: not taken
         solve_record(5, 0.40, valid=False, reasons=["constraint 1e-02 > 1e-05"]),
         solve_record(6, 0.48, valid=False, reasons=["ventral 2e-03 > 1e-03"]),
+        solve_record(7, 0.30, valid=False, reasons=["reach 1.5e-01 > 1e-03"]),  # far past it
     ]
     assert top_polishable(records, 2) == [2, 6, 0, 1]  # never in place of seeds 0 and 1
     assert top_polishable(records, 1) == [2, 0]
