@@ -9,7 +9,7 @@ default the intervals go where the coarse solve's discretisation error is (``mes
 and the re-solve starts from the multipliers stored with the coarse solve
 (:mod:`quadgym.optim.multipliers`). Solves that fail only the mesh-error check are polished
 too (:func:`polishable`), and so are solves cheaper than all of those that fail only checks
-that a re-solve cures, and those by a small factor (:func:`curable`;
+a re-solve cures, each by a small factor of its tolerance (:func:`curable`;
 :func:`top_polishable`): at the multistart's weights a solve can end with a relaxed
 condition a little outside its tolerance on a stride cheaper than every valid one (measured:
 all five proposals of a policy at m'_F 0.57, l'_H 1.06, l'_F 0.74, U'_H 1.8 ended at J_tot
