@@ -53,12 +53,12 @@ __all__ = [
     "POLISH_INTERVALS",
     "PolishJob",
     "TIGHTENING",
+    "curable",
     "needs_polishing",
     "polish",
     "polish_jobs",
     "polish_seeds",
     "polishable",
-    "curable",
     "run_polish",
     "top_polishable",
 ]
