@@ -6,8 +6,7 @@ leg rules step by step (``cimport``): :class:`LegRules` with its state and const
 
 cdef class LegRules:
     cdef object model, data, _args
-    cdef const void* _model  # the mjModel and mjData of ``model`` and ``data``
-    cdef void* _data
+    cdef object _forward_skip, _runge_kutta, _mj_step, _fwd_position, _fwd_velocity
     cdef double[::1] _qpos, _qvel, _act, _ctrl, _ten_length, _ten_velocity
     cdef double[:, ::1] _mocap
     cdef double body_length, period, weight, dt, force_rate_coefficient

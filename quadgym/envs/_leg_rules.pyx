@@ -16,42 +16,9 @@ MuJoCo's (m, s, N) are named.
 """
 
 from libc.math cimport cos, sin, sqrt, fabs, isfinite, isnan, INFINITY, M_PI
-from libc.stdint cimport uintptr_t
-
-import ctypes
-import os
 
 import mujoco
 import numpy as np
-
-
-def _mujoco_library():
-    """The MuJoCo library that the ``mujoco`` bindings load, by its file in their package: the
-    same file, so the same loaded instance."""
-    folder, version = os.path.dirname(mujoco.__file__), mujoco.__version__
-    for name in (f"libmujoco.so.{version}", f"libmujoco.{version}.dylib", "mujoco.dll"):
-        if os.path.exists(os.path.join(folder, name)):
-            return ctypes.CDLL(os.path.join(folder, name))
-    raise ImportError(f"no MuJoCo library of mujoco {version} in {folder}")
-
-
-_LIBRARY = _mujoco_library()
-
-
-cdef uintptr_t _address(str function):
-    return ctypes.cast(getattr(_LIBRARY, function), ctypes.c_void_p).value
-
-
-#: The MuJoCo C functions an env step calls, called directly rather than through the Python
-#: bindings (whose argument conversion cost as much as the small model's physics).
-ctypedef void (*_Stage)(const void* m, void* d) noexcept nogil
-cdef _Stage _mj_step = <_Stage>_address("mj_step")
-cdef _Stage _mj_fwdPosition = <_Stage>_address("mj_fwdPosition")
-cdef _Stage _mj_fwdVelocity = <_Stage>_address("mj_fwdVelocity")
-cdef void (*_mj_forwardSkip)(const void* m, void* d, int skipstage, int skipsensor) noexcept nogil
-_mj_forwardSkip = <void (*)(const void*, void*, int, int) noexcept nogil>_address("mj_forwardSkip")
-cdef void (*_mj_RungeKutta)(const void* m, void* d, int n) noexcept nogil
-_mj_RungeKutta = <void (*)(const void*, void*, int) noexcept nogil>_address("mj_RungeKutta")
 
 #: mj_forwardSkip's skip stage to recompute everything, or only actuation and acceleration.
 cdef int _FROM_POSITION = int(mujoco.mjtStage.mjSTAGE_NONE)
@@ -129,7 +96,9 @@ cdef class LegRules:
             max_force, max_touchdown_offset, max_pitch, contact_threshold, min_swing, offset,
             max_length, standing_force, obs_low, obs_high,
         )
-        self._model, self._data = <const void*><uintptr_t>model._address, <void*><uintptr_t>data._address
+        self._forward_skip, self._runge_kutta = mujoco.mj_forwardSkip, mujoco.mj_RungeKutta
+        self._mj_step = mujoco.mj_step
+        self._fwd_position, self._fwd_velocity = mujoco.mj_fwdPosition, mujoco.mj_fwdVelocity
         self._qpos, self._qvel, self._act, self._ctrl = data.qpos, data.qvel, data.act, data.ctrl
         self._ten_length, self._ten_velocity = data.ten_length, data.ten_velocity
         self._mocap = data.mocap_pos
@@ -400,26 +369,26 @@ cdef class LegRules:
         velocity stages too when the feet moved or the step is re-run; every env step ends by
         computing those two stages (for the tendon lengths and rates), as reset does.
         """
-        cdef int i, k
+        cdef int i
         cdef bint over
         cdef double weight = self.weight
         cdef double qpos[3]
         cdef double qvel[3]
         for i in range(3):
             qpos[i], qvel[i] = self._qpos[i], self._qvel[i]
-        data = self.data
+        model, data = self.model, self.data
         saved_time = data.time
         stage = _FROM_POSITION if moved else _FROM_ACTUATION
         while True:
             for i in range(4):
                 self._act[i] = start[i] * weight
                 self._ctrl[i] = (target[i] * weight - start[i] * weight) * self._inverse_dt
-            _mj_forwardSkip(self._model, self._data, stage, 0)  # skips the stages up to ``stage``
-            _mj_RungeKutta(self._model, self._data, 4)
-            for k in range(self.frame_skip - 1):
-                _mj_step(self._model, self._data)
-            _mj_fwdPosition(self._model, self._data)  # tendon lengths ...
-            _mj_fwdVelocity(self._model, self._data)  # ... and rates at the new state
+            self._forward_skip(model, data, stage, 0)  # skips the stages up to ``stage``
+            self._runge_kutta(model, data, 4)
+            if self.frame_skip > 1:
+                self._mj_step(model, data, nstep=self.frame_skip - 1)
+            self._fwd_position(model, data)  # tendon lengths ...
+            self._fwd_velocity(model, data)  # ... and rates at the new state
             # rule 3: the loaded legs that end the step longer than l'_max
             over = False
             for i in range(4):
