@@ -34,6 +34,7 @@ from quadgym.checks import check_range
 from quadgym.trajectory import LIMBS, Trajectory
 
 __all__ = [
+    "GAIT_CLASSES",
     "GaitSummary",
     "PhaseLags",
     "analyse_gait",
@@ -66,6 +67,8 @@ _CLASS_NAMES = (
     "diagonal-sequence lateral couplets",
     "pace",
 )
+#: Every class :func:`classify_gait` gives.
+GAIT_CLASSES = (*dict.fromkeys(_CLASS_NAMES), "asymmetric")
 
 #: Column order that relabels LF as RF and RF as LF.
 _SWAP_FORELIMBS = (0, 1, 3, 2)

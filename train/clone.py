@@ -30,6 +30,13 @@ walk. Cloning puts the optimiser's answers into the policy instead:
 
 A policy cloned from a study's conditions is judged at conditions it did not see: clone from
 some speeds of a sweep and compare at others (``quadgym clone --speeds``).
+
+A clone of the optima proposes the gait of the optima, and where neighbouring optima are
+different gaits, a pattern between them. A clone of one gait class (``quadgym clone --gait
+asymmetric``: at each condition the best valid solve of that class, by its stored gait
+readout) proposes that family's best patterns instead, e.g. the asymmetric local optima
+above U'_H 2 beside the trots that are the optima there; the two propose together in
+``quadgym compare --policy FIRST SECOND`` (:func:`quadgym.train.compare.proposer_warm_starts`).
 """
 
 from __future__ import annotations
@@ -42,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.checks import check_count
-from quadgym.gait import mechanics, phase_lags
+from quadgym.gait import GAIT_CLASSES, mechanics, phase_lags
 from quadgym.optim.polish import REFINED
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_trajectory
@@ -106,7 +113,7 @@ def _close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=0.0, abs_tol=1e-6)
 
 
-def demonstrations(sources, speeds=None, threshold: float = 0.01):
+def demonstrations(sources, speeds=None, threshold: float = 0.01, gait: str | None = None):
     """The optima of stored studies as :class:`Demonstration` objects, one per condition,
     sorted by speed.
 
@@ -123,6 +130,10 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01):
               ``refined``): its pseudo-global optimum.
         speeds: only the conditions at these U'_H (None: every condition).
         threshold: contact threshold of the pattern's footfalls [m g].
+        gait: only solves of this gait class (one of :data:`quadgym.gait.GAIT_CLASSES`, by the
+            gait readout stored with each solve), e.g. ``"asymmetric"``: each condition's best
+            optimum of that class, to clone a proposer of one gait family; None: any class.
+            Not for ``quadgym loop`` folders.
 
     Where several stores hold the same problem (one body and condition: the methods of a
     comparison, or the same condition in two studies), the demonstration is their best: the
@@ -130,22 +141,27 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01):
     of lowest J_tot (the rule of :func:`quadgym.optim.record.best`).
 
     Raises:
-        ValueError: if a source is none of these or holds no valid optimum, or a wanted speed
-            has no valid optimum.
+        ValueError: if a source is none of these or holds no valid optimum (of class ``gait``),
+            a wanted speed has none, or ``gait`` is no class.
     """
+    if gait is not None and gait not in GAIT_CLASSES:
+        raise ValueError(f"gait must be one of {GAIT_CLASSES} or None, got {gait!r}")
     sources = [sources] if isinstance(sources, str | Path) else list(sources)
     found = []
+    of_class = "" if gait is None else f" of gait class {gait!r}"
     for source in sources:
-        optima = _optima(Path(source))
+        optima = _optima(Path(source), gait)
         if not optima:
-            raise ValueError(f"study {source} holds no valid optimum")
+            raise ValueError(f"study {source} holds no valid optimum{of_class}")
         found += [demonstration_from_record(root, rec, key, threshold) for key, root, rec in optima]
     found = best_per_problem(found)
     if speeds is not None:
         found = [d for d in found if any(_close(d.speed, s) for s in speeds)]
         missing = [s for s in speeds if not any(_close(d.speed, s) for d in found)]
         if missing:
-            raise ValueError(f"studies {sources} have no valid optimum at speeds {missing}")
+            raise ValueError(
+                f"studies {sources} have no valid optimum{of_class} at speeds {missing}"
+            )
     return sorted(found, key=lambda d: d.speed)
 
 
@@ -161,10 +177,13 @@ def best_per_problem(demos: list[Demonstration]) -> list[Demonstration]:
     ]
 
 
-def _optima(source: Path) -> list:
-    """(key, store, record) of each store's optimum in ``source`` (see :func:`demonstrations`);
-    stores without a valid solve are left out."""
+def _optima(source: Path, gait: str | None = None) -> list:
+    """(key, store, record) of each store's optimum in ``source`` (see :func:`demonstrations`),
+    among its solves of class ``gait`` if given; stores without such a valid solve are left
+    out."""
     if (source / "loop.json").is_file():
+        if gait is not None:
+            raise ValueError(f"{source} is a loop folder: gait applies to stores and studies")
         from quadgym.train.loop import training_optima
 
         return training_optima(source)
@@ -179,9 +198,14 @@ def _optima(source: Path) -> list:
             f"folder ({CONDITIONS}/**/run.json), a `quadgym loop` folder (loop.json) or a "
             "results store (run.json)"
         )
+
+    def of_class(records):
+        return [r for r in records if gait is None or (r.gait is not None and r.gait.gait == gait)]
+
     optima = []
     for key, root in zip(keys, roots, strict=True):
-        optimum = best(ResultStore(root).records(), ResultStore(root, REFINED).records())
+        solves, refined = ResultStore(root).records(), ResultStore(root, REFINED).records()
+        optimum = best(of_class(solves), of_class(refined))
         if optimum is not None:
             optima.append((key, root, optimum))
     return optima

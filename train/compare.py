@@ -19,7 +19,7 @@ from __future__ import annotations
 import csv
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -45,7 +45,9 @@ __all__ = [
     "anytime",
     "compare",
     "compare_warm_starts",
+    "policy_folders",
     "policy_warm_starts",
+    "proposer_warm_starts",
     "solve_guesses",
     "write_table",
 ]
@@ -295,7 +297,8 @@ class Comparison:
 
     Attributes:
         results: random multistart's and the policy's warm starts' rows (comparison.csv).
-        policy: the policy folder that proposed the warm starts.
+        policy: the policy folder that proposed the warm starts (the first, where several
+            proposed together: :func:`proposer_warm_starts`).
         policy_cost_of_transport, policy_gait: the policy's mean actions in simulation at the
             condition (J_tot of its stride, Eq 19; gait class); NaN and "none" if the mean-action
             rollout completed no stride.
@@ -319,7 +322,7 @@ def compare_warm_starts(
     morphology: Morphology | str = "labrador",
     condition: Condition | None = None,
     *,
-    policy: str | Path | None = None,
+    policy: str | Path | Sequence[str | Path] | None = None,
     random: int = 50,
     warm: int = 5,
     polish: int = 3,
@@ -341,7 +344,8 @@ def compare_warm_starts(
         morphology: a :class:`Morphology` or the name of a Table 2 preset.
         condition: the condition; default: the preset's measured one (required with a custom
             ``Morphology``).
-        policy: a trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default:
+        policy: a trained policy folder (policy.zip, vecnormalize.pkl, config.yml), or several
+            proposing together (:func:`proposer_warm_starts`); default:
             :func:`quadgym.train.policies.default_policy` (the preset's shipped policy where it
             was trained at the condition, else the shipped general proposer).
         random, warm: random guesses N >= 1 and warm starts K >= 1.
@@ -367,8 +371,8 @@ def compare_warm_starts(
         morphology, condition, Path(out) / "random", settings, tolerances, contact_threshold
     )
     morphology, condition = template.morphology, template.condition
-    folder = Path(policy) if policy is not None else default_policy(morphology, condition)
-    policy_starts = policy_warm_starts(folder, morphology, condition, warm)
+    folders = policy_folders(policy) or (default_policy(morphology, condition),)
+    policy_starts = proposer_warm_starts(folders, morphology, condition, warm)
     results = compare(
         template,
         policy_starts.proposals,
@@ -382,7 +386,7 @@ def compare_warm_starts(
     )
     return Comparison(
         results,
-        folder,
+        folders[0],
         policy_starts.policy_cost_of_transport,
         policy_starts.policy_gait,
         sorted(p.rollout.gait for p in policy_starts.proposals),
@@ -482,3 +486,61 @@ def policy_warm_starts(
         mean_actions[0].cost_of_transport if mean_actions else math.nan,
         mean_actions[0].gait if mean_actions else "none",
     )
+
+
+def policy_folders(policy: str | Path | Sequence[str | Path] | None) -> tuple[Path, ...]:
+    """``policy`` as a tuple of folders: one folder, several, or none (None: the default)."""
+    if policy is None:
+        return ()
+    if isinstance(policy, str | Path):
+        return (Path(policy),)
+    return tuple(Path(p) for p in policy)
+
+
+def proposer_warm_starts(
+    folders: Sequence[str | Path],
+    morphology: Morphology,
+    condition: Condition,
+    count: int,
+    load: Callable | None = None,
+) -> PolicyWarmStarts:
+    """``count`` warm starts of one policy, or of several proposing together.
+
+    The first policy's ``count`` proposals (:func:`policy_warm_starts`), of which the last
+    give way to each further policy's first proposal (its mean pattern at the condition), in
+    the order given. A policy cloned from one gait family's optima (``quadgym clone --gait
+    asymmetric``) beside one cloned from the optima themselves so proposes that family's
+    pattern as well as the optima's, where the first alone interpolates between the optima's
+    gaits. A further policy that does not apply at the condition (outside its trained
+    ranges, or no usable stride there) leaves its slot to the first. The cost of transport
+    and gait in simulation are the first policy's.
+
+    Args:
+        folders: policy folders, at least one and at most ``count``.
+        morphology, condition: the problem.
+        count: proposals wanted.
+        load: folder -> what :func:`quadgym.train.ppo.load_policy` returns for it (e.g. a cache
+            across conditions); None: load each folder.
+
+    Raises:
+        ValueError: for no folders or more than ``count``, a folder that is no policy folder,
+            or where the first policy does not apply (as :func:`policy_warm_starts`).
+    """
+    from quadgym.train.ppo import load_policy
+
+    folders = [Path(f) for f in folders]
+    if not 1 <= len(folders) <= count:
+        raise ValueError(
+            f"folders must name 1 to count = {count} policies (one slot each), got {len(folders)}"
+        )
+    load = load or load_policy
+    first = policy_warm_starts(folders[0], morphology, condition, count, load(folders[0]))
+    others = []
+    for folder in folders[1:]:
+        loaded = load(folder)
+        try:
+            starts = policy_warm_starts(folder, morphology, condition, 1, loaded)
+        except ValueError:
+            continue
+        others.append(starts.proposals[0])
+    return replace(first, proposals=first.proposals[: count - len(others)] + others)

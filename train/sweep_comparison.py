@@ -6,7 +6,8 @@ solves per speed (:data:`~quadgym.train.sweep_table.METHODS`):
 - ``random``: N seeded random guesses (the paper's method, the reference side), and
   ``random_k``: its first K seeds;
 - ``policy``: K proposals of a trained policy (:func:`~quadgym.train.compare.
-  policy_warm_starts`), where one applies: a speed outside a speed-conditioned policy's range,
+  policy_warm_starts`), or of several proposing together (:func:`~quadgym.train.compare.
+  proposer_warm_starts`), where one applies: a speed outside a speed-conditioned policy's range,
   a preset without a shipped policy or a policy that completes no stride there is reported as
   not available;
 - ``continuation``: each speed warm-started from the best polished optima of its neighbours
@@ -56,7 +57,7 @@ from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import solve_guesses
+from quadgym.train.compare import policy_folders, solve_guesses
 from quadgym.train.continuation import (
     continuation_guess,
     continuation_seeds,
@@ -89,18 +90,25 @@ class SweepComparisonSpec:
             (``sweep.guesses``, seeds 0 ..), polishing count and mesh, solver settings,
             tolerances and contact threshold (:class:`quadgym.optim.sweep.SweepSpec`).
         warm: solves K of every method per speed, >= 1 (at most N).
-        policy: trained policy folder; None: :func:`quadgym.train.policies.default_policy` of the
-            sweep's morphology (the preset's shipped policy, else the general proposer).
+        policy: trained policy folders proposing together
+            (:func:`~quadgym.train.compare.proposer_warm_starts`), most often one; empty:
+            :func:`quadgym.train.policies.default_policy` of the sweep's morphology (the
+            preset's shipped policy, else the general proposer).
         reference: a ``quadgym sweep`` folder to read random solves from; None: none.
     """
 
     sweep: SweepSpec
     warm: int = 5
-    policy: Path | None = None
+    policy: tuple[Path, ...] = ()
     reference: Path | None = None
 
     def __post_init__(self):
         check_count("warm", self.warm, 1)
+        if len(self.policy) > self.warm:
+            raise ValueError(
+                f"warm (K) must be at least the number of policies, {len(self.policy)}, "
+                f"got {self.warm}"
+            )
         check_count("polish", self.sweep.polish, 1)
         if self.warm > self.sweep.guesses:
             raise ValueError(
@@ -187,29 +195,34 @@ def _random(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
     speed.seeds |= {"random": seeds, "random_k": range(spec.warm)}
 
 
-def _policy_folder(spec: SweepComparisonSpec) -> Path:
+def _policy_folders(spec: SweepComparisonSpec) -> tuple[Path, ...]:
     from quadgym.train.policies import default_policy
 
-    if spec.policy is not None:
-        return Path(spec.policy).resolve()
-    return default_policy(spec.points[0].morphology)
+    if spec.policy:
+        return tuple(p.resolve() for p in spec.policy)
+    return (default_policy(spec.points[0].morphology),)
 
 
 def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None:
     job = speed.jobs["policy"]
     try:
-        folder = _policy_folder(spec)
+        folders = _policy_folders(spec)
     except ValueError as err:
         speed.unavailable["policy"] = str(err)
         return
-    description = {"method": "policy", "policy": str(folder), "speed_step": NEIGHBOUR_STEP}
+    named = [str(f) for f in folders]
+    description = {
+        "method": "policy",
+        "policy": named[0] if len(named) == 1 else named,
+        "speed_step": NEIGHBOUR_STEP,
+    }
     _check(job.store, {**run_description(job), **description})
     info_path = Path(job.store) / "policy.json"
     info = json.loads(info_path.read_text()) if info_path.is_file() else None
     done = ResultStore(job.store).completed()
     if info is None or info["warm"] != spec.warm or not set(range(info["proposals"])) <= done:
         try:
-            starts = loader(folder, job)
+            starts = loader(folders, job)
         except ImportError as err:
             speed.unavailable["policy"] = f"needs the train extra ({err})"
             return
@@ -328,7 +341,7 @@ def run_sweep_comparison(
         jobs: worker processes, >= 1.
         progress: a progress bar over speeds x methods.
     """
-    from quadgym.train.compare import policy_warm_starts
+    from quadgym.train.compare import proposer_warm_starts
 
     check_count("jobs", jobs, 1)
     if spec.reference is not None:
@@ -337,12 +350,15 @@ def run_sweep_comparison(
     speeds = [_Speed(p, {m: spec.job(p, out, m) for m in STORES}) for p in spec.points]
     loaded = {}
 
-    def load(folder: Path, job: Job):
+    def load_once(folder: Path):
         if folder not in loaded:
             from quadgym.train.ppo import load_policy
 
             loaded[folder] = load_policy(folder)
-        return policy_warm_starts(folder, job.morphology, job.condition, spec.warm, loaded[folder])
+        return loaded[folder]
+
+    def load(folders: tuple[Path, ...], job: Job):
+        return proposer_warm_starts(folders, job.morphology, job.condition, spec.warm, load_once)
 
     stages = (
         ("random", lambda s: _random(spec, s, jobs)),
@@ -395,7 +411,7 @@ def compare_sweep(
     warm: int = 5,
     polish: int = 3,
     polish_intervals: int = POLISH_INTERVALS,
-    policy: str | Path | None = None,
+    policy: str | Path | Sequence[str | Path] | None = None,
     reference: str | Path | None = None,
     out: str | Path = "runs/compare-sweep/malinois",
     force_rate_coefficient_dalmatian: float = DALMATIAN_FORCE_RATE_COEFFICIENT,
@@ -416,8 +432,10 @@ def compare_sweep(
         warm: solves K per speed of every other method, in [1, N].
         polish: re-solve at least this many of each method's best solves, >= 1, on
             ``polish_intervals`` mesh intervals (>= 2).
-        policy: trained policy folder; default: the preset's shipped policy for a preset's body,
-            else the shipped general proposer (:func:`quadgym.train.policies.default_policy`).
+        policy: trained policy folder, or several proposing together
+            (:func:`~quadgym.train.compare.proposer_warm_starts`); default: the preset's
+            shipped policy for a preset's body, else the shipped general proposer
+            (:func:`quadgym.train.policies.default_policy`).
         reference: a ``quadgym sweep`` folder of the same problem and settings whose random
             solves are read instead of solved.
         out: the comparison folder; a rerun resumes.
@@ -452,7 +470,7 @@ def compare_sweep(
     spec = SweepComparisonSpec(
         sweep,
         warm=warm,
-        policy=None if policy is None else Path(policy),
+        policy=policy_folders(policy),
         reference=None if reference is None else Path(reference),
     )
     return run_sweep_comparison(spec, out, jobs or os.cpu_count() or 1, progress)

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from quadgym.app import arguments
+from quadgym.gait import GAIT_CLASSES
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = ["add_commands"]
@@ -97,6 +98,14 @@ def _clone_parser(sub) -> None:
         "default: every condition; each speed must have a valid optimum in some study)",
     )
     p.add_argument(
+        "--gait",
+        default=None,
+        choices=GAIT_CLASSES,
+        help="clone from each condition's best optimum of this gait class only (by the gait "
+        "readout stored with each solve), e.g. asymmetric for a proposer of asymmetric gaits "
+        "beside one of the optima; not for loop folders (default: any class)",
+    )
+    p.add_argument(
         "--env",
         default="quadgym/FootfallAsymmetric-Malinois-v0",
         help="env id of 13-entry footfall patterns; its hyperparameter entry gives the network",
@@ -132,7 +141,7 @@ def _clone(args) -> int:
     )
     config = load_config(args.env, args.hyperparams or DEFAULT_HYPERPARAMS, seed=args.seed)
     speeds = None if args.speeds is None else parse_speeds(args.speeds)
-    demos = demonstrations(args.study, speeds)
+    demos = demonstrations(args.study, speeds, gait=args.gait)
     _, _, error = clone(config, demos, args.out, settings)
     print(f"cloned from {len(demos)} optima; mean squared error of the fit {error:.2e}")
     print(f"policy: {args.out}; its demonstrations: {args.out / 'demonstrations.csv'}")
@@ -410,8 +419,12 @@ def _compare_parser(sub) -> None:
     p.add_argument(
         "--policy",
         type=Path,
+        nargs="+",
         default=None,
-        help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml); default: the "
+        help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml), or several "
+        "proposing together: the first's K proposals, the last of them replaced by each "
+        "further policy's mean pattern at the condition (e.g. a clone of --gait asymmetric); "
+        "default: the "
         "preset's shipped policy, train/policies/<preset>, where it was trained at the "
         "condition, else the shipped general proposer, train/policies/general (any body in "
         "m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, "
