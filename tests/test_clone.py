@@ -73,6 +73,46 @@ def test_demonstrations_refuse_a_speed_without_optimum(tmp_path):
         demonstrations(tmp_path / "empty")
 
 
+def _classes_study(root: Path) -> Path:
+    """One condition holding a valid trot, a dearer valid asymmetric gait and a cheaper
+    invalid asymmetric solve (classes as their stored gait readouts say)."""
+    store = ResultStore(root / "conditions" / "dog" / "a")
+    store.solves.mkdir(parents=True)
+    (store.root / "run.json").write_text("{}")
+    for seed, cost, valid, gait, name in (
+        (3, 0.40, True, "trot", "labrador_trot"),
+        (4, 0.45, True, "asymmetric", "dalmatian_singlefoot"),
+        (5, 0.10, False, "asymmetric", "dalmatian_singlefoot"),
+    ):
+        store.write(solve_record(seed, cost, valid=valid, gait=gait))
+        shutil.copyfile(DATA / f"{name}.npz", store.solution_path(seed))
+    return root
+
+
+def test_demonstrations_of_one_gait_class_take_its_best_valid_optimum(tmp_path):
+    study = _classes_study(tmp_path)
+    assert [d.seed for d in demonstrations(study)] == [3]
+    assert [d.seed for d in demonstrations(study, gait="trot")] == [3]
+    (asymmetric,) = demonstrations(study, gait="asymmetric")
+    assert (asymmetric.seed, asymmetric.cost_of_transport) == (4, pytest.approx(0.45))
+    with pytest.raises(ValueError, match="no valid optimum of gait class 'pace'"):
+        demonstrations(study, gait="pace")
+    with pytest.raises(ValueError, match="gait must be one of"):
+        demonstrations(study, gait="gallop")
+
+
+def test_the_clone_command_takes_a_gait_class(tmp_path):
+    from quadgym.app.cli import main
+
+    study, out = _classes_study(tmp_path / "study"), tmp_path / "policy"
+    args = ["clone", "--study", str(study), "--episodes", "1", "--epochs", "1", "--out", str(out)]
+    assert main([*args, "--gait", "asymmetric"]) == 0
+    rows = (out / "demonstrations.csv").read_text().splitlines()
+    assert len(rows) == 2 and rows[1].split(",")[:2] == ["dog/a", "4"]
+    with pytest.raises(SystemExit):
+        main([*args, "--gait", "gallop"])
+
+
 def test_one_results_store_is_a_study_of_its_optimum(tmp_path):
     study = _study(tmp_path)
     (demo,) = demonstrations(study / "conditions" / "dog" / "b")
@@ -229,6 +269,38 @@ def test_clone_writes_a_policy_folder_and_refuses_to_overwrite(cloned):
         clone(config, demos, folder, CloneSettings(episodes=1, epochs=1))
 
 
+def test_several_policies_propose_together(cloned):
+    """The first policy's proposals, the last of them replaced by each further policy's first
+    where that one applies at the condition."""
+    from dataclasses import replace
+
+    from quadgym.train.compare import policy_warm_starts, proposer_warm_starts
+    from quadgym.train.policies import POLICIES
+
+    root, demos, *_ = cloned
+    first, companion = root / "policy", POLICIES / "malinois-clone-asymmetric"
+    t = demos[1].trajectory
+    m, c = t.morphology, t.condition
+    alone = policy_warm_starts(first, m, c, 3)
+    together = proposer_warm_starts([first, companion], m, c, 3)
+    (theirs,) = policy_warm_starts(companion, m, c, 1).proposals
+    expected = [*alone.proposals[:2], theirs]
+    for got, want in zip(together.proposals, expected, strict=True):
+        np.testing.assert_array_equal(got.stride.force, want.stride.force)
+    assert together.policy_gait == alone.policy_gait
+    # the shipped Malinois PPO policy proposes at U'_H 0.4-1.2 only: at 2.0 the first keeps it
+    fast = replace(c, speed=2.0)
+    kept = proposer_warm_starts([first, POLICIES / "malinois"], m, fast, 3)
+    for got, want in zip(
+        kept.proposals, policy_warm_starts(first, m, fast, 3).proposals, strict=True
+    ):
+        np.testing.assert_array_equal(got.stride.force, want.stride.force)
+    with pytest.raises(ValueError, match="folders must name 1 to count = 1 policies"):
+        proposer_warm_starts([first, companion], m, c, 1)
+    with pytest.raises(ValueError, match="is no policy folder"):
+        proposer_warm_starts([first, root], m, c, 3)
+
+
 @pytest.mark.parametrize(
     ("field", "value"),
     [("episodes", 0), ("epochs", 0), ("action_noise", -0.1), ("proposal_std", 0.0)],
@@ -240,7 +312,11 @@ def test_clone_settings_refuse_bad_values(field, value):
 
 @pytest.mark.parametrize(
     ("name", "count", "tolerance", "share"),
-    [("malinois-clone", 10, 0.04, 1.0), ("general", 27, 0.04, 1.0)],
+    [
+        ("malinois-clone", 10, 0.04, 1.0),
+        ("malinois-clone-asymmetric", 9, 0.04, 1.0),
+        ("general", 27, 0.04, 1.0),
+    ],
 )
 def test_a_shipped_clone_reproduces_its_proposals_and_its_optima_patterns(
     name, count, tolerance, share
@@ -251,7 +327,9 @@ def test_a_shipped_clone_reproduces_its_proposals_and_its_optima_patterns(
     the conditions it was cloned at its mean pattern's lags and duty factors are the optimum's
     (demonstrations.csv) within ``tolerance`` at a ``share`` of them (the Malinois clone's fit
     is 0.033 at worst, at U'_H 2.425, loosening with speed from 0.002 at 0.425; the general
-    proposer's: median 0.009, worst 0.036, in Hind Lag at Malinois U'_H 2.05)."""
+    proposer's: median 0.009, worst 0.036, in Hind Lag at Malinois U'_H 2.05);
+    train/policies/malinois-clone-asymmetric (``quadgym clone --gait asymmetric``: the best
+    asymmetric optimum of the 60-guess study at 9 of those speeds) within 0.004."""
     import csv
 
     from quadgym.morphology import PRESETS, Condition, Morphology

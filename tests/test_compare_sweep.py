@@ -186,6 +186,48 @@ def test_a_stored_random_study_is_read_and_only_its_missing_seeds_solved(run, tm
     _equal_rows(result.rows, again.rows)
 
 
+def test_several_policies_propose_in_a_store_of_their_own(run, tmp_path):
+    """With a second policy the policy store solves the first's proposals and then the
+    second's mean pattern; a store of the first alone refuses to be resumed by both."""
+    from quadgym.morphology import PRESETS
+    from quadgym.train.compare import proposer_warm_starts
+    from quadgym.train.policies import POLICIES
+
+    out, _, _ = run
+    both = [POLICIES / "malinois", POLICIES / "malinois-clone-asymmetric"]
+    stored = tmp_path / "stored"
+    shutil.copytree(out, stored)
+    with pytest.MonkeyPatch.context() as patch, pytest.raises(ValueError, match="different run"):
+        _no_solving(patch)
+        compare_sweep("malinois", SPEEDS, out=stored, policy=both, **OPTIONS)
+    fresh = tmp_path / "fresh"
+    shutil.copytree(out, fresh)
+    for key in KEYS:
+        shutil.rmtree(fresh / "conditions" / key / "policy")
+    solved = []
+    real = run_job
+
+    def recording(job):
+        solved.append((Path(job.store).parent.name, Path(job.store).name, job.seed, job.guess))
+        return real(job)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("quadgym.train.compare.run_job", recording)
+        again = compare_sweep("malinois", SPEEDS, out=fresh, policy=both, **OPTIONS)
+    warm = [(speed, seed, guess) for speed, store, seed, guess in solved if store == "policy"]
+    assert [(speed, seed) for speed, seed, _ in warm] == [
+        ("U1.000_c1D3.0e-03", 0),
+        ("U1.000_c1D3.0e-03", 1),
+    ]
+    case = PRESETS["malinois"]
+    expected = proposer_warm_starts(both, case.morphology, case.condition(SPEEDS[0]), 2)
+    for (_, _, guess), proposal in zip(warm, expected.proposals, strict=True):
+        np.testing.assert_array_equal(guess.states, proposal.guess.states)
+    run_json = json.loads((fresh / "conditions" / KEYS[0] / "policy" / "run.json").read_text())
+    assert run_json["policy"] == [str(p) for p in both]
+    assert again.rows[1]["policy_guesses"] == 0  # the first policy does not apply at 1.5
+
+
 def test_a_study_of_other_settings_is_refused(run, tmp_path):
     from quadgym.train.reference_study import reuse_study
 
@@ -279,6 +321,10 @@ def test_the_templates_best_suited_to_a_speed_come_first():
         ({"random": 2, "warm": 3}, r"warm must lie in \[1, random\] = \[1, 2\]"),
         ({"polish": 0}, "polish must be an integer >= 1, got 0"),
         ({"reference": "nowhere"}, "reference nowhere is not a quadgym sweep folder"),
+        (
+            {"policy": ["a", "b"], "random": 2, "warm": 1},
+            r"warm \(K\) must be at least the number of policies, 2, got 1",
+        ),
     ],
 )
 def test_bad_input_names_the_parameter_and_its_range(tmp_path, kwargs, message):

@@ -16,6 +16,14 @@ lists each optimum and the method that found it), so the 11 speeds 0.3, 0.55, ..
 comparison over speeds are ones it never saw. ``quadgym compare --policy
 train/policies/malinois-clone`` uses it.
 
+``malinois-clone-asymmetric/`` is its companion for the asymmetric gaits: cloned the same way
+from the best valid asymmetric solve (gait class "asymmetric", Hind or Fore Lag more than 0.1
+from 0.5) of the 60-guess Malinois study at 21 speeds at 9 of those 10 speeds (none at
+1.425; ``quadgym clone --study runs/malinois-study21 --speeds
+0.425,0.675,0.925,1.175,1.675,1.925,2.175,2.425,2.675 --gait asymmetric``). ``quadgym compare
+--policy train/policies/malinois-clone train/policies/malinois-clone-asymmetric`` proposes the
+first's four best patterns and this one's mean pattern.
+
 ``general/`` is the general proposer: a policy of ``quadgym/FootfallMorphology-v0`` (any body
 in m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36
 U'_H) with s 0.7-1.2) cloned from 27 optima, every one on the stride relation: the best of
