@@ -464,7 +464,8 @@ def _compare(args) -> int:
         **arguments.solver_options(args),
     )
     print(
-        f"{len(comparison.proposal_gaits)} proposals from {comparison.policy}; the policy's mean "
+        f"{len(comparison.proposal_gaits)} proposals from "
+        f"{' and '.join(map(str, args.policy or [comparison.policy]))}; the first policy's mean "
         f"actions in simulation: CoT {comparison.policy_cost_of_transport:.3f}, gait "
         f"{comparison.policy_gait}; gaits of all proposals' rollouts: "
         f"{sorted(set(comparison.proposal_gaits))}"
