@@ -146,6 +146,24 @@ def test_a_rerun_solves_nothing(run, monkeypatch):
     _equal_rows(result.rows, again.rows, skip=())
 
 
+def _rerun_without(out: Path, fresh: Path, method: str, **kwargs):
+    """The comparison in ``out`` copied to ``fresh`` without ``method``'s stores and run again
+    there with ``kwargs``: (fresh, its result, the jobs it solved in order)."""
+    shutil.copytree(out, fresh)
+    for key in KEYS:
+        shutil.rmtree(fresh / "conditions" / key / method)
+    solved = []
+
+    def recording(job):
+        solved.append(job)
+        return run_job(job)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("quadgym.train.compare.run_job", recording)
+        result = compare_sweep("malinois", SPEEDS, out=fresh, **kwargs, **OPTIONS)
+    return fresh, result, solved
+
+
 def test_a_stored_random_study_is_read_and_only_its_missing_seeds_solved(run, tmp_path):
     out, result, _ = run
     study = tmp_path / "study"  # a quadgym sweep folder holding seed 0 of each speed
@@ -163,22 +181,13 @@ def test_a_stored_random_study_is_read_and_only_its_missing_seeds_solved(run, tm
         shutil.copytree(out / "conditions" / key / "random", study / "conditions" / key)
         for path in (study / "conditions" / key).glob("*/guess_000001.*"):
             path.unlink()
-    fresh = tmp_path / "comparison"  # the other methods stored, the random side not
-    shutil.copytree(out, fresh)
-    for key in KEYS:
-        shutil.rmtree(fresh / "conditions" / key / "random")
-    solved = []
-    real = run_job
-
-    def recording(job):
-        solved.append((Path(job.store).parent.name, job.seed))
-        return real(job)
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr("quadgym.train.compare.run_job", recording)
-        again = compare_sweep("malinois", SPEEDS, out=fresh, reference=study, **OPTIONS)
+    # the other methods stored, the random side not
+    fresh, again, jobs = _rerun_without(out, tmp_path / "comparison", "random", reference=study)
     assert again.reused == [1, 1]
-    assert solved == [("U1.000_c1D3.0e-03", 1), ("U1.500_c1D3.0e-03", 1)]
+    assert [(Path(j.store).parent.name, j.seed) for j in jobs] == [
+        ("U1.000_c1D3.0e-03", 1),
+        ("U1.500_c1D3.0e-03", 1),
+    ]
     for key in KEYS:
         name = "solves/guess_000000.json"
         copied = fresh / "conditions" / key / "random" / name
@@ -200,21 +209,10 @@ def test_several_policies_propose_in_a_store_of_their_own(run, tmp_path):
     with pytest.MonkeyPatch.context() as patch, pytest.raises(ValueError, match="different run"):
         _no_solving(patch)
         compare_sweep("malinois", SPEEDS, out=stored, policy=both, **OPTIONS)
-    fresh = tmp_path / "fresh"
-    shutil.copytree(out, fresh)
-    for key in KEYS:
-        shutil.rmtree(fresh / "conditions" / key / "policy")
-    solved = []
-    real = run_job
-
-    def recording(job):
-        solved.append((Path(job.store).parent.name, Path(job.store).name, job.seed, job.guess))
-        return real(job)
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr("quadgym.train.compare.run_job", recording)
-        again = compare_sweep("malinois", SPEEDS, out=fresh, policy=both, **OPTIONS)
-    warm = [(speed, seed, guess) for speed, store, seed, guess in solved if store == "policy"]
+    fresh, again, jobs = _rerun_without(out, tmp_path / "fresh", "policy", policy=both)
+    warm = [
+        (Path(j.store).parent.name, j.seed, j.guess) for j in jobs if j.store.endswith("policy")
+    ]
     assert [(speed, seed) for speed, seed, _ in warm] == [
         ("U1.000_c1D3.0e-03", 0),
         ("U1.000_c1D3.0e-03", 1),
