@@ -131,6 +131,11 @@ def test_compare_and_evaluate_name_a_missing_policy(capsys, tmp_path):
     with pytest.raises(SystemExit):
         main([*args, "--out", str(tmp_path / "c"), "--no-progress"])
     assert "none is no policy folder: it lacks policy.zip" in capsys.readouterr().err
+    shipped = str(Path(__file__).parents[1] / "train" / "policies" / "labrador")
+    args = ["compare", "--random", "1", "--warm", "2", "--policy", shipped, str(tmp_path / "no")]
+    with pytest.raises(SystemExit):  # a second policy is checked as the first
+        main([*args, "--out", str(tmp_path / "c2"), "--no-progress"])
+    assert "no is no policy folder: it lacks policy.zip" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err
