@@ -288,6 +288,7 @@ def test_several_policies_propose_together(cloned):
     for got, want in zip(together.proposals, expected, strict=True):
         np.testing.assert_array_equal(got.stride.force, want.stride.force)
     assert together.policy_gait == alone.policy_gait
+    assert together.sources == (first, first, companion)
     # the shipped Malinois PPO policy proposes at U'_H 0.4-1.2 only: at 2.0 the first keeps it
     fast = replace(c, speed=2.0)
     kept = proposer_warm_starts([first, POLICIES / "malinois"], m, fast, 3)
@@ -295,6 +296,7 @@ def test_several_policies_propose_together(cloned):
         kept.proposals, policy_warm_starts(first, m, fast, 3).proposals, strict=True
     ):
         np.testing.assert_array_equal(got.stride.force, want.stride.force)
+    assert kept.sources == (first,) * 3
     with pytest.raises(ValueError, match="folders must name 1 to count = 1 policies"):
         proposer_warm_starts([first, companion], m, c, 1)
     with pytest.raises(ValueError, match="is no policy folder"):

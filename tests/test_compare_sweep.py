@@ -223,6 +223,8 @@ def test_several_policies_propose_in_a_store_of_their_own(run, tmp_path):
         np.testing.assert_array_equal(guess.states, proposal.guess.states)
     run_json = json.loads((fresh / "conditions" / KEYS[0] / "policy" / "run.json").read_text())
     assert run_json["policy"] == [str(p) for p in both]
+    info = json.loads((fresh / "conditions" / KEYS[0] / "policy" / "policy.json").read_text())
+    assert info["sources"] == [str(p) for p in both]
     assert again.rows[1]["policy_guesses"] == 0  # the first policy does not apply at 1.5
 
 

@@ -402,11 +402,13 @@ class PolicyWarmStarts:
         proposals: :class:`quadgym.train.propose.Proposal` objects, at least one.
         policy_cost_of_transport, policy_gait: the policy's mean actions in simulation (J_tot
             of its stride, Eq 19; gait class); NaN and "none" if no mean-action stride came.
+        sources: the policy folder of each proposal.
     """
 
     proposals: list
     policy_cost_of_transport: float
     policy_gait: str
+    sources: tuple[Path, ...] = ()
 
 
 def policy_warm_starts(
@@ -485,6 +487,7 @@ def policy_warm_starts(
         proposals,
         mean_actions[0].cost_of_transport if mean_actions else math.nan,
         mean_actions[0].gait if mean_actions else "none",
+        (Path(folder),) * len(proposals),
     )
 
 
@@ -542,5 +545,10 @@ def proposer_warm_starts(
             starts = policy_warm_starts(folder, morphology, condition, 1, loaded)
         except ValueError:
             continue
-        others.append(starts.proposals[0])
-    return replace(first, proposals=first.proposals[: count - len(others)] + others)
+        others.append((starts.proposals[0], folder))
+    kept = count - len(others)
+    return replace(
+        first,
+        proposals=first.proposals[:kept] + [p for p, _ in others],
+        sources=first.sources[:kept] + tuple(f for _, f in others),
+    )

@@ -29,7 +29,8 @@ the solves it took: :mod:`quadgym.train.sweep_table`). Layout of ``out``::
       conditions/<key>/<method>/        one results store per speed and method (``key`` as in
                                         a sweep: quadgym.optim.sweep.SweepPoint.key); the
                                         policy's store also holds policy.json (its proposals'
-                                        count, its own cost of transport in simulation)
+                                        count and the policy folder of each, its own
+                                        cost of transport in simulation)
 
 Every solve and re-solve is stored as it completes; rerunning the same call solves nothing
 stored. ``reference``: a ``quadgym sweep`` folder whose random solves of the same problem are
@@ -237,6 +238,7 @@ def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None
                 "reason": "",
                 "policy_cost_of_transport": starts.policy_cost_of_transport,
                 "policy_gait": starts.policy_gait,
+                "sources": [str(f) for f in starts.sources],
             }
         ResultStore(job.store).write_json(info_path, info)
     if info["reason"]:
