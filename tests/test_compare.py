@@ -242,6 +242,10 @@ def test_the_count_to_the_reference_is_taken_on_the_polishing_mesh(tmp_path):
             {"morphology": Morphology(0.45, 0.9, 0.8), "condition": Condition(0.5, 1.72)},
             r"fore_mass m'_F = 0.45 is outside the policy's trained fore_mass_range",
         ),
+        (
+            {"policy": ["a", "b"], "warm": 1},
+            r"warm \(K\) must be at least the number of policies, 2, got 1",
+        ),
     ],
 )
 def test_compare_warm_starts_refuses_bad_arguments(tmp_path, kwargs, message):

@@ -43,6 +43,7 @@ __all__ = [
     "MethodResult",
     "PolicyWarmStarts",
     "anytime",
+    "check_policy_slots",
     "compare",
     "compare_warm_starts",
     "policy_folders",
@@ -372,6 +373,7 @@ def compare_warm_starts(
     )
     morphology, condition = template.morphology, template.condition
     folders = policy_folders(policy) or (default_policy(morphology, condition),)
+    check_policy_slots(len(folders), warm)
     policy_starts = proposer_warm_starts(folders, morphology, condition, warm)
     results = compare(
         template,
@@ -498,6 +500,14 @@ def policy_folders(policy: str | Path | Sequence[str | Path] | None) -> tuple[Pa
     if isinstance(policy, str | Path):
         return (Path(policy),)
     return tuple(Path(p) for p in policy)
+
+
+def check_policy_slots(policies: int, warm: int) -> None:
+    """Raise ``ValueError`` unless ``warm`` (K) leaves each of ``policies`` policies a slot."""
+    if policies > warm:
+        raise ValueError(
+            f"warm (K) must be at least the number of policies, {policies}, got {warm}"
+        )
 
 
 def proposer_warm_starts(

@@ -58,7 +58,7 @@ from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import policy_folders, solve_guesses
+from quadgym.train.compare import check_policy_slots, policy_folders, solve_guesses
 from quadgym.train.continuation import (
     continuation_guess,
     continuation_seeds,
@@ -105,11 +105,7 @@ class SweepComparisonSpec:
 
     def __post_init__(self):
         check_count("warm", self.warm, 1)
-        if len(self.policy) > self.warm:
-            raise ValueError(
-                f"warm (K) must be at least the number of policies, {len(self.policy)}, "
-                f"got {self.warm}"
-            )
+        check_policy_slots(len(self.policy), self.warm)
         check_count("polish", self.sweep.polish, 1)
         if self.warm > self.sweep.guesses:
             raise ValueError(
