@@ -199,13 +199,13 @@ def _optima(source: Path, gait: str | None = None) -> list:
             "results store (run.json)"
         )
 
-    def of_class(records):
+    def in_gait(records):
         return [r for r in records if gait is None or (r.gait is not None and r.gait.gait == gait)]
 
     optima = []
     for key, root in zip(keys, roots, strict=True):
         solves, refined = ResultStore(root).records(), ResultStore(root, REFINED).records()
-        optimum = best(of_class(solves), of_class(refined))
+        optimum = best(in_gait(solves), in_gait(refined))
         if optimum is not None:
             optima.append((key, root, optimum))
     return optima

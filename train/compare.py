@@ -547,18 +547,17 @@ def proposer_warm_starts(
             f"folders must name 1 to count = {count} policies (one slot each), got {len(folders)}"
         )
     load = load or load_policy
-    first = policy_warm_starts(folders[0], morphology, condition, count, load(folders[0]))
+    loaded = [load(folder) for folder in folders]  # every folder checked before any proposal
     others = []
-    for folder in folders[1:]:
-        loaded = load(folder)
+    for folder, policy in zip(folders[1:], loaded[1:], strict=True):
         try:
-            starts = policy_warm_starts(folder, morphology, condition, 1, loaded)
+            others.append(policy_warm_starts(folder, morphology, condition, 1, policy))
         except ValueError:
             continue
-        others.append((starts.proposals[0], folder))
-    kept = count - len(others)
+    # a policy's first k proposals do not depend on how many more it is asked for
+    first = policy_warm_starts(folders[0], morphology, condition, count - len(others), loaded[0])
     return replace(
         first,
-        proposals=first.proposals[:kept] + [p for p, _ in others],
-        sources=first.sources[:kept] + tuple(f for _, f in others),
+        proposals=first.proposals + [o.proposals[0] for o in others],
+        sources=first.sources + tuple(o.sources[0] for o in others),
     )
