@@ -42,6 +42,7 @@ __all__ = [
     "classify_gait",
     "contact_intervals",
     "duty_factors",
+    "footfall_distance",
     "grf_humps",
     "longest_stance",
     "mechanics",
@@ -339,6 +340,21 @@ class GaitSummary:
             return value
 
         return clean(asdict(self))
+
+
+def footfall_distance(a: GaitSummary, b: GaitSummary) -> float:
+    """How far apart two strides' footfall patterns are [fraction of the stride].
+
+    The sum of the differences of HL, PL and FL, each modulo the stride (0.98 and 0.02 differ by
+    0.04), and of the four duty factors; 0 for one pattern. NaN where either has a lag
+    undefined (an incomplete gait).
+    """
+    lags = [
+        _circular_distance(getattr(a, name), getattr(b, name))
+        for name in ("hind_lag", "pair_lag", "fore_lag")
+    ]
+    duties = [abs(a.duty_factor[limb] - b.duty_factor[limb]) for limb in LIMBS]
+    return float(sum(lags) + sum(duties))
 
 
 def mechanics(trajectory: Trajectory) -> str:

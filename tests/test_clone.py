@@ -270,10 +270,12 @@ def test_clone_writes_a_policy_folder_and_refuses_to_overwrite(cloned):
 
 
 def test_several_policies_propose_together(cloned):
-    """The first policy's proposals, the last of them replaced by each further policy's first
-    where that one applies at the condition."""
+    """The first policy's proposals, of which the one nearest in footfall pattern to each
+    further policy's first (never the first policy's own first) gives way to it, where that
+    one applies at the condition."""
     from dataclasses import replace
 
+    from quadgym.gait import analyse_gait, footfall_distance
     from quadgym.train.compare import policy_warm_starts, proposer_warm_starts
     from quadgym.train.policies import POLICIES
 
@@ -284,7 +286,13 @@ def test_several_policies_propose_together(cloned):
     alone = policy_warm_starts(first, m, c, 3)
     together = proposer_warm_starts([first, companion], m, c, 3)
     (theirs,) = policy_warm_starts(companion, m, c, 1).proposals
-    expected = [*alone.proposals[:2], theirs]
+    away = [
+        footfall_distance(analyse_gait(p.stride), analyse_gait(theirs.stride))
+        for p in alone.proposals[1:]
+    ]
+    assert away[0] != away[1]
+    farther = alone.proposals[1 + int(np.argmax(away))]
+    expected = [alone.proposals[0], farther, theirs]
     for got, want in zip(together.proposals, expected, strict=True):
         np.testing.assert_array_equal(got.stride.force, want.stride.force)
     assert together.policy_gait == alone.policy_gait

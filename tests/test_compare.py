@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from solve_records import gait_summary, solve_record
+from test_gait import make_stride
 
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import guess_from_trajectory
@@ -16,7 +17,7 @@ from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import MethodResult, anytime, compare
+from quadgym.train.compare import MethodResult, anytime, compare, give_way
 from quadgym.train.evaluate import PolicyRollout
 from quadgym.train.propose import Proposal, stride_windows
 
@@ -33,6 +34,29 @@ def test_anytime_is_the_running_best_valid_cost_in_seed_order():
     np.testing.assert_array_equal(best, [0.7, 0.7, 0.5, 0.45])
     np.testing.assert_array_equal(seconds, [2.0, 4.0, 6.0, 8.0])
     assert math.isinf(anytime([_record(0, 0.3, valid=False)])[0][0])
+
+
+def test_give_way_displaces_the_nearest_pattern_but_never_the_first():
+    """Hand-made footfalls (touchdown phases of LH, RH, LF, RF)."""
+    from types import SimpleNamespace
+
+    def proposals(*touchdowns):
+        return [SimpleNamespace(stride=make_stride(t)) for t in touchdowns]
+
+    own = proposals(
+        (0.0, 0.5, 0.25, 0.75),  # singlefoot: the policy's mean pattern at the condition
+        (0.0, 0.5, 0.5, 0.0),  # trot
+        (0.0, 0.3, 0.3, 0.6),  # asymmetric
+        (0.0, 0.5, 0.3, 0.8),  # a singlefoot 0.05 later in the forelimbs
+    )
+    near_first = proposals((0.0, 0.5, 0.26, 0.76))
+    assert give_way(own, near_first, 4) == [0, 1, 2]  # the first stays, though nearest
+    assert give_way(own, near_first, 5) == [0, 1, 2, 3]  # room for every proposal
+    assert give_way(own, near_first + proposals((0.0, 0.31, 0.3, 0.61)), 4) == [0, 1]
+    assert give_way(own, near_first + proposals((0.0, 0.49, 0.5, 0.99)), 4) == [0, 2]
+    stuck = make_stride((0.0, 0.5, 0.25, 0.75))
+    stuck.force[:, 1] = 0.5  # RH never lifts off: no pattern to compare
+    assert give_way(own, [SimpleNamespace(stride=stuck)], 4) == [0, 1, 2]  # the last goes
 
 
 def test_stride_windows_start_at_left_hind_touchdowns():

@@ -13,6 +13,7 @@ from quadgym.gait import (
     classify_gait,
     contact_intervals,
     duty_factors,
+    footfall_distance,
     grf_humps,
     longest_stance,
     mechanics,
@@ -204,6 +205,24 @@ def test_limb_without_touchdown_is_incomplete(limb, force, gait, duty):
     assert summary.gait == gait
     assert summary.duty_factor[LIMBS[limb]] == duty
     assert summary.as_dict()["touchdown"][LIMBS[limb]] is None
+
+
+def test_footfall_distance_sums_lag_and_duty_factor_differences_by_hand():
+    walk = analyse_gait(make_stride(SINGLEFOOT))  # HL 0.5, PL 0.25, FL 0.5
+    assert footfall_distance(walk, walk) == 0.0
+    # RH 0.05 earlier, both forelimbs 0.05 later, every stance 0.5 long: HL, PL each 0.05 off,
+    # FL as before; each duty factor read 0.1 (1 - 2 asin(threshold) / pi) shorter
+    other = analyse_gait(make_stride((0.0, 0.45, 0.3, 0.8), duty=0.5))
+    threshold = walk.contact_threshold
+    shorter = half_sine_stance(0.0, 0.6, threshold)[1] - half_sine_stance(0.0, 0.5, threshold)[1]
+    assert footfall_distance(walk, other) == pytest.approx(0.05 + 0.05 + 4 * shorter, abs=1e-3)
+    assert footfall_distance(other, walk) == footfall_distance(walk, other)
+    # lags are compared modulo the stride: RH at 0.98 and at 0.02 differ by 0.04
+    early, late = (analyse_gait(make_stride((0.0, rh, 0.25, 0.75))) for rh in (0.98, 0.02))
+    assert footfall_distance(early, late) == pytest.approx(0.04, abs=1e-3)
+    stuck = make_stride(SINGLEFOOT)
+    stuck.force[:, 1] = 0.5  # RH never lifts off: no Hind Lag
+    assert math.isnan(footfall_distance(walk, analyse_gait(stuck)))
 
 
 def test_grf_hump_count():

@@ -46,6 +46,7 @@ __all__ = [
     "check_policy_slots",
     "compare",
     "compare_warm_starts",
+    "give_way",
     "policy_folders",
     "policy_warm_starts",
     "proposer_warm_starts",
@@ -519,14 +520,16 @@ def proposer_warm_starts(
 ) -> PolicyWarmStarts:
     """``count`` warm starts of one policy, or of several proposing together.
 
-    The first policy's ``count`` proposals (:func:`policy_warm_starts`), of which the last
-    give way to each further policy's first proposal (its mean pattern at the condition), in
-    the order given. A policy cloned from one gait family's optima (``quadgym clone --gait
-    asymmetric``) beside one cloned from the optima themselves so proposes that family's
-    pattern as well as the optima's, where the first alone interpolates between the optima's
-    gaits. A further policy that does not apply at the condition (outside its trained
-    ranges, or no usable stride there) leaves its slot to the first. The cost of transport
-    and gait in simulation are the first policy's.
+    The first policy's ``count`` proposals (:func:`policy_warm_starts`), of which each further
+    policy's first proposal (its mean pattern at the condition), in the order given, replaces
+    the one most like it (:func:`give_way`); the first policy's own first proposal, its mean
+    pattern at the condition, always stays. A policy cloned from one gait family's optima
+    (``quadgym clone --gait asymmetric``) beside one cloned from the optima themselves so
+    proposes that family's pattern as well as the optima's, where the first alone interpolates
+    between the optima's gaits, and the first gives up the proposal the other duplicates most.
+    A further policy that does not apply at the condition (outside its trained ranges, or no
+    usable stride there) leaves its slot to the first. The cost of transport and gait in
+    simulation are the first policy's.
 
     Args:
         folders: policy folders, at least one and at most ``count``.
@@ -554,10 +557,38 @@ def proposer_warm_starts(
             others.append(policy_warm_starts(folder, morphology, condition, 1, policy))
         except ValueError:
             continue
-    # a policy's first k proposals do not depend on how many more it is asked for
-    first = policy_warm_starts(folders[0], morphology, condition, count - len(others), loaded[0])
+    first = policy_warm_starts(folders[0], morphology, condition, count, loaded[0])
+    incoming = [o.proposals[0] for o in others]
+    kept = give_way(first.proposals, incoming, count)
     return replace(
         first,
-        proposals=first.proposals + [o.proposals[0] for o in others],
-        sources=first.sources + tuple(o.sources[0] for o in others),
+        proposals=[first.proposals[i] for i in kept] + incoming,
+        sources=tuple(first.sources[i] for i in kept) + tuple(o.sources[0] for o in others),
     )
+
+
+def give_way(own: Sequence, incoming: Sequence, count: int) -> list[int]:
+    """Which of ``own`` proposals stay when ``incoming`` ones join them in ``count`` slots.
+
+    Each incoming proposal in turn displaces the own proposal nearest to it in footfall pattern
+    (:func:`quadgym.gait.footfall_distance` of their strides' gait readouts), never the first
+    (the policy's mean pattern at the condition); a pattern that cannot be read (a limb that
+    never lifts off) counts as farthest, and of equally near ones the later gives way. Only as
+    many give way as ``count`` requires.
+
+    Returns:
+        the indices of the ``own`` proposals kept, in order.
+    """
+    from quadgym.gait import analyse_gait, footfall_distance
+
+    kept = list(range(len(own)))
+    surplus = len(own) + len(incoming) - count
+    if surplus <= 0:
+        return kept
+    readouts = {i: analyse_gait(own[i].stride) for i in kept[1:]}
+    for proposal in incoming[:surplus]:
+        theirs = analyse_gait(proposal.stride)
+        distance = {i: footfall_distance(readouts[i], theirs) for i in kept[1:]}
+        nearest = min(distance, key=lambda i: (np.nan_to_num(distance[i], nan=np.inf), -i))
+        kept.remove(nearest)
+    return kept

@@ -422,8 +422,9 @@ def _compare_parser(sub) -> None:
         nargs="+",
         default=None,
         help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml), or several "
-        "proposing together: the first's K proposals, the last of them replaced by each "
-        "further policy's mean pattern at the condition (e.g. a clone of --gait asymmetric); "
+        "proposing together: the first's K proposals, each further policy's mean pattern at "
+        "the condition (e.g. a clone of --gait asymmetric) in place of the one most like it "
+        "(never the first's own mean pattern); "
         "default: the "
         "preset's shipped policy, train/policies/<preset>, where it was trained at the "
         "condition, else the shipped general proposer, train/policies/general (any body in "
