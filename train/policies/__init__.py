@@ -22,7 +22,8 @@ from 0.5) of the 60-guess Malinois study at 21 speeds at 9 of those 10 speeds (n
 1.425; ``quadgym clone --study runs/malinois-study21 --speeds
 0.425,0.675,0.925,1.175,1.675,1.925,2.175,2.425,2.675 --gait asymmetric``). ``quadgym compare
 --policy train/policies/malinois-clone train/policies/malinois-clone-asymmetric`` proposes the
-first's four best patterns and this one's mean pattern.
+first's patterns with this one's mean pattern in place of the one most like it
+(:func:`quadgym.train.compare.give_way`).
 
 ``general/`` is the general proposer: a policy of ``quadgym/FootfallMorphology-v0`` (any body
 in m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36
