@@ -39,6 +39,7 @@ __all__ = [
     "PhaseLags",
     "analyse_gait",
     "apparent_stiffness",
+    "circular_distance",
     "classify_gait",
     "contact_intervals",
     "duty_factors",
@@ -186,8 +187,8 @@ class PhaseLags:
     forelimbs_swapped: bool
 
 
-def _circular_distance(a: float, b: float) -> float:
-    """Distance between two phases on the unit circle."""
+def circular_distance(a: float, b: float) -> float:
+    """|a - b| between two phases, modulo the stride (0.98 and 0.02 differ by 0.04) [T]."""
     d = (a - b) % 1.0
     return min(d, 1.0 - d)
 
@@ -200,7 +201,7 @@ def _prefer_swapped(labelled: float, swapped: float, running: bool | None = None
     lateral = (0.0 < labelled <= 0.5, 0.0 < swapped <= 0.5)
     if lateral[0] != lateral[1]:  # four-beat: make it lateral sequence
         return lateral[1]
-    return _circular_distance(swapped, 0.25) < _circular_distance(labelled, 0.25)
+    return circular_distance(swapped, 0.25) < circular_distance(labelled, 0.25)
 
 
 def phase_lags(
@@ -350,7 +351,7 @@ def footfall_distance(a: GaitSummary, b: GaitSummary) -> float:
     undefined (an incomplete gait).
     """
     lags = [
-        _circular_distance(getattr(a, name), getattr(b, name))
+        circular_distance(getattr(a, name), getattr(b, name))
         for name in ("hind_lag", "pair_lag", "fore_lag")
     ]
     duties = [abs(a.duty_factor[limb] - b.duty_factor[limb]) for limb in LIMBS]

@@ -10,6 +10,7 @@ from quadgym.gait import (
     PhaseLags,
     analyse_gait,
     apparent_stiffness,
+    circular_distance,
     classify_gait,
     contact_intervals,
     duty_factors,
@@ -205,6 +206,14 @@ def test_limb_without_touchdown_is_incomplete(limb, force, gait, duty):
     assert summary.gait == gait
     assert summary.duty_factor[LIMBS[limb]] == duty
     assert summary.as_dict()["touchdown"][LIMBS[limb]] is None
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "distance"),
+    [(0.98, 0.02, 0.04), (0.02, 0.98, 0.04), (0.1, 0.6, 0.5), (0.3, 1.3, 0.0), (-0.25, 0.5, 0.25)],
+)
+def test_circular_distance_is_taken_the_short_way_round_the_stride(a, b, distance):
+    assert circular_distance(a, b) == pytest.approx(distance, abs=1e-12)
 
 
 def test_footfall_distance_sums_lag_and_duty_factor_differences_by_hand():

@@ -38,6 +38,7 @@ from quadgym.app.report.drawing import (
 from quadgym.app.report.lag_space import gait_classes
 from quadgym.app.report.section import NOT_OURS, Section, cite
 from quadgym.app.store_table import ConditionRun, Optimum, StoreTable
+from quadgym.gait import circular_distance
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.plots import stick_figures
 from quadgym.trajectory import Trajectory
@@ -70,12 +71,6 @@ _DUTY_FACTORS = ("duty_factor_LH", "duty_factor_RH", "duty_factor_LF", "duty_fac
 
 
 # -- which optima are distinct -----------------------------------------------------------------
-def _lag_difference(a: float, b: float) -> float:
-    """|a - b| between two phase lags, modulo the stride (0.98 and 0.02 differ by 0.04)."""
-    d = abs(a - b) % 1.0
-    return min(d, 1.0 - d)
-
-
 def same_optimum(a: Optimum, b: Optimum, tolerance: float = SAME_TOLERANCE) -> bool:
     """Whether ``a`` and ``b`` are one optimum: the same gait class, each of HL, PL, FL within
     ``tolerance`` modulo the stride (or missing in both), each limb's duty factor within
@@ -84,7 +79,7 @@ def same_optimum(a: Optimum, b: Optimum, tolerance: float = SAME_TOLERANCE) -> b
         return False
     for name in _LAGS:
         x, y = getattr(a, name), getattr(b, name)
-        if (x is None) != (y is None) or (x is not None and _lag_difference(x, y) > tolerance):
+        if (x is None) != (y is None) or (x is not None and circular_distance(x, y) > tolerance):
             return False
     return all(abs(getattr(a, n) - getattr(b, n)) <= tolerance for n in _DUTY_FACTORS)
 
