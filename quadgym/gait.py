@@ -188,7 +188,8 @@ class PhaseLags:
 
 
 def circular_distance(a: float, b: float) -> float:
-    """|a - b| between two phases, modulo the stride (0.98 and 0.02 differ by 0.04) [T]."""
+    """|a - b| between two phases, modulo the stride (0.98 and 0.02 differ by 0.04) [fraction of
+    the stride]."""
     d = (a - b) % 1.0
     return min(d, 1.0 - d)
 
