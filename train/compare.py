@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.checks import check_count, check_range
+from quadgym.gait import analyse_gait, footfall_distance
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.guess import Guess
@@ -579,8 +580,6 @@ def give_way(own: Sequence, incoming: Sequence, count: int) -> list[int]:
     Returns:
         the indices of the ``own`` proposals kept, in order.
     """
-    from quadgym.gait import analyse_gait, footfall_distance
-
     kept = list(range(len(own)))
     surplus = len(own) + len(incoming) - count
     if surplus <= 0:

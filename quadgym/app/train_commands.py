@@ -424,12 +424,10 @@ def _compare_parser(sub) -> None:
         help="trained policy folder (policy.zip, vecnormalize.pkl, config.yml), or several "
         "proposing together: the first's K proposals, each further policy's mean pattern at "
         "the condition (e.g. a clone of --gait asymmetric) in place of the one most like it "
-        "(never the first's own mean pattern); "
-        "default: the "
-        "preset's shipped policy, train/policies/<preset>, where it was trained at the "
-        "condition, else the shipped general proposer, train/policies/general (any body in "
-        "m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, "
-        "D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
+        "(never the first's own mean pattern); default: the preset's shipped policy, "
+        "train/policies/<preset>, where it was trained at the condition, else the shipped "
+        "general proposer, train/policies/general (any body in m'_F 0.55-0.70, l'_Hmax "
+        "0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
     )
     arguments.solver_arguments(p)
     arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
