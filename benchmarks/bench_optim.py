@@ -189,6 +189,23 @@ def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     }
 
 
+def print_polishing(rows: list[dict], top: int) -> None:
+    """The table of polishing re-solves of every preset's ``top`` best solves."""
+    print(
+        f"\nPolishing re-solves of the {top} best polishable solves of the one-core "
+        "pass, each way in turn:\n"
+    )
+    print("| preset | re-solve from | median s | J_tot per solve (inf: invalid) | valid |")
+    print("| --- | --- | --- | --- | --- |")
+    for r in rows:
+        for label, p in r["polishing"].items():
+            costs = ", ".join(f"{j:.4f}" for j in p["costs"])
+            median = np.median(p["seconds"]) if p["seconds"] else float("nan")
+            print(f"| {r['preset']} | {label} | {median:.1f} | {costs} | {p['valid']} |")
+        before, after = (np.median(p["seconds"] or [np.nan]) for p in r["polishing"].values())
+        print(f"| {r['preset']} | ratio of medians, before / after | {before / after:.1f} | | |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", action="append", help="preset(s); default dalmatian, labrador")
@@ -196,6 +213,9 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--polish", type=int, default=3, help="solves re-solved each way")
     args = parser.parse_args()
+    for name, least in (("guesses", 1), ("jobs", 1), ("polish", 0)):
+        if getattr(args, name) < least:
+            parser.error(f"--{name} must be at least {least}, got {getattr(args, name)}")
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     builds["forked"] = forked_worker_build_seconds(args.jobs)
@@ -225,19 +245,8 @@ def main() -> None:
     print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
     for r in rows:
         print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")
-    print(
-        f"\nPolishing re-solves of the {args.polish} best polishable solves of the one-core "
-        "pass, each way in turn:\n"
-    )
-    print("| preset | re-solve from | median s | J_tot per solve (inf: invalid) | valid |")
-    print("| --- | --- | --- | --- | --- |")
-    for r in rows:
-        for label, p in r["polishing"].items():
-            costs = ", ".join(f"{j:.4f}" for j in p["costs"])
-            median = np.median(p["seconds"]) if p["seconds"] else float("nan")
-            print(f"| {r['preset']} | {label} | {median:.1f} | {costs} | {p['valid']} |")
-        before, after = (np.median(p["seconds"] or [np.nan]) for p in r["polishing"].values())
-        print(f"| {r['preset']} | ratio of medians, before / after | {before / after:.1f} | | |")
+    if args.polish:
+        print_polishing(rows, args.polish)
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
     print(
         f"Solvers of every stage built in a fresh worker process: {builds['cache']:.2f} s with "

@@ -9,14 +9,21 @@ derivative per variable, so ``nlpsol``'s derivation grows with the square of the
 ones (by coloured forward sweeps) gives the same functions (the Hessian bit for bit, the dense
 rows' Jacobian entries to rounding) in time linear in the mesh size.
 
+The derived expressions repeat themselves (a coloured sweep recomputes what another computed):
+CasADi's common subexpression elimination (``cse``) takes a quarter to a third of the
+operations out of the Jacobian and the Hessian with the same values bit for bit, but itself
+takes time that grows faster than the mesh (measured for the four functions: 1.3 s at 8
+intervals, 5.5 s at 24, 15 s at 48, 43 s at 96), so the caller chooses (``merge``).
+
 The derivative functions depend only on the NLP's expressions, not on the condition
 (morphology, speed and mesh widths are NLP parameters), so they are computed once per machine,
 serialised (CasADi's own format, zlib-compressed) and handed to later solvers through
 ``nlpsol``'s ``cache`` option, which makes solver creation instant.
 
 A cache entry is keyed by the CasADi version, the version of this derivation
-(``DERIVATION``) and a hash of the serialised NLP itself, so any change to the model, the
-transcription or the way it is differentiated makes a new entry, never a stale one. The folder is
+(``DERIVATION``), whether common subexpressions are merged and a hash of the serialised NLP
+itself, so any change to the model, the transcription or the way it is differentiated makes a
+new entry, never a stale one. The folder is
 ``$QUADGYM_CACHE`` if set, else ``$XDG_CACHE_HOME/quadgym`` (``~/.cache/quadgym``);
 ``QUADGYM_CACHE=off`` turns the cache off. Entries are written atomically; two workers that
 miss at once both compute and write the same entry.
@@ -35,8 +42,9 @@ import numpy as np
 
 __all__ = ["DERIVATION", "cache_folder", "derivative_functions"]
 
-DERIVATION = 2
-"""Version of ``_derive``, part of every entry's key (1: ``nlpsol``'s own derivation)."""
+DERIVATION = 3
+"""Version of ``_derive``, part of every entry's key (1: ``nlpsol``'s own derivation; 2: without
+the choice of ``merge``)."""
 
 
 def cache_folder() -> Path | None:
@@ -48,11 +56,12 @@ def cache_folder() -> Path | None:
     return Path(base) / "quadgym"
 
 
-def _entry(nlp: dict[str, ca.SX], name: str, folder: Path) -> Path:
+def _entry(nlp: dict[str, ca.SX], name: str, merge: bool, folder: Path) -> Path:
     oracle = ca.Function("nlp", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]])
-    key = f"{ca.__version__}\n{DERIVATION}\n{oracle.serialize()}"
+    key = f"{ca.__version__}\n{DERIVATION}\n{merge}\n{oracle.serialize()}"
     digest = hashlib.sha256(key.encode()).hexdigest()
-    return folder / f"{name}-casadi{ca.__version__}-d{DERIVATION}-{digest[:20]}.bin"
+    form = "-cse" if merge else ""
+    return folder / f"{name}-casadi{ca.__version__}-d{DERIVATION}{form}-{digest[:20]}.bin"
 
 
 def _constraint_jacobian(g: ca.SX, x: ca.SX) -> ca.SX:
@@ -67,8 +76,9 @@ def _constraint_jacobian(g: ca.SX, x: ca.SX) -> ca.SX:
     return stacked[np.argsort(sparse_rows + dense_rows).tolist(), :]
 
 
-def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
-    """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout.
+def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
+    """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout;
+    with ``merge``, their common subexpressions merged.
 
     (``nlp_f`` and ``nlp_g`` are the NLP itself: cheaper to rebuild than to read.)
     """
@@ -77,12 +87,18 @@ def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
     gamma = lam_f * f + ca.dot(lam_g, g)  # the Lagrangian IPOPT's Hessian is taken of
     hessian, gradient = ca.hessian(gamma, x)
     inputs, input_names = [x, p, lam_f, lam_g], ["x", "p", "lam_f", "lam_g"]
+    options = {"cse": merge}
     return {
         "nlp_grad_f": ca.Function(
-            "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"]
+            "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"], options
         ),
         "nlp_jac_g": ca.Function(
-            "nlp_jac_g", [x, p], [g, _constraint_jacobian(g, x)], ["x", "p"], ["g", "jac_g_x"]
+            "nlp_jac_g",
+            [x, p],
+            [g, _constraint_jacobian(g, x)],
+            ["x", "p"],
+            ["g", "jac_g_x"],
+            options,
         ),
         "nlp_grad": ca.Function(
             "nlp_grad",
@@ -90,9 +106,15 @@ def _derive(nlp: dict[str, ca.SX]) -> dict[str, ca.Function]:
             [f, g, gradient, ca.gradient(gamma, p)],
             input_names,
             ["f", "g", "grad_gamma_x", "grad_gamma_p"],
+            options,
         ),
         "nlp_hess_l": ca.Function(
-            "nlp_hess_l", inputs, [ca.triu(hessian)], input_names, ["triu_hess_gamma_x_x"]
+            "nlp_hess_l",
+            inputs,
+            [ca.triu(hessian)],
+            input_names,
+            ["triu_hess_gamma_x_x"],
+            options,
         ),
     }
 
@@ -110,21 +132,25 @@ def _read(path: Path) -> dict[str, ca.Function]:
     return {lines[i]: ca.Function.deserialize(lines[i + 1]) for i in range(0, len(lines), 2)}
 
 
-def derivative_functions(nlp: dict[str, ca.SX], name: str) -> dict[str, ca.Function]:
+def derivative_functions(
+    nlp: dict[str, ca.SX], name: str, merge: bool = False
+) -> dict[str, ca.Function]:
     """The functions an IPOPT solver of ``nlp`` needs (``nlp_hess_l``, ``nlp_jac_g``, ...),
     from the cache when present, else computed and stored; for ``nlpsol``'s ``cache`` option.
 
     ``name`` starts the entry's file name (e.g. the NLP structure), for people browsing it.
+    ``merge``: whether their common subexpressions are merged (same values, fewer operations;
+    worth its one-off cost where the functions are evaluated often).
     """
     folder = cache_folder()
     if folder is None:
-        return _derive(nlp)
-    path = _entry(nlp, name, folder)
+        return _derive(nlp, merge)
+    path = _entry(nlp, name, merge, folder)
     try:
         return _read(path)
     except (OSError, ValueError, RuntimeError, IndexError, zlib.error):
         pass  # missing, or unreadable (e.g. cut short by a full disk): compute it again
-    functions = _derive(nlp)
+    functions = _derive(nlp, merge)
     try:
         _write(path, functions)
     except OSError:

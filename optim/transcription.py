@@ -38,6 +38,7 @@ from quadgym.optim.equations import (
 
 __all__ = [
     "Bounds",
+    "MERGED_UP_TO",
     "N_PARAMETERS",
     "NLPStructure",
     "StrideParameters",
@@ -94,6 +95,13 @@ class StrideParameters(NamedTuple):
 
 #: Number of scalar NLP parameters; P holds them, then the N mesh interval widths.
 N_PARAMETERS = len(StrideParameters._fields)
+
+#: Meshes (intervals) up to which the derivative functions have their common subexpressions
+#: merged: the same iterates, 5-6 % less time per IPOPT iteration (Dalmatian and Labrador, 8
+#: seeded guesses each on the default stages), for a one-off cost per machine and structure
+#: that grows faster than the mesh (about 1.3 s at 8 intervals, 5.5 s at 24, 15 s at 48, 43 s
+#: at 96): paid where a structure is solved for every guess, not for a polishing mesh.
+MERGED_UP_TO = 32
 
 
 @dataclass(frozen=True)
@@ -182,12 +190,13 @@ class Transcription:
 
     @cached_property
     def derivatives(self) -> dict[str, ca.Function]:
-        """The NLP's derivative functions, cached on disk (see ``derivative_cache``)."""
+        """The NLP's derivative functions, cached on disk (see ``derivative_cache``), their
+        common subexpressions merged on meshes of up to ``MERGED_UP_TO`` intervals."""
         s = self.structure
         name = (
             f"N{s.intervals}-d{s.degree}-{s.complementarity}-{'relaxed' if s.relaxed else 'plain'}"
         )
-        return derivative_functions(self.nlp, name)
+        return derivative_functions(self.nlp, name, merge=s.intervals <= MERGED_UP_TO)
 
     def solver(self, **ipopt_options) -> ca.Function:
         """IPOPT on this NLP with ``ipopt_options`` (cached per set of options).

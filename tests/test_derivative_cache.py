@@ -47,23 +47,25 @@ def test_an_entry_is_written_once_and_read_back_equal(monkeypatch, tmp_path):
 def test_a_changed_nlp_gets_its_own_entry_and_a_broken_one_is_rebuilt(monkeypatch, tmp_path):
     monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
     derivative_functions(build_nlp(TINY).nlp, "tiny")
+    (first,) = _entries(tmp_path)
     derivative_functions(build_nlp(NLPStructure(4)).nlp, "tiny")
-    first, second = _entries(tmp_path)
-    assert first != second  # same name, different NLP: keyed by the NLP itself
+    assert len(_entries(tmp_path)) == 2  # same name, different NLP: keyed by the NLP itself
     (tmp_path / first).write_bytes(b"cut short")
     assert "nlp_jac_g" in derivative_functions(build_nlp(TINY).nlp, "tiny")
     assert (tmp_path / first).stat().st_size > 100
 
 
-def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch):
-    """Same functions, layout and sparsity as IPOPT's own derivation; the Hessian bit for bit,
-    the Jacobian's dense (Eq 16) rows, differentiated apart, to rounding."""
+@pytest.mark.parametrize("merge", [False, True])
+def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch, merge):
+    """Same functions, layout and sparsity as IPOPT's own derivation, with or without merged
+    common subexpressions; the Hessian bit for bit, the Jacobian's dense (Eq 16) rows,
+    differentiated apart, to rounding."""
     monkeypatch.setenv("QUADGYM_CACHE", "off")
     monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")  # should this solver be the process's first
     transcription = build_nlp(NLPStructure(4))
     nlp = transcription.nlp
     solver = ca.nlpsol("reference", "ipopt", nlp, {"print_time": False})
-    ours = derivative_functions(nlp, "ignored")
+    ours = derivative_functions(nlp, "ignored", merge=merge)
     rng = np.random.default_rng(3)
     inputs = {
         "x": rng.uniform(size=nlp["x"].numel()),
@@ -88,6 +90,25 @@ def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch):
                 assert np.all(np.flatnonzero(rows) < symmetry.stop)
             else:
                 np.testing.assert_array_equal(a, b)
+
+
+def test_merging_keeps_the_values_with_fewer_operations_in_an_entry_of_its_own(
+    monkeypatch, tmp_path
+):
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
+    nlp = build_nlp(NLPStructure(4)).nlp
+    plain = derivative_functions(nlp, "n4")
+    merged = derivative_functions(nlp, "n4", merge=True)
+    entries = _entries(tmp_path)
+    assert len(entries) == 2 and sum("-cse-" in entry for entry in entries) == 1
+    rng = np.random.default_rng(5)
+    x, p = rng.uniform(size=nlp["x"].numel()), rng.uniform(0.5, 1.5, size=nlp["p"].numel())
+    lam = rng.normal(size=nlp["g"].numel())
+    for name in ("nlp_jac_g", "nlp_hess_l"):
+        assert merged[name].n_instructions() < 0.9 * plain[name].n_instructions(), name
+        args = [x, p] if name == "nlp_jac_g" else [x, p, 1.0, lam]
+        for a, b in zip(merged[name].call(args), plain[name].call(args), strict=True):
+            np.testing.assert_array_equal(a.full(), b.full())
 
 
 @pytest.mark.parametrize("setting", ["cache", "off"])
