@@ -156,14 +156,17 @@ class SolverSettings:
 
     def structures(self) -> tuple[NLPStructure, ...]:
         """Every NLP structure a solve with these settings builds, in stage order: each stage's,
-        and before a relaxed stage the unrelaxed one that gives its relaxation parameters a
+        and before a relaxed stage that a stride without relaxation parameters enters (the
+        first stage, or one after an unrelaxed stage) the unrelaxed one that gives them a
         start (``_with_relaxation``)."""
         found: list[NLPStructure] = []
+        entering_relaxed = False  # a guess has no relaxation parameters
         for stage in self.stages:
             structure = stage.structure(self.degree)
-            if structure.relaxed:
+            if structure.relaxed and not entering_relaxed:
                 found.append(replace(structure, relaxed=False, complementarity="penalty"))
             found.append(structure)
+            entering_relaxed = structure.relaxed
         return tuple(dict.fromkeys(found))
 
     def refine_structure(self, intervals: int) -> NLPStructure:

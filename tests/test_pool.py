@@ -56,4 +56,7 @@ def test_settings_name_every_structure_a_solve_builds():
     # the relaxed stages start from the unrelaxed 8-interval structure of stage 1
     assert NLPStructure(8, settings.degree, "penalty", False) in structures
     assert settings.warm().structures()[0] == NLPStructure(8, settings.degree, "penalty", False)
+    # and only they: the later relaxed stages start from relaxed strides
+    assert not any(s.intervals > 8 and not s.relaxed for s in structures)
+    assert len(structures) == 4
     assert settings.refine_structure(48) == NLPStructure(48, settings.degree, "penalty", True)
