@@ -12,8 +12,9 @@ rows' Jacobian entries to rounding) in time linear in the mesh size.
 The derived expressions repeat themselves (a coloured sweep recomputes what another computed):
 CasADi's common subexpression elimination (``cse``) takes a quarter to a third of the
 operations out of the Jacobian and the Hessian with the same values bit for bit, but itself
-takes time that grows faster than the mesh (measured for the four functions: 1.3 s at 8
-intervals, 5.5 s at 24, 15 s at 48, 43 s at 96), so the caller chooses (``merge``).
+takes time that grows faster than the mesh (measured, on the two: 1.2 s at 8 intervals, 4.5 s
+at 24, 42 s at 96, against 0.2, 0.8 and 4.1 s for the whole derivation), so the caller chooses
+(``merge``).
 
 The derivative functions depend only on the NLP's expressions, not on the condition
 (morphology, speed and mesh widths are NLP parameters), so they are computed once per machine,
@@ -78,7 +79,9 @@ def _constraint_jacobian(g: ca.SX, x: ca.SX) -> ca.SX:
 
 def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
     """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout;
-    with ``merge``, their common subexpressions merged.
+    with ``merge``, the common subexpressions of the constraint Jacobian and the Hessian merged
+    (IPOPT evaluates them every iteration; the gradient has few, and ``nlp_grad`` is not
+    evaluated in a solve that does not ask for the parameters' multipliers).
 
     (``nlp_f`` and ``nlp_g`` are the NLP itself: cheaper to rebuild than to read.)
     """
@@ -90,7 +93,7 @@ def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
     options = {"cse": merge}
     return {
         "nlp_grad_f": ca.Function(
-            "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"], options
+            "nlp_grad_f", [x, p], [f, ca.gradient(f, x)], ["x", "p"], ["f", "grad_f_x"]
         ),
         "nlp_jac_g": ca.Function(
             "nlp_jac_g",
@@ -106,7 +109,6 @@ def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
             [f, g, gradient, ca.gradient(gamma, p)],
             input_names,
             ["f", "g", "grad_gamma_x", "grad_gamma_p"],
-            options,
         ),
         "nlp_hess_l": ca.Function(
             "nlp_hess_l",
