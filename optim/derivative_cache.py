@@ -24,10 +24,10 @@ serialised (CasADi's own format, zlib-compressed) and handed to later solvers th
 A cache entry is keyed by the CasADi version, the version of this derivation
 (``DERIVATION``), whether common subexpressions are merged and a hash of the serialised NLP
 itself, so any change to the model, the transcription or the way it is differentiated makes a
-new entry, never a stale one. The folder is
-``$QUADGYM_CACHE`` if set, else ``$XDG_CACHE_HOME/quadgym`` (``~/.cache/quadgym``);
-``QUADGYM_CACHE=off`` turns the cache off. Entries are written atomically; two workers that
-miss at once both compute and write the same entry.
+new entry, never a stale one. The folder is ``$QUADGYM_CACHE`` if set, else
+``$XDG_CACHE_HOME/quadgym`` (``~/.cache/quadgym``); ``QUADGYM_CACHE=off`` turns the cache off.
+Entries are written atomically; two workers that miss at once both compute and write the same
+entry.
 """
 
 from __future__ import annotations
