@@ -99,8 +99,8 @@ N_PARAMETERS = len(StrideParameters._fields)
 #: Meshes (intervals) up to which the derivative functions have their common subexpressions
 #: merged: the same iterates, 5-6 % less time per IPOPT iteration (Dalmatian and Labrador, 8
 #: seeded guesses each on the default stages), for a one-off cost per machine and structure
-#: that grows faster than the mesh (about 1.2 s at 8 intervals, 4.5 s at 24, 42 s at 96):
-#: paid where a structure is solved for every guess, not for a polishing mesh.
+#: that grows faster than the mesh (measured in ``derivative_cache``): paid where a structure
+#: is solved for every guess, not for a polishing mesh.
 MERGED_UP_TO = 32
 
 
