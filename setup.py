@@ -8,7 +8,9 @@ data folders (shipped policies, hyperparameters) included. The compiled modules,
 envs' force-profile generator, built on the leg rules' declarations in ``_leg_rules.pxd``), are
 built with Cython. Their arithmetic is that of the Python they replace, to the bit, so the C
 compiler may not fuse a multiply and an add into one rounding (``-ffp-contract=off``, where the
-compiler is not MSVC's).
+compiler is not MSVC's). ``quadgym.optim._qdldl_pardiso``, plain C, is the library through which
+IPOPT factorises with QDLDL (``quadgym.optim.linear_solver``); it opens the ``qdldl`` package's
+library at run time (``dlopen``), so it is built where that exists: not on Windows.
 """
 
 import sys
@@ -33,6 +35,17 @@ COMPILED = ("_leg_rules", "_force_profile")
 #: No fused multiply-adds: each operation rounds as in the Python it replaces.
 COMPILE_ARGS = [] if sys.platform == "win32" else ["-ffp-contract=off"]
 
+
+def _qdldl_pardiso() -> list[Extension]:
+    """IPOPT's PARDISO interface served by QDLDL, where ``dlopen`` exists."""
+    if sys.platform == "win32":
+        return []
+    libraries = ["dl"] if sys.platform.startswith("linux") else []
+    return [
+        Extension("quadgym.optim._qdldl_pardiso", ["optim/_qdldl_pardiso.c"], libraries=libraries)
+    ]
+
+
 setup(
     package_dir=ROOTS,
     packages=_packages(),
@@ -46,5 +59,6 @@ setup(
             for name in COMPILED
         ],
         compiler_directives={"language_level": 3},
-    ),
+    )
+    + _qdldl_pardiso(),
 )

@@ -19,6 +19,7 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
+from quadgym.optim.linear_solver import LINEAR_SOLVERS
 from quadgym.optim.multipliers import Multipliers, carry, same_form
 from quadgym.optim.transcription import (
     Bounds,
@@ -118,7 +119,9 @@ class SolverSettings:
         tol: IPOPT convergence tolerance.
         ipopt: further IPOPT options, as (name, value) pairs. Approximate minimum degree
             ordering for MUMPS (mumps_pivot_order 0) factorises this KKT system fastest
-            (measured: 31 ms against 54 ms per iteration at 40 intervals).
+            (measured: 31 ms against 54 ms per iteration at 40 intervals). A
+            ``("linear_solver", "qdldl")`` entry factorises with QDLDL instead of MUMPS
+            (:meth:`with_linear_solver`).
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
         carried_start: IPOPT options of a polishing re-solve that starts from an optimum's
@@ -193,6 +196,24 @@ class SolverSettings:
                 replace(st, intervals=n) for st, n in zip(self.stages, intervals, strict=True)
             ),
         )
+
+    @property
+    def linear_solver(self) -> str:
+        """IPOPT's linear solver in these settings: one of
+        :data:`quadgym.optim.linear_solver.LINEAR_SOLVERS` (``"mumps"`` unless ``ipopt`` names
+        another)."""
+        return dict(self.ipopt).get("linear_solver", "mumps")
+
+    def with_linear_solver(self, name: str) -> SolverSettings:
+        """These settings with IPOPT's linear solver ``name`` (see
+        :mod:`quadgym.optim.linear_solver`). ``"mumps"``, the default, is named by no option, so
+        that its settings equal the defaults'."""
+        if name not in LINEAR_SOLVERS:
+            raise ValueError(f"linear solver must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
+        options = tuple((key, value) for key, value in self.ipopt if key != "linear_solver")
+        if name != "mumps":
+            options += (("linear_solver", name),)
+        return replace(self, ipopt=options)
 
 
 @dataclass

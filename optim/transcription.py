@@ -23,6 +23,7 @@ from typing import Any, NamedTuple
 import casadi as ca
 import numpy as np
 
+from quadgym.optim import linear_solver
 from quadgym.optim.collocation import RadauScheme
 from quadgym.optim.derivative_cache import derivative_functions
 from quadgym.optim.equations import (
@@ -199,7 +200,8 @@ class Transcription:
         return derivative_functions(self.nlp, name, merge=s.intervals <= MERGED_UP_TO)
 
     def solver(self, **ipopt_options) -> ca.Function:
-        """IPOPT on this NLP with ``ipopt_options`` (cached per set of options).
+        """IPOPT on this NLP with ``ipopt_options`` (cached per set of options); a
+        ``linear_solver`` among them is one of :data:`quadgym.optim.linear_solver.LINEAR_SOLVERS`.
 
         CasADi loads its OpenBLAS (MUMPS's BLAS) with the first IPOPT solver of a process; it
         is told to use one thread (``OPENBLAS_NUM_THREADS=1`` unless set), so that a solve
@@ -211,7 +213,7 @@ class Transcription:
         key = tuple(sorted(ipopt_options.items()))
         if key not in self._solvers:
             os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-            options = {"print_level": 0, "sb": "yes", **ipopt_options}
+            options = linear_solver.ipopt_options({"print_level": 0, "sb": "yes", **ipopt_options})
             self._solvers[key] = ca.nlpsol(
                 "stride",
                 "ipopt",

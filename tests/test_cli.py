@@ -55,7 +55,15 @@ def test_bad_input_exits_2_naming_the_parameter(args, message, tmp_path, capsys)
 
 
 @pytest.mark.parametrize(
-    "args", [["--speed", "fast"], ["--guesses", "1.5"], ["--jobs", "x"], ["--no-such-option"], []]
+    "args",
+    [
+        ["--speed", "fast"],
+        ["--guesses", "1.5"],
+        ["--jobs", "x"],
+        ["--linear-solver", "ma27"],
+        ["--no-such-option"],
+        [],
+    ],
 )
 def test_malformed_arguments_exit_2(args, capsys):
     argv = ["solve", *args] if args else []

@@ -8,6 +8,7 @@ import argparse
 import os
 from pathlib import Path
 
+from quadgym.optim.linear_solver import LINEAR_SOLVERS
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = [
@@ -138,6 +139,13 @@ def solver_arguments(p) -> None:
         help="largest relative discretisation error of a valid solution",
     )
     p.add_argument(
+        "--linear-solver",
+        choices=LINEAR_SOLVERS,
+        default="mumps",
+        help="IPOPT's linear solver: MUMPS, or QDLDL (LDL^T without pivoting; about half "
+        "the time per iteration, other iterates)",
+    )
+    p.add_argument(
         "--threshold", type=float, default=0.01, help="contact threshold for gait analysis [m g]"
     )
 
@@ -168,7 +176,7 @@ def solver_options(args) -> dict:
     except ValueError:
         raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
     return {
-        "settings": SolverSettings().with_mesh(mesh),
+        "settings": SolverSettings().with_mesh(mesh).with_linear_solver(args.linear_solver),
         "contact_threshold": args.threshold,
         "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
     }

@@ -1,0 +1,63 @@
+"""IPOPT's linear solver for the KKT systems of a solve: MUMPS, or QDLDL through PARDISO's door.
+
+``SolverSettings.ipopt`` may name ``("linear_solver", name)`` with one of :data:`LINEAR_SOLVERS`:
+
+- ``"mumps"`` (IPOPT's default, bundled with CasADi): a multifrontal LDL^T with threshold
+  pivoting.
+- ``"qdldl"``: QDLDL (OSQP's LDL^T without pivoting) on SuiteSparse AMD's ordering, from the
+  ``qdldl`` package, with a static regularisation of 1e-9 and one step of iterative refinement
+  per solve (``optim/_qdldl_pardiso.c``). IPOPT reaches it as a PARDISO library
+  (``linear_solver pardiso``, ``pardisolib``): :func:`ipopt_options` makes that translation.
+  It takes half of MUMPS's time per iteration on the stride NLP; without pivoting it can meet
+  pivots too small for an accurate solve where MUMPS would pivot, so its iterates, and some
+  guesses' outcomes, differ from MUMPS's (the README's "Linear solvers" gives the measured
+  valid fractions and optima side by side).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__all__ = ["LINEAR_SOLVERS", "ipopt_options", "qdldl_library"]
+
+#: The linear solvers a solve may name in its IPOPT options.
+LINEAR_SOLVERS = ("mumps", "qdldl")
+
+_NO_QDLDL = (
+    "linear_solver 'qdldl' needs quadgym's compiled PARDISO interface "
+    "(quadgym.optim._qdldl_pardiso, built on Linux and macOS) and the qdldl package "
+    "(pip install qdldl)"
+)
+
+
+def qdldl_library() -> str:
+    """The path of the PARDISO-convention library that serves IPOPT with QDLDL, bound to the
+    ``qdldl`` package's QDLDL and AMD in this process (once).
+
+    Raises:
+        ImportError: where the compiled interface or the ``qdldl`` package is missing, or the
+            package's library lacks (or miscomputes) the functions it needs.
+    """
+    try:
+        interface = importlib.import_module("quadgym.optim._qdldl_pardiso")
+        qdldl = importlib.import_module("qdldl")
+    except ImportError as error:
+        raise ImportError(f"{_NO_QDLDL}: {error}") from None
+    if not interface.bound():
+        interface.bind(qdldl.__file__)
+    return interface.__file__
+
+
+def ipopt_options(options: dict) -> dict:
+    """``options`` as IPOPT takes them: a ``linear_solver`` of ``"qdldl"`` becomes
+    ``linear_solver pardiso`` with ``pardisolib`` at :func:`qdldl_library`.
+
+    Raises:
+        ValueError: for a ``linear_solver`` not in :data:`LINEAR_SOLVERS`.
+    """
+    name = options.get("linear_solver", "mumps")
+    if name not in LINEAR_SOLVERS:
+        raise ValueError(f"linear_solver must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
+    if name != "qdldl":
+        return dict(options)
+    return {**options, "linear_solver": "pardiso", "pardisolib": qdldl_library()}
