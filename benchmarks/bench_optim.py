@@ -5,21 +5,20 @@ Run from the repository root:
     python benchmarks/bench_optim.py                      # Dalmatian and Labrador, 8 guesses
     python benchmarks/bench_optim.py --preset labrador --guesses 20
 
-For each preset it solves the same seeded guesses in this process on one core, twice: with the
-stages on a new mesh started from the resampled stride alone (``carry_multipliers=False``, as
-before stages carried multipliers) and as by default, from the previous stage's multipliers
-carried onto their mesh. For each it prints the median wall time per guess (all stages,
-validation included), IPOPT iterations, the fraction of valid solutions, the fraction within
-5 % of the best and the best J_tot; then the ratio of the two medians. It solves the same
-guesses once more as a multistart on all cores (default settings) and prints the ratio of
-multistart throughput on all cores to one core, and the NLP size of each stage. The one-core
-passes pay the NLP build once, as every multistart worker does.
+For each preset it solves the same seeded guesses in this process on one core with each of
+IPOPT's linear solvers (``quadgym.optim.linear_solver``): MUMPS, the default, and QDLDL,
+interleaved guess by guess so that both meet the machine in the same state. For each it prints
+the median wall time per guess (all stages, validation included), IPOPT iterations, the
+fraction of valid solutions, the fraction within 5 % of the best and the best J_tot; then the
+ratio of the two medians. It solves the same guesses once more as a multistart on all cores
+(default settings) and prints the ratio of multistart throughput on all cores to one core, and
+the NLP size of each stage. The one-core passes pay the NLP build once, as every multistart
+worker does.
 
-Then it polishes the best valid solves of the one-core pass twice, in turn: from the stored
-stride alone on 48 uniform intervals (as before multipliers were stored), and as polishing does
-by default, from the stored multipliers carried onto an error-driven mesh of
-``POLISH_INTERVALS`` (``quadgym.optim.multipliers``), with the seconds, J_tot and validity of
-each.
+Then it polishes the best valid solves of the default (MUMPS) pass with each linear solver, in
+turn, as polishing does by default: from the stored multipliers carried onto an error-driven
+mesh of ``POLISH_INTERVALS`` (``quadgym.optim.multipliers``), with the seconds, J_tot and
+validity of each.
 
 It also times, side by side, what a fresh process pays to build the solvers of every stage:
 with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
@@ -42,6 +41,7 @@ import numpy as np
 
 from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
+from quadgym.optim.linear_solver import LINEAR_SOLVERS
 from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import POLISH_INTERVALS, top_polishable
 from quadgym.optim.record import best
@@ -107,38 +107,25 @@ def forked_worker_build_seconds(jobs: int) -> float:
     return max(seconds)
 
 
-#: The polishing re-solves compared, (from carried multipliers, mesh, intervals): from the stored
-#: stride alone on 48 uniform intervals (polishing before multipliers were stored), and the
-#: default (carried multipliers, error-driven mesh of POLISH_INTERVALS).
-POLISHING = {
-    "stride alone, 48 uniform": (False, "uniform", 48),
-    f"carried multipliers, {POLISH_INTERVALS} error-driven": (True, "error", POLISH_INTERVALS),
-}
-
-
 def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
-    """Re-solve the ``top`` best polishable solves of ``store`` each way of POLISHING."""
+    """Re-solve the ``top`` best polishable solves of ``store`` with each linear solver."""
     m, c = template.morphology, template.condition
     solves = ResultStore(store)
     paths = [solves.solution_path(seed) for seed in top_polishable(solves.records(), top)]
     out = {}
-    for label, (carried, mesh, intervals) in POLISHING.items():
+    for name in LINEAR_SOLVERS:
+        settings = template.settings.with_linear_solver(name)
         seconds, costs, valid = [], [], 0
         for path in paths:
-            multipliers = load_multipliers(path) if carried else None
-            stride = load_stride(path)
+            multipliers, stride = load_multipliers(path), load_stride(path)
             start = time.perf_counter()
-            solution = refine(stride, m, c, intervals, template.settings, mesh, multipliers)
+            solution = refine(stride, m, c, POLISH_INTERVALS, settings, "error", multipliers)
             seconds.append(time.perf_counter() - start)
             validity = validate(solution, m, c, template.tolerances)
             valid += validity.valid
             costs.append(validity.cost.total if validity.valid else np.inf)
-        out[label] = {"seconds": seconds, "costs": costs, "valid": valid}
+        out[name] = {"seconds": seconds, "costs": costs, "valid": valid}
     return out
-
-
-#: The ways of starting a stage on a new mesh compared: the value of ``carry_multipliers``.
-STAGE_STARTS = {"stride alone (before)": False, "carried multipliers": True}
 
 
 def one_core_figures(records: list) -> dict:
@@ -160,28 +147,24 @@ def one_core_figures(records: list) -> dict:
 def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
-    for stage in template.settings.stages:  # build every structure once, as a worker does
-        build_nlp(stage.structure(template.settings.degree)).solver()
-    ways, default = {}, template.settings.carry_multipliers
-    with tempfile.TemporaryDirectory() as many:
-        for label, carried in STAGE_STARTS.items():
-            settings = replace(template.settings, carry_multipliers=carried)
-            with tempfile.TemporaryDirectory() as one:
-                records = [
-                    run_job(replace(template, seed=s, store=one, settings=settings))
-                    for s in range(guesses)
-                ]
-                if carried == default:  # polish its best, compare its multistart below
-                    polishing = bench_polishing(template, one, polish)
-                    one_core = sum(r.seconds for r in records)
-            ways[label] = one_core_figures(records)
+    settings = {n: template.settings.with_linear_solver(n) for n in LINEAR_SOLVERS}
+    for structure in template.settings.structures():  # build each once, as a worker does
+        build_nlp(structure).solver()
+    records: dict[str, list] = {n: [] for n in LINEAR_SOLVERS}
+    with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
+        for seed in range(guesses):  # the solvers interleaved guess by guess
+            for n, s in settings.items():
+                job = replace(template, seed=seed, store=f"{one}/{n}", settings=s)
+                records[n].append(run_job(job))
+        polishing = bench_polishing(template, f"{one}/mumps", polish)
+        one_core = sum(r.seconds for r in records["mumps"])
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
     return {
         "preset": name,
         "guesses": guesses,
-        "ways": ways,
+        "ways": {n: one_core_figures(r) for n, r in records.items()},
         "nlp": nlp_sizes(template.settings),
         "throughput_ratio": (one_core / all_cores),
         "jobs": jobs,
@@ -195,7 +178,7 @@ def print_polishing(rows: list[dict], top: int) -> None:
         f"\nPolishing re-solves of the {top} best polishable solves of the one-core "
         "pass, each way in turn:\n"
     )
-    print("| preset | re-solve from | median s | J_tot per solve (inf: invalid) | valid |")
+    print("| preset | linear solver | median s | J_tot per solve (inf: invalid) | valid |")
     print("| --- | --- | --- | --- | --- |")
     for r in rows:
         for label, p in r["polishing"].items():
@@ -203,7 +186,7 @@ def print_polishing(rows: list[dict], top: int) -> None:
             median = np.median(p["seconds"]) if p["seconds"] else float("nan")
             print(f"| {r['preset']} | {label} | {median:.1f} | {costs} | {p['valid']} |")
         before, after = (np.median(p["seconds"] or [np.nan]) for p in r["polishing"].values())
-        print(f"| {r['preset']} | ratio of medians, before / after | {before / after:.1f} | | |")
+        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {before / after:.1f} | | |")
 
 
 def main() -> None:
@@ -228,7 +211,7 @@ def main() -> None:
         f"{os.cpu_count()} cores, all stages, validation included)\n"
     )
     print(
-        "| preset | stages on a new mesh start from | median s/guess | max s | "
+        "| preset | linear solver | median s/guess | max s | "
         "median IPOPT iterations | valid | valid within 5 % of the best | best J_tot |"
     )
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -241,7 +224,7 @@ def main() -> None:
             )
         before, after = (w["median_s"] for w in r["ways"].values())
         ratio = before / after
-        print(f"| {r['preset']} | ratio of medians, before / after | {ratio:.1f} | | | | | |")
+        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {ratio:.1f} | | | | | |")
     print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
     for r in rows:
         print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")

@@ -28,7 +28,8 @@ The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the
     gait                quadgym.gait.GaitSummary, null for a stride with no trajectory
                         (a limb loaded through both footholds at once)
     mesh_intervals      mesh of the final solve; collocation_degree: its Radau degree
-    stages              one quadgym.optim.solve.StageReport per IPOPT call
+    stages              one quadgym.optim.solve.StageReport per IPOPT call; its
+                        linear_solver absent before it existed: read as "mumps"
     iterations          IPOPT iterations, all stages          (sum over stages)
     solver_seconds      IPOPT time, all stages [s]            (sum over stages)
     seconds             wall time of the whole job [s]

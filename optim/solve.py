@@ -218,7 +218,10 @@ class SolverSettings:
 
 @dataclass
 class StageReport:
-    """What one IPOPT call did."""
+    """What one IPOPT call did: its stage (1-based; the polishing re-solve is the stage after
+    the last), mesh intervals, IPOPT's return status, iterations, seconds, objective, and the
+    linear solver it factorised with (records written before the choice existed read
+    ``"mumps"``)."""
 
     stage: int
     intervals: int
@@ -227,6 +230,7 @@ class StageReport:
     iterations: int
     seconds: float
     objective: float
+    linear_solver: str = "mumps"
 
 
 @dataclass
@@ -387,6 +391,7 @@ def _solve_on_mesh(
         int(stats["iter_count"]),
         seconds,
         float(result["f"]),
+        settings.linear_solver,
     )
     return _Iterate(
         solved,
@@ -410,9 +415,12 @@ def solve_stride(
     (:func:`quadgym.optim.discretisation_error.equidistribute`) and solves again. A stage of
     the previous stage's NLP starts from its multipliers (the settings' ``warm_start``); one
     on another mesh of the same NLP form, from its multipliers carried onto the new mesh
-    (``carry_multipliers``).
+    (``carry_multipliers``). A stage that fails with another linear solver than MUMPS is solved
+    again from the same start with MUMPS (both calls reported), before the run stops: QDLDL's
+    factorisations without pivoting can lose accuracy from a random start where MUMPS's do not.
     """
     settings = settings or SolverSettings()
+    mumps = settings.with_linear_solver("mumps")
     reports: list[StageReport] = []
     current: _Iterate | None = None
     for index, stage in enumerate(settings.stages, start=1):
@@ -444,6 +452,11 @@ def solve_stride(
                 index, stage, stride, morphology, condition, settings, warm, warm_options=options
             )
             reports.append(report)
+            if not report.success and settings.linear_solver != "mumps":
+                current, report = _solve_on_mesh(
+                    index, stage, stride, morphology, condition, mumps, warm, warm_options=options
+                )
+                reports.append(report)
             if not report.success:
                 return current.solution(reports)
     return current.solution(reports)

@@ -13,6 +13,7 @@ from numpy.ctypeslib import ndpointer
 
 from quadgym.app import arguments
 from quadgym.morphology import preset
+from quadgym.optim import solve
 from quadgym.optim.guess import random_guess
 from quadgym.optim.linear_solver import LINEAR_SOLVERS, ipopt_options, qdldl_library
 from quadgym.optim.solve import SolverSettings, solve_stride
@@ -176,6 +177,15 @@ def test_hs071_reaches_its_published_optimum_with_either_solver():
         assert f == pytest.approx(17.0140173, abs=1e-6)
 
 
+def stride_guess(m, c, seed: int):
+    return random_guess(
+        np.random.default_rng(seed),
+        c.stride_length,
+        (m.hind_leg_length, m.fore_leg_length),
+        Bounds(),
+    )
+
+
 def test_a_stride_solve_with_qdldl_converges_to_mumps_optimum():
     p = preset("labrador")
     m, c = p.morphology, p.condition()
@@ -183,14 +193,31 @@ def test_a_stride_solve_with_qdldl_converges_to_mumps_optimum():
     figures = {}
     for name in LINEAR_SOLVERS:
         settings = small.with_linear_solver(name)
-        guess = random_guess(
-            np.random.default_rng(2),
-            c.stride_length,
-            (m.hind_leg_length, m.fore_leg_length),
-            Bounds(),
-        )
-        solution = solve_stride(m, c, guess, settings)
+        solution = solve_stride(m, c, stride_guess(m, c, 2), settings)
         assert all(r.success for r in solution.reports), name
         validity = validate(solution, m, c, replace(Tolerances(), mesh_error=1e-2))
         figures[name] = validity.cost.total
     assert figures["qdldl"] == pytest.approx(figures["mumps"], rel=1e-4)
+
+
+def test_a_stage_failing_with_qdldl_is_solved_again_with_mumps(monkeypatch):
+    """The first QDLDL solve of stage 2 is made to fail: MUMPS solves it again from the same
+    start, both calls are reported, and the later stages go on with QDLDL."""
+    real, starts = solve._solve_on_mesh, []
+
+    def failing_once(index, stage, stride, *args, **kwargs):
+        iterate, report = real(index, stage, stride, *args, **kwargs)
+        starts.append(stride)
+        if index == 2 and report.linear_solver == "qdldl" and len(starts) == 2:
+            report = replace(report, success=False, status="Restoration_Failed")
+        return iterate, report
+
+    monkeypatch.setattr(solve, "_solve_on_mesh", failing_once)
+    p = preset("labrador")
+    m, c = p.morphology, p.condition()
+    settings = SolverSettings().with_mesh((6, 6, 8, 14)).with_linear_solver("qdldl")
+    solution = solve_stride(m, c, stride_guess(m, c, 2), settings)
+    called = [(r.stage, r.linear_solver, r.success) for r in solution.reports]
+    assert called[:3] == [(1, "qdldl", True), (2, "qdldl", False), (2, "mumps", True)]
+    assert all(name == "qdldl" for _, name, _ in called[3:]) and solution.success
+    assert starts[2] is starts[1]  # the same start

@@ -45,6 +45,15 @@ def test_the_relaxation_scale_round_trips_and_reads_as_1_where_absent():
     assert SolveRecord.from_dict(data).relaxation_scale == 1.0
 
 
+def test_the_stage_linear_solver_round_trips_and_reads_as_mumps_where_absent():
+    record = solve_record(3, 0.25)
+    qdldl = replace(record, stages=(replace(record.stages[0], linear_solver="qdldl"),))
+    assert SolveRecord.from_json(qdldl.to_json()) == qdldl
+    data = json.loads(qdldl.to_json())
+    del data["stages"][0]["linear_solver"]
+    assert SolveRecord.from_dict(data).stages[0].linear_solver == "mumps"
+
+
 def test_non_finite_numbers_are_stored_as_null_and_read_back_as_nan():
     record = solve_record(1, math.nan, valid=False, gait=None)
     data = json.loads(record.to_json())
