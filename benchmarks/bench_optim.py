@@ -129,14 +129,18 @@ def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
 
 
 def one_core_figures(records: list) -> dict:
-    """Median and largest seconds per guess, median iterations, valid fraction, best J_tot and
-    the fraction of guesses ending valid within 5 % of it."""
+    """Median and largest seconds per guess, median iterations, milliseconds per iteration
+    (all guesses' seconds over all their iterations), valid fraction, best J_tot and the
+    fraction of guesses ending valid within 5 % of it."""
     top = best(records)
     cost = top.cost_of_transport if top else float("nan")
     return {
         "median_s": float(np.median([r.seconds for r in records])),
         "max_s": float(np.max([r.seconds for r in records])),
         "median_iterations": float(np.median([r.iterations for r in records])),
+        "ms_per_iteration": 1000
+        * sum(r.seconds for r in records)
+        / max(sum(r.iterations for r in records), 1),
         "valid_fraction": sum(r.valid for r in records) / len(records),
         "within_5_percent": sum(r.valid and r.cost_of_transport <= 1.05 * cost for r in records)
         / len(records),
@@ -212,19 +216,21 @@ def main() -> None:
     )
     print(
         "| preset | linear solver | median s/guess | max s | "
-        "median IPOPT iterations | valid | valid within 5 % of the best | best J_tot |"
+        "median IPOPT iterations | ms per iteration | valid | valid within 5 % of the best | "
+        "best J_tot |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         for label, w in r["ways"].items():
             print(
                 f"| {r['preset']} | {label} | {w['median_s']:.1f} | {w['max_s']:.1f} | "
-                f"{w['median_iterations']:.0f} | {100 * w['valid_fraction']:.0f} % | "
+                f"{w['median_iterations']:.0f} | {w['ms_per_iteration']:.1f} | "
+                f"{100 * w['valid_fraction']:.0f} % | "
                 f"{100 * w['within_5_percent']:.0f} % | {w['best_cost_of_transport']:.4f} |"
             )
         before, after = (w["median_s"] for w in r["ways"].values())
         ratio = before / after
-        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {ratio:.1f} | | | | | |")
+        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {ratio:.1f} | | | | | | |")
     print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
     for r in rows:
         print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")
