@@ -10,8 +10,9 @@
   (``linear_solver pardiso``, ``pardisolib``): :func:`ipopt_options` makes that translation.
   It takes half of MUMPS's time per iteration on the stride NLP; without pivoting it can meet
   pivots too small for an accurate solve where MUMPS would pivot, so its iterates, and some
-  guesses' outcomes, differ from MUMPS's (the README's "Linear solvers" gives the measured
-  valid fractions and optima side by side).
+  guesses' outcomes, differ from MUMPS's, and a continuation stage that fails with it is solved
+  again with MUMPS (:func:`quadgym.optim.solve.solve_stride`). The README's "Linear solvers"
+  gives the measured valid fractions and optima side by side.
 """
 
 from __future__ import annotations
