@@ -16,6 +16,8 @@ To change ..., open:
 - a solved stride as the shared trajectory type: ``stride_trajectory.py``
 - the ``.npz`` solution file others can load: ``solution_file.py``
 - the on-disk cache of the NLP's derivative functions: ``derivative_cache.py``
+- IPOPT's linear solver (MUMPS or QDLDL): ``linear_solver.py``; the C library through which
+  IPOPT factorises with QDLDL: ``_qdldl_pardiso.c``
 - one seeded solve as a job (solve, validate, analyse, store): ``job.py``
 - what a stored solve record holds: ``record.py``
 - the results store on disk (kill-safe, resumable): ``store.py``
