@@ -261,10 +261,13 @@ static PyObject *bind(PyObject *self, PyObject *arg) {
                         "the qdldl library lacks QDLDL_etree, QDLDL_factor, QDLDL_solve or "
                         "amd_l_order");
   }
+  etree_fn old_etree = qd_etree; factor_fn old_factor = qd_factor;
+  solve_fn old_solve = qd_solve; amd_fn old_amd = qd_amd;
   qd_etree = etree; qd_factor = factor; qd_solve = solve_; qd_amd = amd;
   const char *failed = self_check();
-  if (failed) {
-    qd_etree = NULL; qd_factor = NULL; qd_solve = NULL; qd_amd = NULL;
+  if (failed) {  /* keep the binding there was */
+    qd_etree = old_etree; qd_factor = old_factor; qd_solve = old_solve; qd_amd = old_amd;
+    dlclose(library);
     return PyErr_Format(PyExc_ImportError, "the qdldl library fails a 3 x 3 check: %s", failed);
   }
   Py_RETURN_NONE;
@@ -278,7 +281,8 @@ static PyObject *bound(PyObject *self, PyObject *unused) {
 static PyMethodDef methods[] = {
     {"bind", bind, METH_O,
      "bind(path): use QDLDL and AMD from the shared library at path (the qdldl package's "
-     "extension module); ImportError if it lacks them or fails a 3 x 3 check."},
+     "extension module); ImportError if it lacks them or fails a 3 x 3 check, the binding "
+     "made before (if any) kept."},
     {"bound", bound, METH_NOARGS, "bound(): whether bind succeeded in this process."},
     {NULL, NULL, 0, NULL},
 };

@@ -122,6 +122,7 @@ def test_singular_matrices_are_reported_for_ipopt_to_perturb():
 def test_binding_a_library_without_qdldl_is_refused():
     from quadgym.optim import _qdldl_pardiso
 
+    qdldl_library()  # bound to the qdldl package
     with pytest.raises(ImportError, match="lacks QDLDL_etree"):
         _qdldl_pardiso.bind(ctypes.util.find_library("m"))
     assert _qdldl_pardiso.bound()  # an earlier binding survives a refused one
