@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["LINEAR_SOLVERS", "ipopt_options", "qdldl_library"]
+__all__ = ["LINEAR_SOLVERS", "check_linear_solver", "ipopt_options", "qdldl_library"]
 
 #: The linear solvers a solve may name in its IPOPT options.
 LINEAR_SOLVERS = ("mumps", "qdldl")
@@ -29,6 +29,12 @@ _NO_QDLDL = (
     "(quadgym.optim._qdldl_pardiso, built on Linux and macOS) and the qdldl package "
     "(pip install qdldl)"
 )
+
+
+def check_linear_solver(name: str, parameter: str = "linear_solver") -> None:
+    """Raise ValueError naming ``parameter`` unless ``name`` is in :data:`LINEAR_SOLVERS`."""
+    if name not in LINEAR_SOLVERS:
+        raise ValueError(f"{parameter} must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
 
 
 def qdldl_library() -> str:
@@ -57,8 +63,7 @@ def ipopt_options(options: dict) -> dict:
         ValueError: for a ``linear_solver`` not in :data:`LINEAR_SOLVERS`.
     """
     name = options.get("linear_solver", "mumps")
-    if name not in LINEAR_SOLVERS:
-        raise ValueError(f"linear_solver must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
+    check_linear_solver(name)
     if name != "qdldl":
         return dict(options)
     return {**options, "linear_solver": "pardiso", "pardisolib": qdldl_library()}

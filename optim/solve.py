@@ -19,7 +19,7 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.linear_solver import LINEAR_SOLVERS
+from quadgym.optim.linear_solver import check_linear_solver
 from quadgym.optim.multipliers import Multipliers, carry, same_form
 from quadgym.optim.transcription import (
     Bounds,
@@ -208,8 +208,7 @@ class SolverSettings:
         """These settings with IPOPT's linear solver ``name`` (see
         :mod:`quadgym.optim.linear_solver`). ``"mumps"``, the default, is named by no option, so
         that its settings equal the defaults'."""
-        if name not in LINEAR_SOLVERS:
-            raise ValueError(f"linear solver must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
+        check_linear_solver(name, "linear solver")
         options = tuple((key, value) for key, value in self.ipopt if key != "linear_solver")
         if name != "mumps":
             options += (("linear_solver", name),)
