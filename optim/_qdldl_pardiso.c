@@ -170,16 +170,19 @@ static double residual(const Factor *f, const double *a, const int *ia, const in
   return bn > 0.0 ? rn / bn : rn;
 }
 
-static void solve(Factor *f, const double *a, const int *ia, const int *ja, double *b,
-                  double *x) {
+/* x = K^-1 b, refined; b is overwritten with x. Returns the refinement steps taken. */
+static int solve(Factor *f, const double *a, const int *ia, const int *ja, double *b,
+                 double *x) {
   memcpy(f->rhs, b, f->n * sizeof(double));
   memset(x, 0, f->n * sizeof(double));
   solve_add(f, f->rhs, x);
-  for (int step = 0; step < REFINEMENT_STEPS; ++step) {
+  int step = 0;
+  for (; step < REFINEMENT_STEPS; ++step) {
     if (residual(f, a, ia, ja, f->rhs, x, f->residual) < REFINED_ENOUGH) break;
     solve_add(f, f->residual, x);
   }
   memcpy(b, x, f->n * sizeof(double));  /* IPOPT reads the solution from b */
+  return step;
 }
 
 /* -- the pardiso-project interface (the subset IPOPT calls) ------------------------------- */
@@ -218,8 +221,12 @@ void pardiso(void **pt, const int *maxfct, const int *mnum, const int *mtype, co
     iparm[13] = 0;  /* perturbed pivots */
   }
   if (last == 3) {
-    for (int r = 0; r < *nrhs; ++r) solve(f, a, ia, ja, b + (long)r * f->n, x + (long)r * f->n);
-    iparm[6] = REFINEMENT_STEPS;
+    int steps = 0;  /* iparm 7: the most refinement steps any right-hand side took */
+    for (int r = 0; r < *nrhs; ++r) {
+      int taken = solve(f, a, ia, ja, b + (long)r * f->n, x + (long)r * f->n);
+      if (taken > steps) steps = taken;
+    }
+    iparm[6] = steps;
   }
 }
 

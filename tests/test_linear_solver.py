@@ -112,6 +112,19 @@ def test_refactorising_new_values_of_one_structure_solves_each():
     pardiso.release()
 
 
+def test_the_refinement_steps_taken_are_reported():
+    pardiso = Pardiso()
+    # the regularisation (1e-9) is below 1e-14 of these pivots: the first solve is exact enough
+    error, x = pardiso(13, np.diag([1e6, 2e6]), [1e6, 2e6])
+    assert error == 0 and pardiso.iparm[6] == 0
+    np.testing.assert_allclose(x, [1.0, 1.0], rtol=1e-14)
+    # on a KKT system with a -1e-8 block it is not, and one step of refinement follows
+    matrix = kkt(np.random.default_rng(3), 20, 8)
+    error, x = pardiso(13, matrix, np.ones(28))
+    assert error == 0 and pardiso.iparm[6] == 1
+    pardiso.release()
+
+
 def test_singular_matrices_are_reported_for_ipopt_to_perturb():
     pardiso = Pardiso()
     assert pardiso(12, np.array([[np.nan, 1.0], [1.0, 2.0]]))[0] == -4  # a non-finite pivot
