@@ -6,7 +6,7 @@ Run from the repository root:
     python benchmarks/bench_optim.py --preset labrador --guesses 20
 
 For each preset it solves the same seeded guesses in this process on one core with each of
-IPOPT's linear solvers (``quadgym.optim.linear_solver``): MUMPS, the default, and QDLDL,
+IPOPT's linear solvers (``quadgym.optim.linear_solver``): MUMPS and QDLDL (the default),
 interleaved guess by guess so that both meet the machine in the same state. For each it prints
 the median wall time per guess (all stages, validation included), IPOPT iterations, the
 fraction of valid solutions, the fraction within 5 % of the best and the best J_tot; then the
@@ -15,7 +15,7 @@ ratio of the two medians. It solves the same guesses once more as a multistart o
 the NLP size of each stage. The one-core passes pay the NLP build once, as every multistart
 worker does.
 
-Then it polishes the best valid solves of the default (MUMPS) pass with each linear solver, in
+Then it polishes the best valid solves of the default settings' pass with each linear solver, in
 turn, as polishing does by default: from the stored multipliers carried onto an error-driven
 mesh of ``POLISH_INTERVALS`` (``quadgym.optim.multipliers``), with the seconds, J_tot and
 validity of each.
@@ -160,8 +160,9 @@ def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
             for n, s in settings.items():
                 job = replace(template, seed=seed, store=f"{one}/{n}", settings=s)
                 records[n].append(run_job(job))
-        polishing = bench_polishing(template, f"{one}/mumps", polish)
-        one_core = sum(r.seconds for r in records["mumps"])
+        default = template.settings.linear_solver
+        polishing = bench_polishing(template, f"{one}/{default}", polish)
+        one_core = sum(r.seconds for r in records[default])
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start

@@ -1,28 +1,46 @@
-"""IPOPT's linear solver for the KKT systems of a solve: MUMPS, or QDLDL through PARDISO's door.
+"""IPOPT's linear solver for the KKT systems of a solve: QDLDL through PARDISO's door, or MUMPS.
 
 ``SolverSettings.ipopt`` may name ``("linear_solver", name)`` with one of :data:`LINEAR_SOLVERS`:
 
-- ``"mumps"`` (IPOPT's default, bundled with CasADi): a multifrontal LDL^T with threshold
-  pivoting.
-- ``"qdldl"``: QDLDL (OSQP's LDL^T without pivoting) on SuiteSparse AMD's ordering, from the
+- ``"mumps"`` (IPOPT's own default, bundled with CasADi; named by no option): a multifrontal
+  LDL^T with threshold pivoting.
+- ``"qdldl"`` (quadgym's default, :data:`DEFAULT_LINEAR_SOLVER`, where its interface is built):
+  QDLDL (OSQP's LDL^T without pivoting) on SuiteSparse AMD's ordering, from the
   ``qdldl`` package, with a static regularisation of 1e-9 and one step of iterative refinement
   per solve (``optim/_qdldl_pardiso.c``). IPOPT reaches it as a PARDISO library
   (``linear_solver pardiso``, ``pardisolib``): :func:`ipopt_options` makes that translation.
   It takes half of MUMPS's time per iteration on the stride NLP; without pivoting it can meet
   pivots too small for an accurate solve where MUMPS would pivot, so its iterates, and some
   guesses' outcomes, differ from MUMPS's, and a continuation stage that fails with it is solved
-  again with MUMPS (:func:`quadgym.optim.solve.solve_stride`). The README's "Linear solvers"
-  gives the measured valid fractions and optima side by side.
+  again with MUMPS (:func:`quadgym.optim.solve.solve_stride`). Over 200 seeded guesses at each
+  of two presets the valid fractions and the polished optima of the two agree (the README's
+  "Linear solvers" gives them side by side).
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.util
 
-__all__ = ["LINEAR_SOLVERS", "check_linear_solver", "ipopt_options", "qdldl_library"]
+__all__ = [
+    "DEFAULT_LINEAR_SOLVER",
+    "LINEAR_SOLVERS",
+    "check_linear_solver",
+    "ipopt_options",
+    "qdldl_library",
+]
 
 #: The linear solvers a solve may name in its IPOPT options.
 LINEAR_SOLVERS = ("mumps", "qdldl")
+
+#: The linear solver of the default settings: QDLDL where the compiled interface and the
+#: ``qdldl`` package are installed (``setup.py`` builds the interface on Linux and macOS),
+#: MUMPS elsewhere.
+DEFAULT_LINEAR_SOLVER = (
+    "qdldl"
+    if all(importlib.util.find_spec(m) for m in ("quadgym.optim._qdldl_pardiso", "qdldl"))
+    else "mumps"
+)
 
 _NO_QDLDL = (
     "linear_solver 'qdldl' needs quadgym's compiled PARDISO interface "

@@ -19,7 +19,7 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.linear_solver import check_linear_solver
+from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, check_linear_solver
 from quadgym.optim.multipliers import Multipliers, carry, same_form
 from quadgym.optim.transcription import (
     Bounds,
@@ -117,11 +117,13 @@ class SolverSettings:
         degree: Radau collocation points per mesh interval.
         bounds: variable bounds.
         tol: IPOPT convergence tolerance.
-        ipopt: further IPOPT options, as (name, value) pairs. Approximate minimum degree
-            ordering for MUMPS (mumps_pivot_order 0) factorises this KKT system fastest
-            (measured: 31 ms against 54 ms per iteration at 40 intervals). A
-            ``("linear_solver", "qdldl")`` entry factorises with QDLDL instead of MUMPS
-            (:meth:`with_linear_solver`).
+        ipopt: further IPOPT options, as (name, value) pairs. The default's
+            ``("linear_solver", "qdldl")`` factorises with QDLDL (where its interface is
+            built: :data:`quadgym.optim.linear_solver.DEFAULT_LINEAR_SOLVER`); without a
+            ``linear_solver`` entry IPOPT factorises with MUMPS (:meth:`with_linear_solver`),
+            on the approximate minimum degree ordering (mumps_pivot_order 0), which factorises
+            this KKT system fastest (measured: 31 ms against 54 ms per iteration at 40
+            intervals).
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
         carried_start: IPOPT options of a polishing re-solve that starts from an optimum's
@@ -146,7 +148,11 @@ class SolverSettings:
     degree: int = 3
     bounds: Bounds = field(default_factory=Bounds)
     tol: float = 1e-6
-    ipopt: tuple[tuple[str, object], ...] = (("mu_strategy", "adaptive"), ("mumps_pivot_order", 0))
+    ipopt: tuple[tuple[str, object], ...] = (
+        ("mu_strategy", "adaptive"),
+        ("mumps_pivot_order", 0),
+        *((("linear_solver", DEFAULT_LINEAR_SOLVER),) if DEFAULT_LINEAR_SOLVER != "mumps" else ()),
+    )
     warm_start: tuple[tuple[str, object], ...] = (
         ("warm_start_init_point", "yes"),
         ("mu_init", 1e-5),
@@ -206,8 +212,8 @@ class SolverSettings:
 
     def with_linear_solver(self, name: str) -> SolverSettings:
         """These settings with IPOPT's linear solver ``name`` (see
-        :mod:`quadgym.optim.linear_solver`). ``"mumps"``, the default, is named by no option, so
-        that its settings equal the defaults'."""
+        :mod:`quadgym.optim.linear_solver`). ``"mumps"``, IPOPT's own, is named by no option, so
+        that its settings equal those of runs made before the choice existed."""
         check_linear_solver(name, "linear solver")
         options = tuple((key, value) for key, value in self.ipopt if key != "linear_solver")
         if name != "mumps":

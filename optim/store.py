@@ -92,9 +92,14 @@ class ResultStore:
         if path.exists():
             stored = json.loads(path.read_text())
             if stored != run:
+                differing = sorted(
+                    k for k in stored.keys() | run.keys() if stored.get(k) != run.get(k)
+                )
                 raise ValueError(
-                    f"out folder {self.root} holds a different run (see "
-                    f"{path}); choose another --out or delete it"
+                    f"out folder {self.root} holds a different run (differing in "
+                    f"{', '.join(differing)}; see {path}); run it with the same options "
+                    "(the solver settings include --linear-solver and --mesh), or choose "
+                    "another --out or delete it"
                 )
         else:
             self.write_json(path, run)

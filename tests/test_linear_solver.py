@@ -15,7 +15,12 @@ from quadgym.app import arguments
 from quadgym.morphology import preset
 from quadgym.optim import solve
 from quadgym.optim.guess import random_guess
-from quadgym.optim.linear_solver import LINEAR_SOLVERS, ipopt_options, qdldl_library
+from quadgym.optim.linear_solver import (
+    DEFAULT_LINEAR_SOLVER,
+    LINEAR_SOLVERS,
+    ipopt_options,
+    qdldl_library,
+)
 from quadgym.optim.solve import SolverSettings, solve_stride
 from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import Tolerances, validate
@@ -152,10 +157,12 @@ def test_ipopt_options_name_qdldl_through_pardiso():
 
 def test_settings_name_the_linear_solver():
     default = SolverSettings()
-    assert default.linear_solver == "mumps"
-    qdldl = default.with_linear_solver("qdldl")
-    assert qdldl.linear_solver == "qdldl" and ("linear_solver", "qdldl") in qdldl.ipopt
-    assert qdldl.with_linear_solver("mumps") == default  # a default run's settings
+    assert DEFAULT_LINEAR_SOLVER == "qdldl"  # the interface is built where the tests run
+    assert default.linear_solver == "qdldl" and ("linear_solver", "qdldl") in default.ipopt
+    mumps = default.with_linear_solver("mumps")
+    assert mumps.linear_solver == "mumps"
+    assert not any(key == "linear_solver" for key, _ in mumps.ipopt)  # IPOPT's own default
+    assert mumps.with_linear_solver("qdldl") == default
     with pytest.raises(ValueError, match="linear solver must be one of"):
         default.with_linear_solver("spral")
     assert set(LINEAR_SOLVERS) == {"mumps", "qdldl"}

@@ -130,7 +130,7 @@ def test_check_run_refuses_a_different_run(tmp_path):
     run = {"condition": {"speed": 0.39, "stride_length": 1.21}, "contact_threshold": 0.01}
     store.check_run(run)
     other = {**run, "condition": {"speed": 1.15, "stride_length": 2.0}}
-    with pytest.raises(ValueError, match="holds a different run"):
+    with pytest.raises(ValueError, match=r"holds a different run \(differing in condition;"):
         store.check_run(other)
     assert json.loads((tmp_path / "run.json").read_text()) == run  # not overwritten
 

@@ -8,7 +8,7 @@ import argparse
 import os
 from pathlib import Path
 
-from quadgym.optim.linear_solver import LINEAR_SOLVERS
+from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, LINEAR_SOLVERS
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = [
@@ -141,9 +141,10 @@ def solver_arguments(p) -> None:
     p.add_argument(
         "--linear-solver",
         choices=LINEAR_SOLVERS,
-        default="mumps",
-        help="IPOPT's linear solver: MUMPS, or QDLDL (LDL^T without pivoting; about half "
-        "the time per iteration, other iterates)",
+        default=DEFAULT_LINEAR_SOLVER,
+        help="IPOPT's linear solver: QDLDL (LDL^T without pivoting; about half MUMPS's time "
+        "per iteration, other iterates; a stage it fails is solved again with MUMPS) or MUMPS "
+        "(threshold pivoting); a results folder resumes only with the solver it was made with",
     )
     p.add_argument(
         "--threshold", type=float, default=0.01, help="contact threshold for gait analysis [m g]"
