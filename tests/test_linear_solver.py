@@ -168,6 +168,26 @@ def test_settings_name_the_linear_solver():
     assert set(LINEAR_SOLVERS) == {"mumps", "qdldl"}
 
 
+def test_the_default_is_mumps_where_the_qdldl_interface_is_not_built(monkeypatch):
+    import importlib
+    import importlib.util
+
+    from quadgym.optim import linear_solver
+
+    find_spec = importlib.util.find_spec
+    missing = "quadgym.optim._qdldl_pardiso"
+    monkeypatch.setattr(
+        importlib.util,
+        "find_spec",
+        lambda name, *a: None if name == missing else find_spec(name, *a),
+    )
+    try:
+        assert importlib.reload(linear_solver).DEFAULT_LINEAR_SOLVER == "mumps"
+    finally:
+        monkeypatch.undo()
+        assert importlib.reload(linear_solver).DEFAULT_LINEAR_SOLVER == "qdldl"
+
+
 def test_the_command_line_flag_chooses_the_linear_solver():
     parser = argparse.ArgumentParser()
     arguments.solver_arguments(parser)
