@@ -13,8 +13,8 @@
   pivots too small for an accurate solve where MUMPS would pivot, so its iterates, and some
   guesses' outcomes, differ from MUMPS's, and a continuation stage that fails with it is solved
   again with MUMPS (:func:`quadgym.optim.solve.solve_stride`). Over 200 seeded guesses at each
-  of two presets the valid fractions and the polished optima of the two agree (the README's
-  "Linear solvers" gives them side by side).
+  of two presets the two end valid as often within 2.5 points and polish to the same optima
+  within 0.05 % (the README's "Linear solvers" gives them side by side).
 """
 
 from __future__ import annotations
