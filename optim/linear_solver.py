@@ -27,19 +27,20 @@ __all__ = [
     "LINEAR_SOLVERS",
     "check_linear_solver",
     "ipopt_options",
+    "naming_options",
     "qdldl_library",
 ]
 
 #: The linear solvers a solve may name in its IPOPT options.
 LINEAR_SOLVERS = ("mumps", "qdldl")
 
+_INTERFACE, _QDLDL = "quadgym.optim._qdldl_pardiso", "qdldl"  # the modules QDLDL needs
+
 #: The linear solver of the default settings: QDLDL where the compiled interface and the
 #: ``qdldl`` package are installed (``setup.py`` builds the interface on Linux and macOS),
 #: MUMPS elsewhere.
 DEFAULT_LINEAR_SOLVER = (
-    "qdldl"
-    if all(importlib.util.find_spec(m) for m in ("quadgym.optim._qdldl_pardiso", "qdldl"))
-    else "mumps"
+    "qdldl" if all(importlib.util.find_spec(module) for module in (_INTERFACE, _QDLDL)) else "mumps"
 )
 
 _NO_QDLDL = (
@@ -55,6 +56,12 @@ def check_linear_solver(name: str, parameter: str = "linear_solver") -> None:
         raise ValueError(f"{parameter} must be one of {list(LINEAR_SOLVERS)}, got {name!r}")
 
 
+def naming_options(name: str) -> tuple[tuple[str, str], ...]:
+    """The IPOPT options that choose linear solver ``name``: none for MUMPS, IPOPT's own (so
+    that MUMPS's settings equal those of runs made before the choice existed)."""
+    return () if name == "mumps" else (("linear_solver", name),)
+
+
 def qdldl_library() -> str:
     """The path of the PARDISO-convention library that serves IPOPT with QDLDL, bound to the
     ``qdldl`` package's QDLDL and AMD in this process (once).
@@ -64,8 +71,8 @@ def qdldl_library() -> str:
             package's library lacks (or miscomputes) the functions it needs.
     """
     try:
-        interface = importlib.import_module("quadgym.optim._qdldl_pardiso")
-        qdldl = importlib.import_module("qdldl")
+        interface = importlib.import_module(_INTERFACE)
+        qdldl = importlib.import_module(_QDLDL)
     except ImportError as error:
         raise ImportError(f"{_NO_QDLDL}: {error}") from None
     if not interface.bound():

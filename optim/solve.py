@@ -19,7 +19,11 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.collocated_stride import CollocatedStride
 from quadgym.optim.discretisation_error import discretisation_errors, equidistribute
 from quadgym.optim.guess import Guess
-from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, check_linear_solver
+from quadgym.optim.linear_solver import (
+    DEFAULT_LINEAR_SOLVER,
+    check_linear_solver,
+    naming_options,
+)
 from quadgym.optim.multipliers import Multipliers, carry, same_form
 from quadgym.optim.transcription import (
     Bounds,
@@ -151,7 +155,7 @@ class SolverSettings:
     ipopt: tuple[tuple[str, object], ...] = (
         ("mu_strategy", "adaptive"),
         ("mumps_pivot_order", 0),
-        *((("linear_solver", DEFAULT_LINEAR_SOLVER),) if DEFAULT_LINEAR_SOLVER != "mumps" else ()),
+        *naming_options(DEFAULT_LINEAR_SOLVER),
     )
     warm_start: tuple[tuple[str, object], ...] = (
         ("warm_start_init_point", "yes"),
@@ -212,13 +216,11 @@ class SolverSettings:
 
     def with_linear_solver(self, name: str) -> SolverSettings:
         """These settings with IPOPT's linear solver ``name`` (see
-        :mod:`quadgym.optim.linear_solver`). ``"mumps"``, IPOPT's own, is named by no option, so
-        that its settings equal those of runs made before the choice existed."""
+        :mod:`quadgym.optim.linear_solver`; ``"mumps"`` is named by no option:
+        :func:`~quadgym.optim.linear_solver.naming_options`)."""
         check_linear_solver(name, "linear solver")
         options = tuple((key, value) for key, value in self.ipopt if key != "linear_solver")
-        if name != "mumps":
-            options += (("linear_solver", name),)
-        return replace(self, ipopt=options)
+        return replace(self, ipopt=options + naming_options(name))
 
 
 @dataclass
