@@ -5,15 +5,16 @@ Run from the repository root:
     python benchmarks/bench_optim.py                      # Dalmatian and Labrador, 8 guesses
     python benchmarks/bench_optim.py --preset labrador --guesses 20
 
-For each preset it solves the same seeded guesses in this process on one core with each of
-IPOPT's linear solvers (``quadgym.optim.linear_solver``): MUMPS and QDLDL (the default),
-interleaved guess by guess so that both meet the machine in the same state. For each it prints
-the median wall time per guess (all stages, validation included), IPOPT iterations, the
-fraction of valid solutions, the fraction within 5 % of the best and the best J_tot; then the
-ratio of the two medians. It solves the same guesses once more as a multistart on all cores
-(default settings) and prints the ratio of multistart throughput on all cores to one core, and
-the NLP size of each stage. The one-core passes pay the NLP build once, as every multistart
-worker does.
+For each preset it solves the same seeded guesses in this process on one core with the default
+settings, with IPOPT's other linear solver (``quadgym.optim.linear_solver``: MUMPS, where QDLDL
+is the default) and with the v1 continuation (``--continuation v1``: the stages of the figures
+measured before the v2 default), interleaved guess by guess so that all meet the machine in the
+same state. For each it prints the median wall time per guess (all stages, validation
+included), IPOPT iterations, the fraction of valid solutions, the fraction within 5 % of the
+best and the best J_tot; then the ratio of each median to the default's. It solves the same
+guesses once more as a multistart on all cores (default settings) and prints the ratio of
+multistart throughput on all cores to one core, and the NLP size of each stage. The one-core
+passes pay the NLP build once, as every multistart worker does.
 
 Then it polishes the best valid solves of the default settings' pass with each linear solver, in
 turn, as polishing does by default: from the stored multipliers carried onto an error-driven
@@ -46,7 +47,7 @@ from quadgym.optim.multistart import multistart, pool_map
 from quadgym.optim.polish import POLISH_INTERVALS, top_polishable
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_multipliers, load_stride
-from quadgym.optim.solve import SolverSettings, refine
+from quadgym.optim.solve import PAPER_STAGES_V1, SolverSettings, refine
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import build_nlp
 from quadgym.optim.validate import validate
@@ -148,20 +149,32 @@ def one_core_figures(records: list) -> dict:
     }
 
 
+def ways(default: SolverSettings) -> dict[str, SolverSettings]:
+    """The settings compared guess by guess, by label: the default first, then each other
+    linear solver, then the v1 continuation (``--continuation v1``) with the default's solver."""
+    found = {f"{default.linear_solver} (default)": default}
+    for name in LINEAR_SOLVERS:
+        if name != default.linear_solver:
+            found[name] = default.with_linear_solver(name)
+    found[f"{default.linear_solver}, continuation v1"] = replace(default, stages=PAPER_STAGES_V1)
+    return found
+
+
 def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
-    settings = {n: template.settings.with_linear_solver(n) for n in LINEAR_SOLVERS}
-    for structure in template.settings.structures():  # build each once, as a worker does
-        build_nlp(structure).solver()
-    records: dict[str, list] = {n: [] for n in LINEAR_SOLVERS}
+    settings = ways(template.settings)
+    for s in settings.values():  # build each once, as a worker does
+        for structure in s.structures():
+            build_nlp(structure).solver()
+    records: dict[str, list] = {label: [] for label in settings}
     with tempfile.TemporaryDirectory() as one, tempfile.TemporaryDirectory() as many:
-        for seed in range(guesses):  # the solvers interleaved guess by guess
-            for n, s in settings.items():
-                job = replace(template, seed=seed, store=f"{one}/{n}", settings=s)
-                records[n].append(run_job(job))
-        default = template.settings.linear_solver
-        polishing = bench_polishing(template, f"{one}/{default}", polish)
+        for seed in range(guesses):  # the settings interleaved guess by guess
+            for i, (label, s) in enumerate(settings.items()):
+                job = replace(template, seed=seed, store=f"{one}/{i}", settings=s)
+                records[label].append(run_job(job))
+        default = next(iter(records))
+        polishing = bench_polishing(template, f"{one}/0", polish)
         one_core = sum(r.seconds for r in records[default])
         start = time.perf_counter()
         multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
@@ -216,7 +229,7 @@ def main() -> None:
         f"{os.cpu_count()} cores, all stages, validation included)\n"
     )
     print(
-        "| preset | linear solver | median s/guess | max s | "
+        "| preset | settings | median s/guess | max s | "
         "median IPOPT iterations | ms per iteration | valid | valid within 5 % of the best | "
         "best J_tot |"
     )
@@ -229,9 +242,11 @@ def main() -> None:
                 f"{100 * w['valid_fraction']:.0f} % | "
                 f"{100 * w['within_5_percent']:.0f} % | {w['best_cost_of_transport']:.4f} |"
             )
-        before, after = (w["median_s"] for w in r["ways"].values())
-        ratio = before / after
-        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {ratio:.1f} | | | | | | |")
+        (default, base), *others = r["ways"].items()
+        for label, w in others:
+            ratio = w["median_s"] / base["median_s"]
+            row = f"| {r['preset']} | ratio of medians, {label} / {default} | {ratio:.2f} |"
+            print(row + " | | | | | |")
     print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
     for r in rows:
         print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")

@@ -34,7 +34,9 @@ from quadgym.optim.transcription import (
 )
 
 __all__ = [
+    "CONTINUATIONS",
     "PAPER_STAGES",
+    "PAPER_STAGES_V1",
     "Stage",
     "SolverSettings",
     "StageReport",
@@ -77,19 +79,24 @@ class Stage:
 
 #: The paper's continuation (Methods): a first stage without complementarity penalties
 #: (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then twice c_3 = [1000, 100, 100],
-#: on meshes that grow between stages, with mesh refinement in the later stages.
+#: on meshes that grow between stages.
 #: Departures, measured (README, "How the optimiser works"): stage 1 imposes Eq 21 through the
 #: cost (minimising p + q with p - q fixed by Eq 20 puts one of them at zero) instead of as
 #: p q = 0, which is degenerate for an interior-point solver (deviation 5; on Dalmatian guesses
 #: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and often failed); and the mesh schedule,
-#: 8, 8, 16 (redistributed once) and 24 intervals of 3 Radau points, is the fastest of those
-#: measured that keeps the final discretisation error below 1e-3.
+#: 8, 8, 16 and 24 intervals of 3 Radau points, each uniform, where the paper refines the mesh.
 PAPER_STAGES = (
     Stage(8, complementarity="penalty", relaxed=False, max_iter=1500),
     Stage(8, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
-    Stage(16, 1e-3, (1000.0, 100.0, 100.0), max_iter=500, redistributions=1),
+    Stage(16, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
     Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
 )
+#: The stages of the first versions of this optimiser (``--continuation v1``): as
+#: :data:`PAPER_STAGES`, with stage 3's mesh redistributed once to equalise its estimated
+#: discretisation error. Stores made with them resume with them.
+PAPER_STAGES_V1 = (*PAPER_STAGES[:2], replace(PAPER_STAGES[2], redistributions=1), PAPER_STAGES[3])
+#: The continuations by name (``--continuation``): ``v2`` (the default) and ``v1``.
+CONTINUATIONS = {"v2": PAPER_STAGES, "v1": PAPER_STAGES_V1}
 #: Stages for a warm start (a guess that already has a footfall pattern, e.g. from a policy):
 #: the paper's stages without the first. Stage 1 (no complementarity penalties) exists to let a
 #: random guess find a footfall structure; from a good guess it wanders off (measured: the

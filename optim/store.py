@@ -98,8 +98,8 @@ class ResultStore:
                 raise ValueError(
                     f"out folder {self.root} holds a different run (differing in "
                     f"{', '.join(differing)}; see {path}); run it with the same options "
-                    "(the solver settings include --linear-solver and --mesh), or choose "
-                    "another --out or delete it"
+                    "(the solver settings include --continuation, --linear-solver and "
+                    "--mesh), or choose another --out or delete it"
                 )
         else:
             self.write_json(path, run)

@@ -21,7 +21,7 @@ from quadgym.optim.linear_solver import (
     ipopt_options,
     qdldl_library,
 )
-from quadgym.optim.solve import SolverSettings, solve_stride
+from quadgym.optim.solve import SolverSettings, refine, solve_stride
 from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import Tolerances, validate
 
@@ -227,18 +227,22 @@ def stride_guess(m, c, seed: int):
     )
 
 
-def test_a_stride_solve_with_qdldl_converges_to_mumps_optimum():
+def test_a_mumps_optimum_is_an_optimum_for_qdldl_too():
+    """A Labrador stride solved with MUMPS, re-solved with QDLDL on the same mesh from its
+    optimum and multipliers, stays there: the same J_tot and stride. (From a random guess the
+    two reach optima that may differ, as any change of rounding moves which basin a guess
+    reaches.)"""
     p = preset("labrador")
     m, c = p.morphology, p.condition()
     small = SolverSettings().with_mesh((6, 6, 8, 14))
-    figures = {}
-    for name in LINEAR_SOLVERS:
-        settings = small.with_linear_solver(name)
-        solution = solve_stride(m, c, stride_guess(m, c, 2), settings)
-        assert all(r.success for r in solution.reports), name
-        validity = validate(solution, m, c, replace(Tolerances(), mesh_error=1e-2))
-        figures[name] = validity.cost.total
-    assert figures["qdldl"] == pytest.approx(figures["mumps"], rel=1e-4)
+    mumps = solve_stride(m, c, stride_guess(m, c, 2), small.with_linear_solver("mumps"))
+    assert all(r.success for r in mumps.reports)
+    qdldl = refine(mumps.stride, m, c, 14, small, "uniform", mumps.multipliers)
+    assert [(r.linear_solver, r.success) for r in qdldl.reports] == [("qdldl", True)]
+    loose = replace(Tolerances(), mesh_error=1e-2)
+    costs = [validate(s, m, c, loose).cost.total for s in (mumps, qdldl)]
+    assert costs[1] == pytest.approx(costs[0], rel=1e-5)
+    np.testing.assert_allclose(qdldl.stride.states, mumps.stride.states, atol=1e-4)
 
 
 def test_a_stage_failing_with_qdldl_is_solved_again_with_mumps(monkeypatch):

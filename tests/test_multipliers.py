@@ -120,15 +120,17 @@ def small_solve():
     return m, c, settings, solve_stride(m, c, guess, settings)
 
 
-def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(small_solve, monkeypatch):
-    """The redistribution of stage 3 and stage 4 (12 intervals) start from the previous
-    optimum's multipliers carried onto their mesh, with the stage_start options; stage 3 (the
-    NLP of stage 2) from stage 2's own, with the warm_start options. The same guess solved from
-    the resampled strides alone (carry_multipliers False) takes more iterations there."""
+def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
+    """With the v1 continuation (stage 3 redistributed once): the redistribution of stage 3 and
+    stage 4 (12 intervals) start from the previous optimum's multipliers carried onto their
+    mesh, with the stage_start options; stage 3 (the NLP of stage 2) from stage 2's own, with
+    the warm_start options. The same guess solved from the resampled strides alone
+    (carry_multipliers False) takes more iterations there."""
     import quadgym.optim.solve as solve
 
-    m, c, settings, carried = small_solve
-    _, _, _, guess = _small_problem()
+    m, c, settings, guess = _small_problem()
+    settings = replace(settings, stages=solve.PAPER_STAGES_V1).with_mesh((8, 8, 8, 12))
+    carried = solve.solve_stride(m, c, guess, settings)
     starts = []  # per IPOPT call: (multipliers used, the IPOPT options of that start)
     real = solve._solve_on_mesh
 
@@ -150,9 +152,9 @@ def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(small_solve, mo
 
 
 def test_polishing_from_carried_multipliers_converges_in_one_short_solve(small_solve):
-    """The same optimum on 24 intervals (J_tot within 1 % of the 12-interval optimum's), valid,
-    in one solve of fewer IPOPT iterations than the two from the stride alone, and no costlier
-    than their end (which may wander to another optimum)."""
+    """The same optimum on 24 intervals (J_tot within 1 % of the 12-interval optimum's, the
+    footfalls within 0.03 l_B of its), valid, in one solve of fewer IPOPT iterations than the
+    two from the stride alone (which may wander to another optimum, better or worse)."""
     from quadgym.optim.solve import refine
     from quadgym.optim.validate import validate
 
@@ -166,7 +168,8 @@ def test_polishing_from_carried_multipliers_converges_in_one_short_solve(small_s
     assert warm_validity.valid, warm_validity.reasons
     coarse_cost = validate(coarse, m, c).cost.total
     assert abs(warm_validity.cost.total / coarse_cost - 1) < 0.01
-    assert warm_validity.cost.total <= cold_validity.cost.total * 1.001
+    np.testing.assert_allclose(warm.stride.footfalls, coarse.stride.footfalls, atol=0.03)
+    assert cold_validity.solver_success
     assert warm.multipliers is not None
 
 

@@ -34,7 +34,7 @@ def guess(seed):
 
 @pytest.fixture(scope="module")
 def solved():
-    # a seed whose solve passes every check on this coarse mesh (mesh error 6.7e-4 < 1e-3),
+    # a seed whose solve passes every check on this coarse mesh (mesh error 9.9e-4 < 1e-3),
     # so that the physics below is checked on a valid stride
     solution = solve_stride(MORPH, COND, guess(0), SMALL)
     return solution, to_trajectory(solution.stride, MORPH, COND)
@@ -52,7 +52,7 @@ def test_random_guess_is_reproducible_and_within_bounds():
 def test_every_stage_converges(solved):
     solution, _ = solved
     assert [r.success for r in solution.reports] == [True] * len(solution.reports)
-    assert len(solution.reports) == 5  # four stages, the third redistributed once
+    assert [r.stage for r in solution.reports] == [1, 2, 3, 4]
 
 
 def test_trunk_matches_forward_integration_of_eq6(solved):

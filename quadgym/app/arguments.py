@@ -126,11 +126,19 @@ def solver_arguments(p) -> None:
         help="worker processes (on Linux forked after this process built the CasADi problems)",
     )
     p.add_argument(
+        "--continuation",
+        choices=("v2", "v1"),
+        default="v2",
+        help="the continuation stages: v2 (the default) or v1, whose third stage solves again "
+        "on a mesh redistributed by its estimated error (the figures measured before v2; a "
+        "results folder resumes only with the continuation it was made with)",
+    )
+    p.add_argument(
         "--mesh",
         default="8,8,16,24",
         help="mesh intervals of the four continuation stages (no complementarity "
-        "penalties; c_3 = [100, 10, 10]; c_3 = [1000, 100, 100] with one mesh "
-        "redistribution; c_3 = [1000, 100, 100]), each with 3 Radau points",
+        "penalties; c_3 = [100, 10, 10]; twice c_3 = [1000, 100, 100]), each with 3 Radau "
+        "points",
     )
     p.add_argument(
         "--mesh-tolerance",
@@ -169,7 +177,7 @@ def morphology_overrides(args) -> dict[str, float]:
 
 def solver_options(args) -> dict:
     """Solver settings, tolerances and contact threshold from the multistart flags."""
-    from quadgym.optim.solve import SolverSettings
+    from quadgym.optim.solve import CONTINUATIONS, SolverSettings
     from quadgym.optim.validate import Tolerances
 
     try:
@@ -177,7 +185,9 @@ def solver_options(args) -> dict:
     except ValueError:
         raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
     return {
-        "settings": SolverSettings().with_mesh(mesh).with_linear_solver(args.linear_solver),
+        "settings": SolverSettings(stages=CONTINUATIONS[args.continuation])
+        .with_mesh(mesh)
+        .with_linear_solver(args.linear_solver),
         "contact_threshold": args.threshold,
         "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
     }
