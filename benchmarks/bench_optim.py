@@ -11,9 +11,11 @@ is the default) and with the v1 continuation (``--continuation v1``: the stages 
 measured before the v2 default), interleaved guess by guess so that all meet the machine in the
 same state. For each it prints the median wall time per guess (all stages, validation
 included), IPOPT iterations, the fraction of valid solutions, the fraction within 5 % of the
-best and the best J_tot; then the ratio of each median to the default's. It solves the same
-guesses once more as a multistart on all cores (default settings) and prints the ratio of
-multistart throughput on all cores to one core, and the NLP size of each stage. The one-core
+best and the best J_tot; then the ratio of each median to the default's. It solves
+``--throughput-guesses`` seeded guesses (32; the first of them those of the one-core pass, the
+rest on one core too) once more as a multistart on all cores (default settings) and prints the
+ratio of multistart throughput on all cores to one core (on 8 guesses of unequal length the
+last guess's tail on one worker would decide it), and the NLP size of each stage. The one-core
 passes pay the NLP build once, as every multistart worker does.
 
 Then it polishes the best valid solves of the default settings' pass with each linear solver, in
@@ -160,7 +162,7 @@ def ways(default: SolverSettings) -> dict[str, SolverSettings]:
     return found
 
 
-def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
+def bench(name: str, guesses: int, jobs: int, polish: int, throughput_guesses: int) -> dict:
     p = preset(name)
     template = Job(p.morphology, p.condition(), seed=0, store="")
     settings = ways(template.settings)
@@ -175,16 +177,20 @@ def bench(name: str, guesses: int, jobs: int, polish: int) -> dict:
                 records[label].append(run_job(job))
         default = next(iter(records))
         polishing = bench_polishing(template, f"{one}/0", polish)
-        one_core = sum(r.seconds for r in records[default])
+        n = max(guesses, throughput_guesses)
+        more = range(guesses, n)  # one core, the default alone
+        more_records = [run_job(replace(template, seed=seed, store=f"{one}/0")) for seed in more]
+        one_core = sum(r.seconds for r in records[default] + more_records)
         start = time.perf_counter()
-        multistart(replace(template, store=many), guesses, jobs=jobs, progress=False)
+        multistart(replace(template, store=many), n, jobs=jobs, progress=False)
         all_cores = time.perf_counter() - start
     return {
         "preset": name,
         "guesses": guesses,
-        "ways": {n: one_core_figures(r) for n, r in records.items()},
+        "ways": {label: one_core_figures(r) for label, r in records.items()},
         "nlp": nlp_sizes(template.settings),
         "throughput_ratio": (one_core / all_cores),
+        "throughput_guesses": n,
         "jobs": jobs,
         "polishing": polishing,
     }
@@ -213,15 +219,23 @@ def main() -> None:
     parser.add_argument("--guesses", type=int, default=8)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--polish", type=int, default=3, help="solves re-solved each way")
+    parser.add_argument(
+        "--throughput-guesses",
+        type=int,
+        default=32,
+        help="guesses of the throughput measurement (the first --guesses of them are the "
+        "one-core pass's): a multistart's ratio, not that of its last guess's tail",
+    )
     args = parser.parse_args()
-    for name, least in (("guesses", 1), ("jobs", 1), ("polish", 0)):
+    for name, least in (("guesses", 1), ("jobs", 1), ("polish", 0), ("throughput_guesses", 1)):
         if getattr(args, name) < least:
-            parser.error(f"--{name} must be at least {least}, got {getattr(args, name)}")
+            flag = name.replace("_", "-")
+            parser.error(f"--{flag} must be at least {least}, got {getattr(args, name)}")
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     builds["forked"] = forked_worker_build_seconds(args.jobs)
     rows = [
-        bench(name, args.guesses, args.jobs, args.polish)
+        bench(name, args.guesses, args.jobs, args.polish, args.throughput_guesses)
         for name in args.preset or ["dalmatian", "labrador"]
     ]
     print(
@@ -249,7 +263,7 @@ def main() -> None:
             print(row + " | | | | | |")
     print(f"\nMultistart throughput, {args.jobs} cores / 1 core (default settings):")
     for r in rows:
-        print(f"- {r['preset']}: {r['throughput_ratio']:.2f}")
+        print(f"- {r['preset']}: {r['throughput_ratio']:.2f} ({r['throughput_guesses']} guesses)")
     if args.polish:
         print_polishing(rows, args.polish)
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))

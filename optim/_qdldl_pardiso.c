@@ -106,8 +106,9 @@ static double permute(Factor *f, qd_int n, const int *ia, const int *ja, const q
    where memory runs out, -7 where a row has no entry on or right of the diagonal.
    AMD breaks its ties by the order of the rows it is given, so AMD applied once more to its own
    ordering gives another; of the two, the one whose factorisation takes fewer multiply-adds is
-   kept (measured on the stride NLP's first stage: 39 % fewer, and half the time per
-   factorisation; within 6 % either way on the other stages' matrices). */
+   kept (measured on the stride NLP's matrices: the second has 39 % fewer in the first stage,
+   where it halves the time per factorisation, 20 % fewer in the second, 5-6 % more in the
+   third and fourth). */
 static int analyse(Factor *f, qd_int n, const int *ia, const int *ja) {
   qd_int nnz = ia[n] - 1;
   f->n = n; f->nnz = nnz; f->nprimal = n;
