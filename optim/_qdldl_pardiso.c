@@ -10,7 +10,8 @@
  * imported from, so it finds the module that Python loaded, bound.
  *
  * Per KKT structure (phase 11) the pattern is ordered by AMD (twice, see analyse) and the
- * elimination tree is built once; each factorisation (phase 22) fills the permuted upper triangle and factorises it.
+ * elimination tree is built once; each factorisation (phase 22) fills the permuted upper
+ * triangle and factorises it.
  * IPOPT needs the inertia: the count of positive and negative pivots of D (iparm 22, 23). A zero
  * or non-finite pivot is reported as a zero pivot (error -4), a structurally singular pattern
  * (a column of the upper triangle without entries) as error -7: on both IPOPT perturbs the
