@@ -1,20 +1,19 @@
 """An on-disk cache of the NLP's derivative functions, shared by every worker and later run.
 
 An IPOPT solver needs the NLP's gradient, constraint Jacobian and Hessian of the Lagrangian.
-They are derived here (``_derive``) rather than by ``nlpsol`` itself, for one reason: the
+The Hessian is summed from a compiled per-point Hessian (:mod:`quadgym.optim.point_hessian`);
+the others are derived here (``_derive``) rather than by ``nlpsol`` itself, for one reason: the
 symmetry constraint (Eq 16, an integral over the stride) is a dense row of the constraint
 Jacobian, and with it in the same Jacobian CasADi's colouring needs about one directional
 derivative per variable, so ``nlpsol``'s derivation grows with the square of the mesh size
 (87 s for 96 intervals). Differentiating the dense rows (by reverse sweeps) apart from the sparse
-ones (by coloured forward sweeps) gives the same functions (the Hessian bit for bit, the dense
-rows' Jacobian entries to rounding) in time linear in the mesh size.
+ones (by coloured forward sweeps) gives the same functions (the dense rows' Jacobian entries to
+rounding) in time linear in the mesh size.
 
 The derived expressions repeat themselves (a coloured sweep recomputes what another computed):
 CasADi's common subexpression elimination (``cse``) takes a quarter to a third of the
-operations out of the Jacobian and the Hessian with the same values bit for bit, but itself
-takes time that grows faster than the mesh (measured, on the two: 1.2 s at 8 intervals, 4.5 s
-at 24, 42 s at 96, against 0.2, 0.8 and 4.1 s for the whole derivation), so the caller chooses
-(``merge``).
+operations out of the Jacobian with the same values bit for bit, but itself takes time that
+grows faster than the mesh, so the caller chooses (``merge``).
 
 The derivative functions depend only on the NLP's expressions, not on the condition
 (morphology, speed and mesh widths are NLP parameters), so they are computed once per machine,
@@ -43,9 +42,9 @@ import numpy as np
 
 __all__ = ["DERIVATION", "cache_folder", "derivative_functions"]
 
-DERIVATION = 3
+DERIVATION = 4
 """Version of ``_derive``, part of every entry's key (1: ``nlpsol``'s own derivation; 2: without
-the choice of ``merge``)."""
+the choice of ``merge``; 3: with the Hessian of the Lagrangian)."""
 
 
 def cache_folder() -> Path | None:
@@ -78,17 +77,17 @@ def _constraint_jacobian(g: ca.SX, x: ca.SX) -> ca.SX:
 
 
 def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
-    """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout;
-    with ``merge``, the common subexpressions of the constraint Jacobian and the Hessian merged
-    (IPOPT evaluates them every iteration; the gradient has few, and ``nlp_grad`` is not
-    evaluated in a solve that does not ask for the parameters' multipliers).
+    """The functions ``nlpsol``'s IPOPT plugin asks its cache for, with its names and layout,
+    but the Hessian of the Lagrangian (``nlp_hess_l``: :mod:`quadgym.optim.point_hessian`); with
+    ``merge``, the common subexpressions of the constraint Jacobian merged (IPOPT evaluates it
+    every iteration; the gradient has few, and ``nlp_grad`` is not evaluated in a solve that
+    does not ask for the parameters' multipliers).
 
     (``nlp_f`` and ``nlp_g`` are the NLP itself: cheaper to rebuild than to read.)
     """
     x, p, f, g = nlp["x"], nlp["p"], nlp["f"], nlp["g"]
     lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
-    gamma = lam_f * f + ca.dot(lam_g, g)  # the Lagrangian IPOPT's Hessian is taken of
-    hessian, gradient = ca.hessian(gamma, x)
+    gamma = lam_f * f + ca.dot(lam_g, g)  # the Lagrangian
     inputs, input_names = [x, p, lam_f, lam_g], ["x", "p", "lam_f", "lam_g"]
     options = {"cse": merge}
     return {
@@ -106,17 +105,9 @@ def _derive(nlp: dict[str, ca.SX], merge: bool) -> dict[str, ca.Function]:
         "nlp_grad": ca.Function(
             "nlp_grad",
             inputs,
-            [f, g, gradient, ca.gradient(gamma, p)],
+            [f, g, ca.gradient(gamma, x), ca.gradient(gamma, p)],
             input_names,
             ["f", "g", "grad_gamma_x", "grad_gamma_p"],
-        ),
-        "nlp_hess_l": ca.Function(
-            "nlp_hess_l",
-            inputs,
-            [ca.triu(hessian)],
-            input_names,
-            ["triu_hess_gamma_x_x"],
-            options,
         ),
     }
 
@@ -137,7 +128,7 @@ def _read(path: Path) -> dict[str, ca.Function]:
 def derivative_functions(
     nlp: dict[str, ca.SX], name: str, merge: bool = False
 ) -> dict[str, ca.Function]:
-    """The functions an IPOPT solver of ``nlp`` needs (``nlp_hess_l``, ``nlp_jac_g``, ...),
+    """The functions an IPOPT solver of ``nlp`` needs (``nlp_jac_g``, ``nlp_grad_f``, ...),
     from the cache when present, else computed and stored; for ``nlpsol``'s ``cache`` option.
 
     ``name`` starts the entry's file name (e.g. the NLP structure), for people browsing it.

@@ -26,6 +26,7 @@ import numpy as np
 from quadgym.optim import linear_solver
 from quadgym.optim.collocation import RadauScheme
 from quadgym.optim.derivative_cache import derivative_functions
+from quadgym.optim.point_hessian import lagrangian_hessian
 from quadgym.optim.equations import (
     FORCE_IS_LEADING,
     N_FORCES,
@@ -191,13 +192,19 @@ class Transcription:
 
     @cached_property
     def derivatives(self) -> dict[str, ca.Function]:
-        """The NLP's derivative functions, cached on disk (see ``derivative_cache``), their
-        common subexpressions merged on meshes of up to ``MERGED_UP_TO`` intervals."""
+        """The NLP's derivative functions: the gradient and constraint Jacobian cached on disk
+        (see ``derivative_cache``), their common subexpressions merged on meshes of up to
+        ``MERGED_UP_TO`` intervals; the Hessian of the Lagrangian summed from the compiled
+        per-point Hessian (see ``point_hessian``)."""
         s = self.structure
-        name = (
-            f"N{s.intervals}-d{s.degree}-{s.complementarity}-{'relaxed' if s.relaxed else 'plain'}"
-        )
-        return derivative_functions(self.nlp, name, merge=s.intervals <= MERGED_UP_TO)
+        form = "relaxed" if s.relaxed else "plain"
+        name = f"N{s.intervals}-d{s.degree}-{s.complementarity}-{form}"
+        functions = derivative_functions(self.nlp, name, merge=s.intervals <= MERGED_UP_TO)
+        seeds = lagrangian_seeds(s)
+        point = self.functions["dynamics"]
+        point_name = f"point_hessian_{s.complementarity}_{form}"
+        hessian = lagrangian_hessian(point, seeds, s.n_points, s.n_controls, point_name)
+        return functions | {"nlp_hess_l": hessian}
 
     def solver(self, **ipopt_options) -> ca.Function:
         """IPOPT on this NLP with ``ipopt_options`` (cached per set of options); a
@@ -347,26 +354,25 @@ def _point_function(relaxed: bool) -> ca.Function:
     )
 
 
-def prebuild(structures) -> None:
-    """Build the NLPs of ``structures`` and load their derivative functions in this process, so
-    that worker processes forked from it start solving at once (they inherit them)."""
-    for structure in structures:
-        build_nlp(structure).derivatives  # noqa: B018 (a cached property: loading is the point)
+def _objective(costs: dict[str, ca.SX]) -> ca.SX:
+    """J_tot (Eq 27): work, force rate and penalties; the power slack is only reported."""
+    return costs["work"] + costs["force_rate"] + costs["penalty"]
 
 
-@cache
-def build_nlp(structure: NLPStructure) -> Transcription:
-    """Build the collocation NLP for ``structure`` (cached: once per process and structure)."""
+def _stride_terms(
+    structure: NLPStructure, X: ca.SX, out: dict[str, ca.SX], P: ca.SX
+) -> tuple[dict[str, ca.SX], list[tuple[str, ca.SX, float, float]]]:
+    """The cost terms (Eq 27: work, force rate, penalty; and the power slack) and the
+    constraint blocks (name, expression, lower bound, upper bound) of a stride, from its states
+    X and the per-point model's outputs ``out`` at its N d collocation points (columns).
+
+    Everything here is linear in X and in ``out``, with coefficients that depend on the NLP
+    parameters P only (mesh widths, quadrature weights, D'): the NLP's curvature is all in the
+    per-point model (what :func:`lagrangian_seeds` relies on).
+    """
     n, d = structure.intervals, structure.degree
     scheme = RadauScheme(d)
-    m = structure.n_points
-    X = ca.SX.sym("X", N_STATES, m + 1)
-    U = ca.SX.sym("U", structure.n_controls, m)
-    f = ca.SX.sym("f", 4)
-    P = ca.SX.sym("P", N_PARAMETERS + n)
     scalars, widths = P[:N_PARAMETERS], P[N_PARAMETERS:]
-    point = _point_function(structure.relaxed).map(m)
-    out = point(x=X[:, 1:], u=U, f=ca.repmat(f, 1, m), p=ca.repmat(scalars, 1, m))
 
     # Collocation: the state polynomial's slope matches h_k times Eq 6 at each Radau point.
     C = ca.DM(scheme.derivative)
@@ -382,10 +388,11 @@ def build_nlp(structure: NLPStructure) -> Transcription:
         return ca.mtimes(values, weights.T)
 
     stride = StrideParameters.rows(scalars).stride_length
-    work = integral(out["work"]) / stride
-    force_rate = integral(out["force_rate"]) / stride
-    penalty = integral(out["penalty"]) / stride  # Eq 27 (every term divided by m g D)
-    power_slack = integral(out["power_slack"]) / stride
+    # Eq 27: every term divided by m g D.
+    costs = {
+        name: integral(out[name]) / stride
+        for name in ("work", "force_rate", "penalty", "power_slack")
+    }
     # Endpoint constraints.
     periodic = X[1:N_TRUNK, -1] - X[1:N_TRUNK, 0]  # Eq 11
     continuity = ca.vertcat(
@@ -412,6 +419,56 @@ def build_nlp(structure: NLPStructure) -> Transcription:
             ("order", ca.vec(out["order"]), -inf, 0.0),
             ("ventral", ca.vec(out["ventral"]), 0.0, inf),
         ]
+    return costs, blocks
+
+
+def lagrangian_seeds(structure: NLPStructure) -> ca.Function:
+    """The derivatives of the NLP's Lagrangian lam_f J + lam_g' g with respect to the per-point
+    model's outputs at every collocation point: (p, lam_f, lam_g) -> one (rows, N d) matrix per
+    output the Lagrangian depends on, named by that output.
+
+    The objective and constraints are linear in X and in those outputs (``_stride_terms``), so
+    these do not depend on the variables, and the Hessian of the Lagrangian is the sum over the
+    points of the Hessians of seeds' outputs (:mod:`quadgym.optim.point_hessian`). Raises
+    ``RuntimeError`` should a change to ``_stride_terms`` break that linearity.
+    """
+    point = _point_function(structure.relaxed)
+    m = structure.n_points
+    X = ca.SX.sym("X", N_STATES, m + 1)
+    P = ca.SX.sym("P", N_PARAMETERS + structure.intervals)
+    out = {name: ca.SX.sym(name, point.size1_out(name), m) for name in point.name_out()}
+    costs, blocks = _stride_terms(structure, X, out, P)
+    g = ca.vertcat(*(expr for _, expr, _, _ in blocks))
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
+    gamma = lam_f * _objective(costs) + ca.dot(lam_g, g)
+    used = [name for name in point.name_out() if ca.depends_on(gamma, out[name])]
+    seeds = [ca.gradient(gamma, out[name]) for name in used]
+    variables = ca.vertcat(ca.vec(X), *(ca.vec(o) for o in out.values()))
+    if ca.depends_on(ca.vertcat(ca.gradient(gamma, ca.vec(X)), *map(ca.vec, seeds)), variables):
+        raise RuntimeError("the stride's terms are no longer linear in X and the point outputs")
+    return ca.Function("seeds", [P, lam_f, lam_g], seeds, ["p", "lam_f", "lam_g"], used)
+
+
+def prebuild(structures) -> None:
+    """Build the NLPs of ``structures`` and load their derivative functions in this process, so
+    that worker processes forked from it start solving at once (they inherit them)."""
+    for structure in structures:
+        build_nlp(structure).derivatives  # noqa: B018 (a cached property: loading is the point)
+
+
+@cache
+def build_nlp(structure: NLPStructure) -> Transcription:
+    """Build the collocation NLP for ``structure`` (cached: once per process and structure)."""
+    n = structure.intervals
+    m = structure.n_points
+    X = ca.SX.sym("X", N_STATES, m + 1)
+    U = ca.SX.sym("U", structure.n_controls, m)
+    f = ca.SX.sym("f", 4)
+    P = ca.SX.sym("P", N_PARAMETERS + n)
+    scalars = P[:N_PARAMETERS]
+    point = _point_function(structure.relaxed)
+    out = point.map(m)(x=X[:, 1:], u=U, f=ca.repmat(f, 1, m), p=ca.repmat(scalars, 1, m))
+    costs, blocks = _stride_terms(structure, X, out, P)
     g_parts, constraint_blocks, start = [], {}, 0
     for name, expr, lo, hi in blocks:
         constraint_blocks[name] = (slice(start, start + expr.numel()), lo, hi)
@@ -419,13 +476,12 @@ def build_nlp(structure: NLPStructure) -> Transcription:
         g_parts.append(expr)
     g = ca.vertcat(*g_parts)
     w = ca.vertcat(ca.vec(X), ca.vec(U), f)
-    objective = work + force_rate + penalty
     functions = {
         "g": ca.Function("g", [w, P], [g]),
         "cost": ca.Function(
             "cost",
             [w, P],
-            [work, force_rate, penalty, power_slack],
+            list(costs.values()),
             ["w", "p"],
             ["work", "force_rate", "penalty", "power_slack"],
         ),
@@ -438,5 +494,5 @@ def build_nlp(structure: NLPStructure) -> Transcription:
         ),
         "dynamics": _point_function(structure.relaxed),
     }
-    nlp = {"x": w, "p": P, "f": objective, "g": g}
+    nlp = {"x": w, "p": P, "f": _objective(costs), "g": g}
     return Transcription(structure, nlp, constraint_blocks, functions)

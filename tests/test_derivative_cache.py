@@ -35,13 +35,11 @@ def test_an_entry_is_written_once_and_read_back_equal(monkeypatch, tmp_path):
     assert entry.startswith("tiny-casadi")
     read = derivative_functions(nlp, "tiny")
     assert _entries(tmp_path) == [entry]
-    assert set(read) == set(computed) and "nlp_hess_l" in read
+    assert set(read) == set(computed) and "nlp_jac_g" in read
     rng = np.random.default_rng(0)
     x, p = rng.uniform(size=nlp["x"].numel()), rng.uniform(size=nlp["p"].numel())
-    lam = rng.normal(size=nlp["g"].numel())
-    np.testing.assert_array_equal(
-        read["nlp_hess_l"](x, p, 1.0, lam).full(), computed["nlp_hess_l"](x, p, 1.0, lam).full()
-    )
+    for a, b in zip(read["nlp_jac_g"](x, p), computed["nlp_jac_g"](x, p), strict=True):
+        np.testing.assert_array_equal(a.full(), b.full())
 
 
 def test_a_changed_nlp_gets_its_own_entry_and_a_broken_one_is_rebuilt(monkeypatch, tmp_path):
@@ -58,8 +56,8 @@ def test_a_changed_nlp_gets_its_own_entry_and_a_broken_one_is_rebuilt(monkeypatc
 @pytest.mark.parametrize("merge", [False, True])
 def test_the_derivatives_equal_those_nlpsol_derives_itself(monkeypatch, merge):
     """Same functions, layout and sparsity as IPOPT's own derivation, with or without merged
-    common subexpressions; the Hessian bit for bit, the Jacobian's dense (Eq 16) rows,
-    differentiated apart, to rounding."""
+    common subexpressions; bit for bit but the Jacobian's dense (Eq 16) rows, differentiated
+    apart, to rounding."""
     monkeypatch.setenv("QUADGYM_CACHE", "off")
     monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")  # should this solver be the process's first
     transcription = build_nlp(NLPStructure(4))
@@ -103,12 +101,9 @@ def test_merging_keeps_the_values_with_fewer_operations_in_an_entry_of_its_own(
     assert len(entries) == 2 and sum("-cse-" in entry for entry in entries) == 1
     rng = np.random.default_rng(5)
     x, p = rng.uniform(size=nlp["x"].numel()), rng.uniform(0.5, 1.5, size=nlp["p"].numel())
-    lam = rng.normal(size=nlp["g"].numel())
-    for name in ("nlp_jac_g", "nlp_hess_l"):
-        assert merged[name].n_instructions() < 0.9 * plain[name].n_instructions(), name
-        args = [x, p] if name == "nlp_jac_g" else [x, p, 1.0, lam]
-        for a, b in zip(merged[name].call(args), plain[name].call(args), strict=True):
-            np.testing.assert_array_equal(a.full(), b.full())
+    assert merged["nlp_jac_g"].n_instructions() < 0.9 * plain["nlp_jac_g"].n_instructions()
+    for a, b in zip(merged["nlp_jac_g"](x, p), plain["nlp_jac_g"](x, p), strict=True):
+        np.testing.assert_array_equal(a.full(), b.full())
 
 
 @pytest.mark.parametrize("setting", ["cache", "off"])
