@@ -74,10 +74,8 @@ def lagrangian_hessian(
     g_cols = _point_columns(n_points, n_controls, cols).ravel()
     entries, landing = np.unique(g_cols * n_w + g_rows, return_inverse=True)  # column-major
     pattern = ca.Sparsity.triplet(n_w, n_w, (entries % n_w).tolist(), (entries // n_w).tolist())
-    summing = ca.DM(
-        ca.Sparsity.triplet(entries.size, landing.size, landing.tolist(), list(range(landing.size))),
-        1.0,
-    )
+    each = list(range(landing.size))
+    summing = ca.DM(ca.Sparsity.triplet(entries.size, landing.size, landing.tolist(), each), 1.0)
 
     x = ca.MX.sym("x", n_w)
     p = ca.MX.sym("p", seeds.sparsity_in("p"))

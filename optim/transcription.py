@@ -26,7 +26,6 @@ import numpy as np
 from quadgym.optim import linear_solver
 from quadgym.optim.collocation import RadauScheme
 from quadgym.optim.derivative_cache import derivative_functions
-from quadgym.optim.point_hessian import lagrangian_hessian
 from quadgym.optim.equations import (
     FORCE_IS_LEADING,
     N_FORCES,
@@ -37,6 +36,7 @@ from quadgym.optim.equations import (
     dynamics,
     path_terms,
 )
+from quadgym.optim.point_hessian import lagrangian_hessian
 
 __all__ = [
     "Bounds",

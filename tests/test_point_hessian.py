@@ -41,7 +41,8 @@ def test_the_summed_hessian_is_the_one_nlpsol_derives(monkeypatch, tmp_path, str
             "lam_f": rng.uniform(0.1, 2),
             "lam_g": rng.normal(size=nlp["g"].numel()),
         }
-        got, expected = ours(**args)["triu_hess_gamma_x_x"], reference(**args)["triu_hess_gamma_x_x"]
+        got = ours(**args)["triu_hess_gamma_x_x"]
+        expected = reference(**args)["triu_hess_gamma_x_x"]
         assert got.sparsity() == expected.sparsity()
         scale = np.abs(expected.nonzeros()).max()
         np.testing.assert_allclose(got.nonzeros(), expected.nonzeros(), rtol=0, atol=1e-13 * scale)
@@ -56,7 +57,8 @@ def _point(relaxed=True):
 
 def _random_inputs(function, seed=0):
     rng = np.random.default_rng(seed)
-    return [rng.uniform(0.2, 1.2, size=function.sparsity_in(i).shape) for i in range(function.n_in())]
+    shapes = [function.sparsity_in(i).shape for i in range(function.n_in())]
+    return [rng.uniform(0.2, 1.2, size=shape) for shape in shapes]
 
 
 def test_compiled_values_are_the_interpreters_bit_for_bit(monkeypatch, tmp_path):
