@@ -23,6 +23,12 @@ turn, as polishing does by default: from the stored multipliers carried onto an 
 mesh of ``POLISH_INTERVALS`` (``quadgym.optim.multipliers``), with the seconds, J_tot and
 validity of each.
 
+It times the Hessian of the Lagrangian per evaluation on the 8- and 24-interval meshes, side by
+side: as IPOPT evaluates it, summed from the compiled per-point Hessian
+(``quadgym.optim.point_hessian``), the same sum with the per-point Hessian interpreted (as
+without a C compiler), and CasADi's Hessian of the whole stride's Lagrangian, its common
+subexpressions merged (how it was derived before).
+
 It also times, side by side, what a fresh process pays to build the solvers of every stage:
 with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
 build) and without it (``QUADGYM_CACHE=off``, as before the cache existed); a multistart pays
@@ -40,6 +46,7 @@ import tempfile
 import time
 from dataclasses import dataclass, replace
 
+import casadi as ca
 import numpy as np
 
 from quadgym.morphology import preset
@@ -51,7 +58,8 @@ from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_multipliers, load_stride
 from quadgym.optim.solve import PAPER_STAGES_V1, SolverSettings, refine
 from quadgym.optim.store import ResultStore
-from quadgym.optim.transcription import build_nlp
+from quadgym.optim.point_hessian import lagrangian_hessian
+from quadgym.optim.transcription import NLPStructure, build_nlp, lagrangian_seeds
 from quadgym.optim.validate import validate
 
 
@@ -108,6 +116,55 @@ def forked_worker_build_seconds(jobs: int) -> float:
     seconds: list[float] = []
     pool_map(_time_builds, [_BuildProbe(SolverSettings())] * max(jobs, 2), jobs, seconds.append)
     return max(seconds)
+
+
+def hessian_milliseconds(intervals: int, rounds: int = 300) -> dict[str, float]:
+    """Milliseconds per evaluation of the Hessian of the Lagrangian on ``intervals`` (relaxed
+    stages' NLP), at random inputs, each way in turn, ``rounds`` times."""
+    structure = NLPStructure(intervals)
+    transcription = build_nlp(structure)
+    nlp = transcription.nlp
+    seeds = lagrangian_seeds(structure)
+    point = transcription.functions["dynamics"]
+    previous = os.environ.get("QUADGYM_CACHE")
+    os.environ["QUADGYM_CACHE"] = "off"  # the per-point Hessian interpreted
+    try:
+        interpreted = lagrangian_hessian(
+            point, seeds, structure.n_points, structure.n_controls, "interpreted"
+        )
+    finally:
+        if previous is None:
+            del os.environ["QUADGYM_CACHE"]
+        else:
+            os.environ["QUADGYM_CACHE"] = previous
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", nlp["g"].numel())
+    gamma = lam_f * nlp["f"] + ca.dot(lam_g, nlp["g"])
+    whole = ca.Function(
+        "whole",
+        [nlp["x"], nlp["p"], lam_f, lam_g],
+        [ca.triu(ca.hessian(gamma, nlp["x"])[0])],
+        {"cse": True},
+    )
+    rng = np.random.default_rng(0)
+    args = [
+        ca.DM(rng.uniform(size=nlp["x"].numel())),
+        ca.DM(rng.uniform(0.5, 1.5, size=nlp["p"].numel())),
+        ca.DM(1.0),
+        ca.DM(rng.normal(size=nlp["g"].numel())),
+    ]
+    functions = {
+        "summed, compiled (default)": transcription.derivatives["nlp_hess_l"],
+        "summed, interpreted": interpreted,
+        "whole stride (before)": whole,
+    }
+    out = {}
+    for label, function in functions.items():
+        function.call(args)
+        start = time.perf_counter()
+        for _ in range(rounds):
+            function.call(args)
+        out[label] = 1000 * (time.perf_counter() - start) / rounds
+    return out
 
 
 def bench_polishing(template: Job, store: str, top: int) -> dict[str, dict]:
@@ -234,6 +291,7 @@ def main() -> None:
     worker_build_seconds(cache=True)  # fills the cache if it is cold
     builds = {"cache": worker_build_seconds(True), "no cache": worker_build_seconds(False)}
     builds["forked"] = forked_worker_build_seconds(args.jobs)
+    hessians = {n: hessian_milliseconds(n) for n in (8, 24)}
     rows = [
         bench(name, args.guesses, args.jobs, args.polish, args.throughput_guesses)
         for name in args.preset or ["dalmatian", "labrador"]
@@ -266,6 +324,13 @@ def main() -> None:
         print(f"- {r['preset']}: {r['throughput_ratio']:.2f} ({r['throughput_guesses']} guesses)")
     if args.polish:
         print_polishing(rows, args.polish)
+    print("\nHessian of the Lagrangian, ms per evaluation (relaxed stages' NLP):\n")
+    print("| intervals | " + " | ".join(hessians[8]) + " | ratio, whole stride / default |")
+    print("| --- |" + " --- |" * (len(hessians[8]) + 1))
+    for n, times in hessians.items():
+        values = " | ".join(f"{t:.3f}" for t in times.values())
+        ratio = times["whole stride (before)"] / times["summed, compiled (default)"]
+        print(f"| {n} | {values} | {ratio:.1f} |")
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
     print(
         f"Solvers of every stage built in a fresh worker process: {builds['cache']:.2f} s with "
