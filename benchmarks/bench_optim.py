@@ -53,12 +53,12 @@ from quadgym.morphology import preset
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.linear_solver import LINEAR_SOLVERS
 from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.point_hessian import lagrangian_hessian
 from quadgym.optim.polish import POLISH_INTERVALS, top_polishable
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_multipliers, load_stride
 from quadgym.optim.solve import PAPER_STAGES_V1, SolverSettings, refine
 from quadgym.optim.store import ResultStore
-from quadgym.optim.point_hessian import lagrangian_hessian
 from quadgym.optim.transcription import NLPStructure, build_nlp, lagrangian_seeds
 from quadgym.optim.validate import validate
 

@@ -16,6 +16,8 @@ To change ..., open:
 - a solved stride as the shared trajectory type: ``stride_trajectory.py``
 - the ``.npz`` solution file others can load: ``solution_file.py``
 - the on-disk cache of the NLP's derivative functions: ``derivative_cache.py``
+- the Hessian of the Lagrangian summed from one per-point Hessian: ``point_hessian.py``
+- CasADi functions compiled once per machine (the per-point Hessian): ``compiled.py``
 - IPOPT's linear solver (MUMPS or QDLDL): ``linear_solver.py``; the C library through which
   IPOPT factorises with QDLDL: ``_qdldl_pardiso.c``
 - one seeded solve as a job (solve, validate, analyse, store): ``job.py``

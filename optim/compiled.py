@@ -11,9 +11,9 @@ Hessian is assembled from one compiled per-point function (:mod:`quadgym.optim.p
 ``cc``; ``COMPILE_FLAGS``) into a shared library in the cache folder
 (:func:`quadgym.optim.derivative_cache.cache_folder`), keyed by a hash of the code, the compiler
 and its flags, and loads it with ``casadi.external``. Later processes load the library without
-compiling. With the cache turned off (``QUADGYM_CACHE=off``), or where compiling fails (no C
-compiler), it returns the function itself, interpreted: the same values, more slowly (a
-warning says why, once per process).
+compiling (one that does not load, cut short, is compiled again). With the cache turned off
+(``QUADGYM_CACHE=off``), or where compiling fails (no C compiler), it returns the function
+itself, interpreted: the same values, more slowly (a warning says why, once per process).
 """
 
 from __future__ import annotations
@@ -50,8 +50,9 @@ def _source(function: ca.Function, folder: Path) -> Path:
     return Path(generator.generate(f"{folder}{os.sep}"))
 
 
-def _build(function: ca.Function, folder: Path) -> Path:
-    """The compiled library of ``function`` in ``folder``, compiled unless already there."""
+def _build(function: ca.Function, folder: Path, again: bool = False) -> Path:
+    """The compiled library of ``function`` in ``folder``, compiled unless already there (or
+    ``again``)."""
     with tempfile.TemporaryDirectory() as scratch:
         source = _source(function, Path(scratch))
         code = source.read_bytes()
@@ -59,7 +60,7 @@ def _build(function: ca.Function, folder: Path) -> Path:
         key = b"\n".join([ca.__version__.encode(), " ".join(command).encode(), code])
         digest = hashlib.sha256(key).hexdigest()[:20]
         library = folder / f"{function.name()}-casadi{ca.__version__}-{digest}.so"
-        if library.exists():
+        if library.exists() and not again:
             return library
         folder.mkdir(parents=True, exist_ok=True)
         partial = Path(tempfile.mkstemp(dir=folder, prefix=f".{library.name}.")[1])
@@ -83,7 +84,10 @@ def compiled(function: ca.Function) -> ca.Function:
     if folder is None:
         return function
     try:
-        return ca.external(function.name(), str(_build(function, folder)))
+        try:
+            return ca.external(function.name(), str(_build(function, folder)))
+        except RuntimeError:  # a library that does not load (cut short): compile it again
+            return ca.external(function.name(), str(_build(function, folder, again=True)))
     except (OSError, RuntimeError, subprocess.CalledProcessError) as error:
         detail = getattr(error, "stderr", None) or str(error)
         if function.name() not in _warned:

@@ -87,6 +87,18 @@ def test_a_compiled_library_is_loaded_not_compiled_again(monkeypatch, tmp_path):
     assert not list(tmp_path.glob(".*"))  # no partial library left behind
 
 
+def test_a_library_that_does_not_load_is_compiled_again(monkeypatch, tmp_path):
+    monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
+    function = _point()
+    compiled(function)
+    (library,) = tmp_path.glob("*.so")
+    library.write_bytes(b"cut short")
+    again = compiled(function)
+    inputs = _random_inputs(function)
+    np.testing.assert_array_equal(again(*inputs).full(), function(*inputs).full())
+    assert library.stat().st_size > 1000
+
+
 def test_without_a_compiler_it_warns_and_interprets(monkeypatch, tmp_path):
     monkeypatch.setenv("QUADGYM_CACHE", str(tmp_path))
     monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
