@@ -93,7 +93,7 @@ def test_multipliers_of_another_nlp_are_refused():
         )
 
 
-def _small_problem():
+def _small_problem(seed=2):
     """The Dalmatian, a small mesh schedule (8, 8, 8, 12) and one seeded random guess."""
     from quadgym import preset
     from quadgym.optim.guess import random_guess
@@ -103,7 +103,7 @@ def _small_problem():
     m, c = p.morphology, p.condition()
     settings = SolverSettings().with_mesh((8, 8, 8, 12))
     guess = random_guess(
-        np.random.default_rng(2),
+        np.random.default_rng(seed),
         c.stride_length,
         (m.hind_leg_length, m.fore_leg_length),
         settings.bounds,
@@ -124,8 +124,9 @@ def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
     """With the v1 continuation (stage 3 redistributed once): the redistribution of stage 3 and
     stage 4 (12 intervals) start from the previous optimum's multipliers carried onto their
     mesh, with the stage_start options; stage 3 (the NLP of stage 2) from stage 2's own, with
-    the warm_start options. The same guess solved from the resampled strides alone
-    (carry_multipliers False) takes more iterations there."""
+    the warm_start options. Three guesses solved from the resampled strides alone
+    (carry_multipliers False) take more iterations there (measured: about twice as many; on one
+    guess alone either may take more)."""
     import quadgym.optim.solve as solve
 
     m, c, settings, guess = _small_problem()
@@ -145,10 +146,15 @@ def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
     from_carried = (True, settings.stage_start)
     assert starts == [(False, None), (False, None), (True, None), from_carried, from_carried]
     assert again.iterations == carried.iterations
-    alone = solve.solve_stride(m, c, guess, replace(settings, carry_multipliers=False))
-    assert all(r.success for r in carried.reports + alone.reports)
-    later = [sum(r.iterations for r in s.reports[3:]) for s in (carried, alone)]
-    assert later[0] < later[1]
+    monkeypatch.undo()
+    later = {True: 0, False: 0}
+    for seed in (0, 1, 2):
+        start = _small_problem(seed)[3]
+        for carry in later:
+            solved = solve.solve_stride(m, c, start, replace(settings, carry_multipliers=carry))
+            assert all(r.success for r in solved.reports)
+            later[carry] += sum(r.iterations for r in solved.reports[3:])
+    assert later[True] < later[False]
 
 
 def test_polishing_from_carried_multipliers_converges_in_one_short_solve(small_solve):
