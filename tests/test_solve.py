@@ -34,9 +34,10 @@ def guess(seed):
 
 @pytest.fixture(scope="module")
 def solved():
-    # a seed whose solve passes every check on this coarse mesh (mesh error 9.9e-4 < 1e-3),
-    # so that the physics below is checked on a valid stride
-    solution = solve_stride(MORPH, COND, guess(0), SMALL)
+    # a seed whose solve passes every check on this coarse mesh (mesh error 9.1e-4 < 1e-3),
+    # so that the physics below is checked on a valid stride; of seeds 0-13, 9 end valid, the
+    # forward integration of their trunk within 2.7e-3 (this one) to 8.9e-3 l_B of it
+    solution = solve_stride(MORPH, COND, guess(9), SMALL)
     return solution, to_trajectory(solution.stride, MORPH, COND)
 
 
