@@ -150,10 +150,10 @@ def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
     later = {True: 0, False: 0}
     for seed in (0, 1, 2):
         start = _small_problem(seed)[3]
-        for carry in later:
-            solved = solve.solve_stride(m, c, start, replace(settings, carry_multipliers=carry))
+        for carrying in later:
+            solved = solve.solve_stride(m, c, start, replace(settings, carry_multipliers=carrying))
             assert all(r.success for r in solved.reports)
-            later[carry] += sum(r.iterations for r in solved.reports[3:])
+            later[carrying] += sum(r.iterations for r in solved.reports[3:])
     assert later[True] < later[False]
 
 

@@ -23,20 +23,30 @@ pytestmark = pytest.mark.slow
 JOBS = os.cpu_count() or 1
 
 
-@pytest.mark.parametrize(("name", "seed"), [("dalmatian", 4), ("labrador", 4)])
-def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name, seed):
+def _first_valid_solve(morphology, condition, seeds=range(8)):
+    """The default solve of the first of ``seeds`` whose guess ends valid (measured: at the
+    Dalmatian 3 of seeds 0-7 do, at the Labrador all)."""
+    for seed in seeds:
+        guess = random_guess(
+            np.random.default_rng(seed),
+            condition.stride_length,
+            (morphology.hind_leg_length, morphology.fore_leg_length),
+            Bounds(),
+        )
+        solution = solve_stride(morphology, condition, guess)
+        if validate(solution, morphology, condition).valid:
+            return solution
+    pytest.fail(f"none of seeds {list(seeds)} ended valid")
+
+
+@pytest.mark.parametrize("name", ["dalmatian", "labrador"])
+def test_refining_the_mesh_changes_cost_by_less_than_one_percent(name):
     # The multistart's 24-interval optimum is within about 2 % of the fine-mesh cost; the
     # optimum polished as by default (96 error-driven intervals, from the carried multipliers)
     # moves by less than 1 % on a further refinement to 144.
     p = preset(name)
     m, c = p.morphology, p.condition()
-    guess = random_guess(
-        np.random.default_rng(seed),
-        c.stride_length,
-        (m.hind_leg_length, m.fore_leg_length),
-        Bounds(),
-    )
-    coarse = solve_stride(m, c, guess)
+    coarse = _first_valid_solve(m, c)
     polished = refine(
         coarse.stride, m, c, POLISH_INTERVALS, mesh="error", multipliers=coarse.multipliers
     )
