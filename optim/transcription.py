@@ -46,6 +46,7 @@ __all__ = [
     "StrideParameters",
     "Transcription",
     "build_nlp",
+    "lagrangian_seeds",
     "prebuild",
 ]
 
