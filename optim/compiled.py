@@ -63,7 +63,9 @@ def _build(function: ca.Function, folder: Path, again: bool = False) -> Path:
         if library.exists() and not again:
             return library
         folder.mkdir(parents=True, exist_ok=True)
-        partial = Path(tempfile.mkstemp(dir=folder, prefix=f".{library.name}.")[1])
+        handle, name = tempfile.mkstemp(dir=folder, prefix=f".{library.name}.")
+        os.close(handle)
+        partial = Path(name)
         try:
             subprocess.run(
                 [*command, str(source), "-o", str(partial)],
