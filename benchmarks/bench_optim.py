@@ -45,6 +45,7 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass, replace
+from unittest import mock
 
 import casadi as ca
 import numpy as np
@@ -126,17 +127,10 @@ def hessian_milliseconds(intervals: int, rounds: int = 300) -> dict[str, float]:
     nlp = transcription.nlp
     seeds = lagrangian_seeds(structure)
     point = transcription.functions["dynamics"]
-    previous = os.environ.get("QUADGYM_CACHE")
-    os.environ["QUADGYM_CACHE"] = "off"  # the per-point Hessian interpreted
-    try:
+    with mock.patch.dict(os.environ, {"QUADGYM_CACHE": "off"}):  # the per-point Hessian interpreted
         interpreted = lagrangian_hessian(
             point, seeds, structure.n_points, structure.n_controls, "interpreted"
         )
-    finally:
-        if previous is None:
-            del os.environ["QUADGYM_CACHE"]
-        else:
-            os.environ["QUADGYM_CACHE"] = previous
     lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", nlp["g"].numel())
     gamma = lam_f * nlp["f"] + ca.dot(lam_g, nlp["g"])
     whole = ca.Function(
