@@ -28,7 +28,7 @@ from quadgym.optim.job import Job, run_job
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
-from quadgym.optim.transcription import prebuild
+from quadgym.optim.transcription import FORMULATION, prebuild
 
 __all__ = ["multistart", "pool_map", "run_description", "write_summary"]
 
@@ -135,6 +135,7 @@ def run_description(template: Job) -> dict:
         "settings": repr(template.settings),
         "tolerances": asdict(template.tolerances),
         "contact_threshold": template.contact_threshold,
+        "formulation": FORMULATION,
     }
 
 

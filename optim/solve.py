@@ -294,12 +294,21 @@ def parameter_vector(
 
 
 def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> CollocatedStride:
-    """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 (>= 0)."""
+    """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 and of the
+    hand-over condition (>= 0)."""
     relaxed_rows = control_rows(True)
     w = transcription.pack(stride.states, stride.controls, stride.footfalls)
-    raw = transcription.functions["complementarity"](w, parameters)
-    reach, order, ventral = (np.array(v) for v in raw[:3])
-    slack = np.vstack([np.maximum(-reach, 0), np.maximum(order, 0), np.maximum(-ventral, 0)])
+    raw = {
+        k: np.array(v)
+        for k, v in transcription.functions["complementarity"](w=w, p=parameters).items()
+    }
+    slack = np.vstack(
+        [
+            np.maximum(-raw["reach"], 0),
+            np.maximum(np.maximum(raw["order"], raw["handover"]), 0),  # deviation 13
+            np.maximum(-raw["ventral"], 0),
+        ]
+    )
     controls = np.zeros((relaxed_rows["s_c"].stop, stride.controls.shape[1]))
     controls[: stride.controls.shape[0]] = stride.controls
     controls[relaxed_rows["s_a"].start :] = slack

@@ -95,11 +95,17 @@ class ResultStore:
                 differing = sorted(
                     k for k in stored.keys() | run.keys() if stored.get(k) != run.get(k)
                 )
+                hint = (
+                    "its solves were of another NLP formulation, written by another version "
+                    "of quadgym: choose another --out"
+                    if "formulation" in differing
+                    else "run it with the same options (the solver settings include "
+                    "--continuation, --linear-solver and --mesh), or choose another --out or "
+                    "delete it"
+                )
                 raise ValueError(
                     f"out folder {self.root} holds a different run (differing in "
-                    f"{', '.join(differing)}; see {path}); run it with the same options "
-                    "(the solver settings include --continuation, --linear-solver and "
-                    "--mesh), or choose another --out or delete it"
+                    f"{', '.join(differing)}; see {path}); {hint}"
                 )
         else:
             self.write_json(path, run)

@@ -40,6 +40,7 @@ from quadgym.optim.point_hessian import lagrangian_hessian
 
 __all__ = [
     "Bounds",
+    "FORMULATION",
     "MERGED_UP_TO",
     "N_PARAMETERS",
     "NLPStructure",
@@ -99,6 +100,12 @@ class StrideParameters(NamedTuple):
 #: Number of scalar NLP parameters; P holds them, then the N mesh interval widths.
 N_PARAMETERS = len(StrideParameters._fields)
 
+#: Version of the NLP's formulation, part of every run's description (run.json), so that a
+#: store is never resumed or reused with another: 1, the paper's constraints with the
+#: deviations of docs/deviations.md up to entry 12; 2, with the hand-over condition
+#: F'_T F'_L <= s_b as well (deviation 13).
+FORMULATION = 2
+
 #: Meshes (intervals) up to which the derivative functions have their common subexpressions
 #: merged: the same iterates, 5-6 % less time per IPOPT iteration (Dalmatian and Labrador, 8
 #: seeded guesses each on the default stages), for a one-off cost per machine and structure
@@ -136,9 +143,10 @@ class NLPStructure:
         complementarity: how Eq 21 (p q = 0) is imposed: "equality" (the paper's stage 1),
             "inequality" (p q <= 0, equivalent and less degenerate) or "penalty" (only through
             c_2 p q in the cost, Eq 26, the paper's later stages).
-        relaxed: whether Eq 22-24 are imposed through relaxation parameters s_a, s_b, s_c.
-            Without them (stage 1, where the paper sets c_3 = 0 and lets s take any value in
-            its bounds) those constraints are inactive and left out.
+        relaxed: whether Eq 22-24 and the hand-over condition F'_T F'_L <= s_b (deviation 13)
+            are imposed through relaxation parameters s_a, s_b, s_c. Without them (stage 1,
+            where the paper sets c_3 = 0 and lets s take any value in its bounds) those
+            constraints are inactive and left out.
     """
 
     intervals: int
@@ -328,15 +336,18 @@ def _point_function(relaxed: bool) -> ca.Function:
         penalty += par.c3a * ca.sum1(s_a) + par.c3b * ca.sum1(s_b) + par.c3c * ca.sum1(s_c)  # Eq 25
         reach = terms["reach"] + s_a  # Eq 22
         order = terms["order"] - s_b  # Eq 23 (sign corrected, deviation 1)
+        handover = terms["handover"] - s_b  # deviation 13
         ventral = terms["ventral"] + s_c  # Eq 24
     else:
         reach, order, ventral = terms["reach"], terms["order"], terms["ventral"]
+        handover = terms["handover"]
     outputs = {
         "dynamics": dynamics(x, rate, f, model),
         "power": terms["power"] - pos + neg,  # Eq 20
         "pq": pos * neg,  # Eq 21
         "reach": reach,
         "order": order,
+        "handover": handover,
         "ventral": ventral,
         "height": terms["height"],
         "grf": terms["grf"],
@@ -345,9 +356,10 @@ def _point_function(relaxed: bool) -> ca.Function:
         "penalty": penalty,
         # What p + q counts beyond |p - q| = |F' l'dot| (Eq 20) where both are positive.
         "power_slack": 2 * ca.sum1(ca.fmin(pos, neg)),
-        # Unrelaxed complementarity terms, for validation (Eq 7, 8, 10, 21).
+        # Unrelaxed complementarity terms, for validation and the slacks' starting values.
         "raw_reach": terms["reach"],
         "raw_order": terms["order"],
+        "raw_handover": terms["handover"],
         "raw_ventral": terms["ventral"],
     }
     return ca.Function(
@@ -418,6 +430,7 @@ def _stride_terms(
         blocks += [
             ("reach", ca.vec(out["reach"]), 0.0, inf),
             ("order", ca.vec(out["order"]), -inf, 0.0),
+            ("handover", ca.vec(out["handover"]), -inf, 0.0),
             ("ventral", ca.vec(out["ventral"]), 0.0, inf),
         ]
     return costs, blocks
@@ -489,9 +502,10 @@ def build_nlp(structure: NLPStructure) -> Transcription:
         "complementarity": ca.Function(
             "complementarity",
             [w, P],
-            [out["raw_reach"], out["raw_order"], out["raw_ventral"], out["pq"]],
+            [out[f"raw_{name}"] for name in ("reach", "order", "handover", "ventral")]
+            + [out["pq"]],
             ["w", "p"],
-            ["reach", "order", "ventral", "pq"],
+            ["reach", "order", "handover", "ventral", "pq"],
         ),
         "dynamics": _point_function(structure.relaxed),
     }

@@ -139,15 +139,14 @@ def validate(
         violation = max(
             violation, float(np.max(np.maximum(lo - g[rows], g[rows] - hi), initial=0.0))
         )
-    raw = transcription.functions["complementarity"](w, p)
-    reach, order, ventral, pq = (np.array(v) for v in raw)
+    raw = {k: np.array(v) for k, v in transcription.functions["complementarity"](w=w, p=p).items()}
     figures = {
         "mesh_error": float(np.max(discretisation_errors(stride, solution.structure, p))),
         "constraint": violation,
-        "reach": float(np.max(-reach, initial=0.0)),
-        "order": float(np.max(order, initial=0.0)),
-        "ventral": float(np.max(-ventral, initial=0.0)),
-        "pq": float(np.max(pq, initial=0.0)),
+        "reach": float(np.max(-raw["reach"], initial=0.0)),
+        "order": float(np.max(raw["order"], initial=0.0)),
+        "ventral": float(np.max(-raw["ventral"], initial=0.0)),
+        "pq": float(np.max(raw["pq"], initial=0.0)),
         "overlap": contact_overlap(sample_contacts(stride)[2]),
     }
     nlp_work, nlp_rate, _, slack = (float(v) for v in transcription.functions["cost"](w, p))

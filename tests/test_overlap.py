@@ -1,4 +1,5 @@
-"""A limb loaded through both footholds at once: rejected, never merged, costed per contact."""
+"""A limb loaded through both footholds at once: rejected, never merged, costed per contact,
+and bounded in the NLP by the hand-over condition F'_T F'_L <= s_b (deviation 13)."""
 
 from dataclasses import replace
 from pathlib import Path
@@ -10,7 +11,13 @@ from quadgym import Condition, Morphology, cost_of_transport
 from quadgym.optim.equations import N_TRUNK, PAIRS
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.solution_file import load_stride, load_trajectory, read_metadata
-from quadgym.optim.solve import PAPER_STAGES, StageReport, StrideSolution, parameter_vector
+from quadgym.optim.solve import (
+    PAPER_STAGES,
+    StageReport,
+    StrideSolution,
+    parameter_vector,
+    refine,
+)
 from quadgym.optim.store import ResultStore
 from quadgym.optim.stride_trajectory import (
     ContactOverlapError,
@@ -19,7 +26,7 @@ from quadgym.optim.stride_trajectory import (
     stride_cost,
     to_trajectory,
 )
-from quadgym.optim.transcription import NLPStructure
+from quadgym.optim.transcription import NLPStructure, build_nlp, control_rows
 from quadgym.optim.validate import Tolerances, validate
 
 DATA = Path(__file__).parent / "data"
@@ -124,3 +131,39 @@ def test_contact_overlap_is_the_smaller_of_the_two_forces():
     forces[0] = forces[2]  # the reference limb has one contact: never an overlap
     forces[1] = 0
     assert contact_overlap(forces) == 0.0
+
+
+def test_the_relaxed_nlp_bounds_each_limbs_hand_over_product_by_its_s_b(walk):
+    """The hand-over rows of g are F'_T F'_L - s_b at every Radau point, per two-contact limb,
+    written out here from the stride's states and controls."""
+    solution, _, _ = walk
+    bad = _overlapping(solution)
+    transcription = build_nlp(bad.structure)
+    stride = bad.stride
+    w = transcription.pack(stride.states, stride.controls, stride.footfalls)
+    g = np.array(transcription.functions["g"](w, bad.parameters)).ravel()
+    rows, lower, upper = transcription.constraint_blocks["handover"]
+    forces = stride.states[N_TRUNK:, 1:]
+    s_b = stride.controls[control_rows(True)["s_b"]]
+    by_hand = np.array([forces[trail] * forces[lead] for trail, lead in PAIRS]) - s_b
+    assert (lower, upper) == (-np.inf, 0.0)
+    np.testing.assert_allclose(g[rows].reshape(by_hand.shape, order="F"), by_hand, atol=1e-12)
+    assert np.max(by_hand) > 1e-3  # the constructed hand-over violates it
+    # Stage 1 (unrelaxed) imposes none of the relaxed conditions.
+    assert "handover" not in build_nlp(replace(bad.structure, relaxed=False)).constraint_blocks
+
+
+def test_a_re_solve_from_an_overlapping_optimum_hands_over_more_cleanly():
+    """A Dalmatian multistart optimum of the formulation without the hand-over condition
+    (24 intervals) that pushes through both footholds of a limb at once (0.145 m g on each; a
+    re-solve without the condition keeps 0.138). Solved again on its mesh, the hand-over
+    condition cuts the overlap by more than a factor 3; it stays invalid (0.03 m g): the
+    condition is relaxed by s_b, like Eq 8, and the overlap is judged by validation."""
+    path = DATA / "dalmatian_overlap.npz"
+    meta = read_metadata(path)
+    morphology, condition = Morphology(**meta["morphology"]), Condition(**meta["condition"])
+    stride = load_stride(path)
+    assert meta["validity"]["overlap"] == pytest.approx(0.145, abs=1e-3)
+    solution = refine(stride, morphology, condition, len(stride.widths))
+    validity = validate(solution, morphology, condition)
+    assert validity.overlap < meta["validity"]["overlap"] / 3

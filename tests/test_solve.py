@@ -20,7 +20,7 @@ from quadgym.optim.validate import Tolerances, validate
 
 PRESET = preset("dalmatian")
 MORPH, COND = PRESET.morphology, PRESET.condition()
-SMALL = SolverSettings().with_mesh((6, 6, 8, 14))
+SMALL = SolverSettings().with_mesh((6, 6, 8, 16))
 
 
 def guess(seed):
@@ -34,10 +34,10 @@ def guess(seed):
 
 @pytest.fixture(scope="module")
 def solved():
-    # a seed whose solve passes every check on this coarse mesh (mesh error 9.1e-4 < 1e-3),
-    # so that the physics below is checked on a valid stride; of seeds 0-13, 9 end valid, the
-    # forward integration of their trunk within 2.7e-3 (this one) to 8.9e-3 l_B of it
-    solution = solve_stride(MORPH, COND, guess(9), SMALL)
+    # a seed whose solve passes every check on this coarse mesh (mesh error 5.1e-4 < 1e-3),
+    # so that the physics below is checked on a valid stride; seeds 0-3 all end valid, the
+    # forward integration of their trunk within 1.1e-3 to 3.1e-3 l_B of it (1.6e-3 this one)
+    solution = solve_stride(MORPH, COND, guess(0), SMALL)
     return solution, to_trajectory(solution.stride, MORPH, COND)
 
 

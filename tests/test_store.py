@@ -6,6 +6,9 @@ import math
 import pytest
 from solve_records import solve_record
 
+from quadgym import preset
+from quadgym.optim.job import Job
+from quadgym.optim.multistart import multistart, run_description
 from quadgym.optim.store import ResultStore, atomic_write
 from quadgym.optim.summary import gait_table, summarise
 
@@ -133,6 +136,19 @@ def test_check_run_refuses_a_different_run(tmp_path):
     with pytest.raises(ValueError, match=r"holds a different run \(differing in condition;"):
         store.check_run(other)
     assert json.loads((tmp_path / "run.json").read_text()) == run  # not overwritten
+
+
+def test_a_store_of_another_nlp_formulation_is_not_resumed(tmp_path):
+    """A store written before the NLP's formulation version was part of run.json (the
+    formulation without the hand-over condition) holds solves of another problem."""
+    dog = preset("dalmatian")
+    job = Job(dog.morphology, dog.condition(), 0, str(tmp_path))
+    earlier = run_description(job)
+    del earlier["formulation"]
+    ResultStore(tmp_path).check_run(earlier)
+    with pytest.raises(ValueError, match=r"differing in formulation;.*another NLP formulation"):
+        multistart(job, 1)
+    assert ResultStore(tmp_path).records() == []
 
 
 # -- summary -----------------------------------------------------------------------------------
