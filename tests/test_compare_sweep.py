@@ -6,6 +6,7 @@ import csv
 import json
 import math
 import shutil
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -240,6 +241,12 @@ def test_a_study_of_other_settings_is_refused(run, tmp_path):
         reuse_study(study, KEYS[0], job, range(2), 8)
     (study / "sweep.json").write_text("{}")
     with pytest.raises(ValueError, match="solved with another tolerances than this comparison"):
+        reuse_study(study, KEYS[0], job, range(2), 8)
+    earlier = json.loads((study / "conditions" / KEYS[0] / "run.json").read_text())
+    earlier["tolerances"] = asdict(Tolerances())
+    del earlier["formulation"]  # as written before the field existed
+    (study / "conditions" / KEYS[0] / "run.json").write_text(json.dumps(earlier))
+    with pytest.raises(ValueError, match="another formulation .*another NLP formulation"):
         reuse_study(study, KEYS[0], job, range(2), 8)
     assert reuse_study(study, "malinois/U9.000_c1D3.0e-03", job, range(2), 8) == 0
 

@@ -76,10 +76,16 @@ def reuse_study(
     wanted = json.loads(json.dumps(finite(run_description(job))))  # as stored
     differ = sorted(k for k in wanted.keys() | stored.keys() if stored.get(k) != wanted.get(k))
     if differ:
+        hint = (
+            "it holds solves of another NLP formulation, made by another version of quadgym: "
+            "run the sweep again with this one or leave out --reference"
+            if "formulation" in differ
+            else "give the settings of its sweep (--mesh, --mesh-tolerance, --threshold, "
+            "--c1d) or leave out --reference"
+        )
         raise ValueError(
             f"reference {source.root} was solved with another {', '.join(differ)} than this "
-            f"comparison (see its run.json): give the settings of its sweep (--mesh, "
-            "--mesh-tolerance, --threshold, --c1d) or leave out --reference"
+            f"comparison (see its run.json): {hint}"
         )
     seeds = set(seeds)
     folders = ["solves"]
