@@ -5,7 +5,7 @@ One stride, normalised time t' in [0, 1], lengths [l_B], forces [m g].
 States (16): trunk (x', y', theta, x'dot, y'dot, theta dot), seven axial forces, and the time
 integrals of the three leading-contact forces that Eq 8 needs. Controls (38 at most): seven force
 rates, seven positive and seven negative power slacks (p, q; Eq 20), and the relaxation
-parameters s_a (7, Eq 22), s_b (3, Eq 23 and the hand-over condition, deviation 13) and s_c (7,
+parameters s_a (7, Eq 22), s_b (3, Eq 23, with the hand-over term of deviation 13) and s_c (7,
 Eq 24).
 
 The seven forces (Fig 2E): the left hind is the reference limb, acting through one contact
@@ -129,9 +129,8 @@ def path_terms(state, footfalls, par: ModelParameters) -> dict[str, ca.SX]:
         power: F' l'dot [m g l_B / T], the operand of Eq 20.
         reach: (l'_max - l') F' >= 0, Eq 7 (relaxed by s_a in Eq 22).
         order: F'_T int_0^t' F'_L <= 0 for the three limb pairs, Eq 8 (relaxed by s_b, Eq 23).
-        handover: F'_T F'_L <= 0 for the three limb pairs: no limb loaded through both its
-            footholds at once (Fig 2F; not among the paper's constraints, relaxed by the same
-            s_b; deviation 13).
+        handover: F'_T F'_L for the three limb pairs, zero unless a limb is loaded through
+            both footholds at once (Fig 2F); the NLP adds it to Eq 8's term (deviation 13).
         ventral: r'_F x F'_F (fore), -r'_H x F'_H (hind) >= 0, Eq 10 (relaxed by s_c, Eq 24).
         height: y' of the hip and shoulder >= 0 (2 values), Eq 9.
         grf: sum of left minus right force vectors (2 values), integrand of Eq 16.

@@ -294,8 +294,8 @@ def parameter_vector(
 
 
 def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> CollocatedStride:
-    """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 and of the
-    hand-over condition (>= 0)."""
+    """Add s_a, s_b, s_c to an unrelaxed stride, set to the violation of Eq 22-24 (>= 0; Eq 23
+    with its hand-over term, deviation 13)."""
     relaxed_rows = control_rows(True)
     w = transcription.pack(stride.states, stride.controls, stride.footfalls)
     raw = {
@@ -305,7 +305,7 @@ def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> Col
     slack = np.vstack(
         [
             np.maximum(-raw["reach"], 0),
-            np.maximum(np.maximum(raw["order"], raw["handover"]), 0),  # deviation 13
+            np.maximum(raw["order"] + raw["handover"], 0),  # deviation 13
             np.maximum(-raw["ventral"], 0),
         ]
     )

@@ -102,8 +102,8 @@ N_PARAMETERS = len(StrideParameters._fields)
 
 #: Version of the NLP's formulation, part of every run's description (run.json), so that a
 #: store is never resumed or reused with another: 1, the paper's constraints with the
-#: deviations of docs/deviations.md up to entry 12; 2, with the hand-over condition
-#: F'_T F'_L <= s_b as well (deviation 13).
+#: deviations of docs/deviations.md up to entry 12; 2, with the hand-over term in Eq 23:
+#: F'_T (integral F'_L + F'_L) <= s_b (deviation 13).
 FORMULATION = 2
 
 #: Meshes (intervals) up to which the derivative functions have their common subexpressions
@@ -143,10 +143,10 @@ class NLPStructure:
         complementarity: how Eq 21 (p q = 0) is imposed: "equality" (the paper's stage 1),
             "inequality" (p q <= 0, equivalent and less degenerate) or "penalty" (only through
             c_2 p q in the cost, Eq 26, the paper's later stages).
-        relaxed: whether Eq 22-24 and the hand-over condition F'_T F'_L <= s_b (deviation 13)
-            are imposed through relaxation parameters s_a, s_b, s_c. Without them (stage 1,
-            where the paper sets c_3 = 0 and lets s take any value in its bounds) those
-            constraints are inactive and left out.
+        relaxed: whether Eq 22-24 are imposed through relaxation parameters s_a, s_b, s_c
+            (Eq 23 with the hand-over term, deviation 13). Without them (stage 1, where the
+            paper sets c_3 = 0 and lets s take any value in its bounds) those constraints are
+            inactive and left out.
     """
 
     intervals: int
@@ -335,19 +335,17 @@ def _point_function(relaxed: bool) -> ca.Function:
         s_a, s_b, s_c = u[rows["s_a"]], u[rows["s_b"]], u[rows["s_c"]]
         penalty += par.c3a * ca.sum1(s_a) + par.c3b * ca.sum1(s_b) + par.c3c * ca.sum1(s_c)  # Eq 25
         reach = terms["reach"] + s_a  # Eq 22
-        order = terms["order"] - s_b  # Eq 23 (sign corrected, deviation 1)
-        handover = terms["handover"] - s_b  # deviation 13
+        # Eq 23 (sign corrected, deviation 1), with the hand-over term (deviation 13).
+        order = terms["order"] + terms["handover"] - s_b
         ventral = terms["ventral"] + s_c  # Eq 24
     else:
         reach, order, ventral = terms["reach"], terms["order"], terms["ventral"]
-        handover = terms["handover"]
     outputs = {
         "dynamics": dynamics(x, rate, f, model),
         "power": terms["power"] - pos + neg,  # Eq 20
         "pq": pos * neg,  # Eq 21
         "reach": reach,
         "order": order,
-        "handover": handover,
         "ventral": ventral,
         "height": terms["height"],
         "grf": terms["grf"],
@@ -430,7 +428,6 @@ def _stride_terms(
         blocks += [
             ("reach", ca.vec(out["reach"]), 0.0, inf),
             ("order", ca.vec(out["order"]), -inf, 0.0),
-            ("handover", ca.vec(out["handover"]), -inf, 0.0),
             ("ventral", ca.vec(out["ventral"]), 0.0, inf),
         ]
     return costs, blocks

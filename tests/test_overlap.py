@@ -1,5 +1,6 @@
 """A limb loaded through both footholds at once: rejected, never merged, costed per contact,
-and bounded in the NLP by the hand-over condition F'_T F'_L <= s_b (deviation 13)."""
+and bounded in the NLP by Eq 8 with its hand-over term, F'_T (integral F'_L + F'_L) <= s_b
+(deviation 13)."""
 
 from dataclasses import replace
 from pathlib import Path
@@ -133,32 +134,37 @@ def test_contact_overlap_is_the_smaller_of_the_two_forces():
     assert contact_overlap(forces) == 0.0
 
 
-def test_the_relaxed_nlp_bounds_each_limbs_hand_over_product_by_its_s_b(walk):
-    """The hand-over rows of g are F'_T F'_L - s_b at every Radau point, per two-contact limb,
-    written out here from the stride's states and controls."""
+def test_the_relaxed_eq_8_rows_carry_the_hand_over_term(walk):
+    """The relaxed Eq 8 rows of g are F'_T (integral F'_L + F'_L) - s_b at every Radau point,
+    per two-contact limb, written out here from the stride's states and controls; validation
+    still judges Eq 8 as printed, the integral alone."""
     solution, _, _ = walk
     bad = _overlapping(solution)
     transcription = build_nlp(bad.structure)
     stride = bad.stride
     w = transcription.pack(stride.states, stride.controls, stride.footfalls)
     g = np.array(transcription.functions["g"](w, bad.parameters)).ravel()
-    rows, lower, upper = transcription.constraint_blocks["handover"]
-    forces = stride.states[N_TRUNK:, 1:]
+    rows, lower, upper = transcription.constraint_blocks["order"]
+    forces = stride.states[N_TRUNK : N_TRUNK + 7, 1:]
+    integrals = stride.states[N_TRUNK + 7 :, 1:]
     s_b = stride.controls[control_rows(True)["s_b"]]
-    by_hand = np.array([forces[trail] * forces[lead] for trail, lead in PAIRS]) - s_b
+    eq_8 = np.array([forces[trail] * integrals[i] for i, (trail, _) in enumerate(PAIRS)])
+    hand_over = np.array([forces[trail] * forces[lead] for trail, lead in PAIRS])
     assert (lower, upper) == (-np.inf, 0.0)
-    np.testing.assert_allclose(g[rows].reshape(by_hand.shape, order="F"), by_hand, atol=1e-12)
-    assert np.max(by_hand) > 1e-3  # the constructed hand-over violates it
-    # Stage 1 (unrelaxed) imposes none of the relaxed conditions.
-    assert "handover" not in build_nlp(replace(bad.structure, relaxed=False)).constraint_blocks
+    relaxed = g[rows].reshape(s_b.shape, order="F")
+    np.testing.assert_allclose(relaxed, eq_8 + hand_over - s_b, atol=1e-12)
+    assert np.max(hand_over) > 1e-3  # the constructed hand-over violates it
+    assert np.max(eq_8 - s_b) < np.max(relaxed) / 2  # where Eq 8 alone is nearly met
+    raw = transcription.functions["complementarity"](w=w, p=bad.parameters)
+    np.testing.assert_allclose(np.array(raw["order"]), eq_8, atol=1e-12)
 
 
 def test_a_re_solve_from_an_overlapping_optimum_hands_over_more_cleanly():
-    """A Dalmatian multistart optimum of the formulation without the hand-over condition
+    """A Dalmatian multistart optimum of the formulation without the hand-over term
     (24 intervals) that pushes through both footholds of a limb at once (0.145 m g on each; a
-    re-solve without the condition keeps 0.138). Solved again on its mesh, the hand-over
-    condition cuts the overlap by more than a factor 3; it stays invalid (0.03 m g): the
-    condition is relaxed by s_b, like Eq 8, and the overlap is judged by validation."""
+    re-solve without the hand-over term keeps 0.138). Solved again on its mesh, the term cuts
+    the overlap by more than a factor 3; it stays invalid (0.03 m g): the term is relaxed by
+    s_b, as Eq 8 is, and the overlap is judged by validation."""
     path = DATA / "dalmatian_overlap.npz"
     meta = read_metadata(path)
     morphology, condition = Morphology(**meta["morphology"]), Condition(**meta["condition"])

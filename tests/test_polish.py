@@ -92,7 +92,9 @@ def test_a_re_solve_failing_only_the_mesh_error_is_refined_on_twice_the_interval
 
 def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     """Refining the stored Dalmatian optimum onto 24 error-driven intervals: finer where its
-    own discretisation error is large, the same gait and J_tot within 1 %."""
+    own discretisation error is large, the same gait (footfalls within 0.03 l_B of its), J_tot
+    within 2 % (measured: 1.4 % above the 48-interval optimum, from the stride alone on this
+    coarse mesh; within 1 % before the hand-over term of deviation 13)."""
     import numpy as np
 
     from quadgym.optim.discretisation_error import discretisation_errors
@@ -120,7 +122,8 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     assert widths[k] < 1 / 24
     validity = validate(solution, m, c)
     assert validity.valid, validity.reasons
-    assert abs(validity.cost.total / meta["cost_of_transport"] - 1) < 0.01
+    assert abs(validity.cost.total / meta["cost_of_transport"] - 1) < 0.02
+    np.testing.assert_allclose(solution.stride.footfalls, stride.footfalls, atol=0.03)
 
 
 def _refined(reasons, scale=1.0, valid=False):

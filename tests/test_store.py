@@ -140,7 +140,7 @@ def test_check_run_refuses_a_different_run(tmp_path):
 
 def test_a_store_of_another_nlp_formulation_is_not_resumed(tmp_path):
     """A store written before the NLP's formulation version was part of run.json (the
-    formulation without the hand-over condition) holds solves of another problem."""
+    formulation without the hand-over term of deviation 13) holds solves of another problem."""
     dog = preset("dalmatian")
     job = Job(dog.morphology, dog.condition(), 0, str(tmp_path))
     earlier = run_description(job)
