@@ -303,7 +303,7 @@ def main() -> None:
     for r in rows:
         for label, w in r["ways"].items():
             print(
-                f"| {r['preset']} | {label} | {w['median_s']:.1f} | {w['max_s']:.1f} | "
+                f"| {r['preset']} | {label} | {w['median_s']:.2f} | {w['max_s']:.1f} | "
                 f"{w['median_iterations']:.0f} | {w['ms_per_iteration']:.1f} | "
                 f"{100 * w['valid_fraction']:.0f} % | "
                 f"{100 * w['within_5_percent']:.0f} % | {w['best_cost_of_transport']:.4f} |"
