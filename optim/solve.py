@@ -298,10 +298,7 @@ def _with_relaxation(stride: CollocatedStride, transcription, parameters) -> Col
     with its hand-over term, deviation 13)."""
     relaxed_rows = control_rows(True)
     w = transcription.pack(stride.states, stride.controls, stride.footfalls)
-    raw = {
-        k: np.array(v)
-        for k, v in transcription.functions["complementarity"](w=w, p=parameters).items()
-    }
+    raw = transcription.complementarity(w, parameters)
     slack = np.vstack(
         [
             np.maximum(-raw["reach"], 0),

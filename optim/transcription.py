@@ -243,6 +243,13 @@ class Transcription:
             )
         return self._solvers[key]
 
+    def complementarity(self, w: np.ndarray, parameters: np.ndarray) -> dict[str, np.ndarray]:
+        """The unrelaxed complementarity terms at the NLP vector ``w``, (rows, N d) each by name:
+        reach (Eq 7), order (Eq 8), handover (F'_T F'_L, deviation 13), ventral (Eq 10), pq
+        (Eq 21)."""
+        terms = self.functions["complementarity"](w=w, p=parameters)
+        return {name: np.array(value) for name, value in terms.items()}
+
     # -- layout ------------------------------------------------------------------------------
     @property
     def n_state_columns(self) -> int:

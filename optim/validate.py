@@ -139,7 +139,7 @@ def validate(
         violation = max(
             violation, float(np.max(np.maximum(lo - g[rows], g[rows] - hi), initial=0.0))
         )
-    raw = {k: np.array(v) for k, v in transcription.functions["complementarity"](w=w, p=p).items()}
+    raw = transcription.complementarity(w, p)
     figures = {
         "mesh_error": float(np.max(discretisation_errors(stride, solution.structure, p))),
         "constraint": violation,

@@ -24,8 +24,8 @@ JOBS = os.cpu_count() or 1
 
 
 def _first_valid_solve(morphology, condition, seeds=range(8)):
-    """The default solve of the first of ``seeds`` whose guess ends valid (measured: at the
-    Dalmatian 3 of seeds 0-7 do, at the Labrador all)."""
+    """The default solve of the first of ``seeds`` whose guess ends valid (measured: all of
+    seeds 0-7 at both presets; at the Dalmatian 3 of them before the hand-over term)."""
     for seed in seeds:
         guess = random_guess(
             np.random.default_rng(seed),
