@@ -19,7 +19,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from quadgym.checks import check_count
+from quadgym.checks import check_count, check_range
 from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
@@ -27,8 +27,9 @@ from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_store
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
-from quadgym.optim.summary import gait_table
+from quadgym.optim.summary import Summary, gait_table
 from quadgym.optim.validate import Tolerances
 from quadgym.trajectory import Trajectory
 
@@ -37,26 +38,23 @@ __all__ = ["GaitSearch", "find_optimal_gait", "problem_job"]
 
 @dataclass(frozen=True)
 class GaitSearch:
-    """The outcome of :func:`find_optimal_gait`: the store and its summary.
+    """The outcome of :func:`find_optimal_gait`: the store, its summary and its optimum.
 
     Attributes:
         morphology, condition: the problem solved.
-        out: the results store (``summary.json``, ``solves/``, ``refined/``).
-        summary: the store's summary (as in ``summary.json``); ``summary["best"]`` is the
-            pseudo-global optimum, None when no solve was valid.
+        out: the results store (``summary.json``, ``solves/``, ``polished/``).
+        summary: the store's summary (``summary.json``).
+        best: the pseudo-global optimum (:func:`quadgym.optim.record.best`: the valid solve of
+            lowest J_tot, polished re-solves first), None when no solve was valid.
         contact_threshold: force above which a limb is in contact in the gait readout [m g].
     """
 
     morphology: Morphology
     condition: Condition
     out: Path
-    summary: dict
+    summary: Summary
+    best: SolveRecord | None
     contact_threshold: float
-
-    @property
-    def best(self) -> dict | None:
-        """The pseudo-global optimum's summary entry (J_tot, gait, lags, duty factors), or None."""
-        return self.summary["best"]
 
     def table(self) -> str:
         """The optimum's gait as a Markdown table (what ``quadgym solve`` prints)."""
@@ -70,8 +68,8 @@ class GaitSearch:
         """
         if self.best is None:
             raise ValueError(f"no valid solve in {self.out}: there is no optimum to show")
-        store = ResultStore(self.out, self.best["folder"])
-        return load_trajectory(store.solution_path(self.best["seed"]))
+        store = ResultStore(self.out).store_of(self.best)
+        return load_trajectory(store.solution_path(self.best.seed))
 
     def save_figures(self, folder: str | Path | None = None, title: str = "") -> list[Path]:
         """Gait diagram, ground reaction forces, stick figures and force-length loops of the
@@ -79,10 +77,10 @@ class GaitSearch:
         from quadgym.plots import save_gait_figures  # matplotlib only when figures are drawn
 
         best = self.best
-        if not title and best is not None:
+        if not title and best is not None and best.gait is not None:
             title = (
-                f"U'_H = {self.condition.speed}: {best['gait']}, "
-                f"J_tot = {best['cost_of_transport']:.4f}"
+                f"U'_H = {self.condition.speed}: {best.gait.gait}, "
+                f"J_tot = {best.cost_of_transport:.4f}"
             )
         return save_gait_figures(
             self.trajectory(),
@@ -119,26 +117,33 @@ def find_optimal_gait(
             mesh intervals and choose the optimum among them (0: the multistart's own).
         seed: seed of the first guess, >= 0.
         out: folder of the results store; a rerun resumes where it stopped.
-        jobs: worker processes (default: all cores).
+        jobs: worker processes, >= 1 (default: all cores).
         settings, tolerances: solver settings and validity thresholds (defaults as
             ``quadgym solve``'s).
-        contact_threshold: force above which a limb is in contact, for the gait readout [m g].
+        contact_threshold: force above which a limb is in contact, for the gait readout [m g],
+            in (0, 10).
         progress: show progress bars.
+
+    Raises:
+        ValueError: naming the parameter, for a bad count, threshold or problem.
     """
     for name, value, low in (
         ("guesses", guesses, 1),
         ("polish", polish, 0),
         ("polish_intervals", polish_intervals, 2),
         ("seed", seed, 0),
+        ("jobs", 1 if jobs is None else jobs, 1),
     ):
         check_count(name, value, low)
+    check_range("contact_threshold (m g)", contact_threshold, 0.0, 10.0)
     job = problem_job(morphology, condition, out, settings, tolerances, contact_threshold, seed)
     morphology, condition = job.morphology, job.condition
     jobs = jobs or os.cpu_count() or 1
     multistart(job, guesses, first_seed=seed, jobs=jobs, progress=progress)
     polish_store(job, top=polish, intervals=polish_intervals, jobs=jobs, progress=progress)
-    summary = write_summary(ResultStore(out))
-    return GaitSearch(morphology, condition, Path(out), summary, contact_threshold)
+    store = ResultStore(out)
+    summary = write_summary(store)
+    return GaitSearch(morphology, condition, Path(out), summary, store.best(), contact_threshold)
 
 
 def problem_job(

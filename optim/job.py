@@ -10,7 +10,7 @@ import numpy as np
 from quadgym.gait import analyse_gait
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, random_guess
-from quadgym.optim.record import Refinement, SolveRecord
+from quadgym.optim.record import PolishOrigin, SolveRecord
 from quadgym.optim.solution_file import save_solution
 from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
 from quadgym.optim.store import ResultStore
@@ -69,13 +69,13 @@ def store_solution(
     solution: StrideSolution,
     start: float,
     guess: str | None = None,
-    refined_from: Refinement | None = None,
+    polished_from: PolishOrigin | None = None,
     relaxation_scale: float = 1.0,
 ) -> SolveRecord:
     """Validate and analyse ``solution``, write its record and solution file to ``store``.
 
     ``start`` is the job's :func:`time.perf_counter` at its start; ``guess``,
-    ``refined_from`` and ``relaxation_scale`` are the record's
+    ``polished_from`` and ``relaxation_scale`` are the record's
     (:class:`~quadgym.optim.record.SolveRecord`).
 
     A stride that loads a limb through both footholds at once is no trajectory
@@ -98,7 +98,7 @@ def store_solution(
         stages=tuple(solution.reports),
         seconds=time.perf_counter() - start,
         guess=guess,
-        refined_from=refined_from,
+        polished_from=polished_from,
         relaxation_scale=relaxation_scale,
     )
     meta = {

@@ -19,18 +19,18 @@ import signal
 import sys
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import asdict, replace
+from dataclasses import replace
 from typing import TypeVar
 
 from tqdm import tqdm
 
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.record import SolveRecord
-from quadgym.optim.store import ResultStore
-from quadgym.optim.summary import summarise
-from quadgym.optim.transcription import FORMULATION, prebuild
+from quadgym.optim.store import ResultStore, RunDescription
+from quadgym.optim.summary import Summary, summarise
+from quadgym.optim.transcription import prebuild
 
-__all__ = ["multistart", "pool_map", "run_description", "write_summary"]
+__all__ = ["multistart", "pool_map", "write_summary"]
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -84,7 +84,7 @@ def _structures(task) -> tuple:
 
 def multistart(
     template: Job, guesses: int, first_seed: int = 0, jobs: int = 1, progress: bool = True
-) -> dict:
+) -> Summary:
     """Solve seeds ``first_seed .. first_seed + guesses - 1`` not yet in the store.
 
     Args:
@@ -102,7 +102,7 @@ def multistart(
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
     store = ResultStore(template.store)
-    store.check_run(run_description(template))
+    store.check_run(RunDescription.of(template))
     done = store.completed()
     seeds = [s for s in range(first_seed, first_seed + guesses) if s not in done]
     bar = tqdm(
@@ -116,10 +116,10 @@ def multistart(
     def finish(record: SolveRecord) -> None:
         bar.update()
         summary = write_summary(store)
-        if summary["best"]:
+        if summary.best:
             bar.set_postfix(
-                valid_guesses=summary["valid_guesses"],
-                cost_of_transport=f"{summary['best']['cost_of_transport']:.4f}",
+                valid_guesses=summary.valid_guesses,
+                cost_of_transport=f"{summary.best.cost_of_transport:.4f}",
             )
 
     pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
@@ -127,20 +127,8 @@ def multistart(
     return write_summary(store)
 
 
-def run_description(template: Job) -> dict:
-    """What run.json holds: the problem and settings that every solve of a store shares."""
-    return {
-        "morphology": asdict(template.morphology),
-        "condition": asdict(template.condition),
-        "settings": repr(template.settings),
-        "tolerances": asdict(template.tolerances),
-        "contact_threshold": template.contact_threshold,
-        "formulation": FORMULATION,
-    }
-
-
-def write_summary(store: ResultStore) -> dict:
-    """Summarise the store's solves (and refined solves) into summary.json."""
-    summary = summarise(store.records(), ResultStore(store.root, "refined").records())
-    store.write_json(store.root / "summary.json", summary)
+def write_summary(store: ResultStore) -> Summary:
+    """Summarise the store's solves (and polished solves) into summary.json."""
+    summary = summarise(store.records(), store.polished.records())
+    store.write_json(store.root / "summary.json", summary.to_dict())
     return summary

@@ -25,9 +25,9 @@ a little above zero where the other is large: it is first solved again at the sa
 with IPOPT's complementarity tolerance at :data:`COMPLEMENTARITY_TOLERANCE`, which cures
 Eq 21, and tightened from there, every re-solve at that tolerance. This departs from the
 paper, which states no tolerance on the complementarity conditions (deviation 12). Results go
-to ``refined/`` in the store, one record per seed, written as each completes, skipped when
-finished (resumable): a record that an earlier version stored untightened is tightened from
-its stored re-solve (:func:`needs_polishing`).
+to ``polished/`` in the store (:attr:`quadgym.optim.store.ResultStore.polished`), one record
+per seed, written as each completes, skipped when finished (resumable): a record that an
+earlier version stored untightened is tightened from its stored re-solve (:func:`needs_polishing`).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from tqdm import tqdm
 
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
-from quadgym.optim.record import Refinement, SolveRecord
+from quadgym.optim.record import PolishOrigin, SolveRecord
 from quadgym.optim.solution_file import load_multipliers, load_stride
 from quadgym.optim.solve import StrideSolution, parameter_vector, refine, tighten
 from quadgym.optim.store import ResultStore
@@ -62,8 +62,6 @@ __all__ = [
     "run_polish",
     "top_polishable",
 ]
-
-REFINED = "refined"
 
 #: Mesh intervals of a polishing re-solve. Measured on the best five of 50-guess runs, each
 #: started from its carried multipliers (J_tot; seconds on one core): Dalmatian singlefoots
@@ -130,18 +128,18 @@ class PolishJob:
 
 def run_polish(task: PolishJob) -> SolveRecord:
     """Refine one stored solution (or tighten its earlier re-solve), validate, analyse and
-    store it under refined/."""
+    store it under polished/."""
     start = time.perf_counter()
     job = task.job
-    refined = ResultStore(job.store, REFINED)
-    earlier = refined.records_by_seed().get(job.seed)
+    polished = ResultStore(job.store).polished
+    earlier = polished.records_by_seed().get(job.seed)
     if earlier is None:
         coarse = ResultStore(job.store).records_by_seed()[job.seed]
         solution, scale = _refined(task), 1.0
-        origin, seconds = Refinement(coarse.mesh_intervals, coarse.cost_of_transport), 0.0
+        origin, seconds = PolishOrigin(coarse.mesh_intervals, coarse.cost_of_transport), 0.0
     else:
         solution, scale = _stored(job, earlier), earlier.relaxation_scale
-        origin, seconds = earlier.refined_from, earlier.seconds
+        origin, seconds = earlier.polished_from, earlier.seconds
     ipopt: tuple[tuple[str, object], ...] = ()
     for factor in (scale, *(f for f in task.tightening if f > scale)):
         failed = _failed_checks(job, solution)
@@ -154,7 +152,7 @@ def run_polish(task: PolishJob) -> SolveRecord:
         solution = tighten(solution, job.morphology, job.condition, factor, job.settings, ipopt)
         scale = factor
     return store_solution(
-        job, refined, solution, start - seconds, refined_from=origin, relaxation_scale=scale
+        job, polished, solution, start - seconds, polished_from=origin, relaxation_scale=scale
     )
 
 
@@ -180,8 +178,8 @@ def _refined(task: PolishJob) -> StrideSolution:
 
 
 def _stored(job: Job, record: SolveRecord) -> StrideSolution:
-    """The re-solve stored in refined/ for ``record``, as the solution its solve returned."""
-    path = ResultStore(job.store, REFINED).solution_path(job.seed)
+    """The re-solve stored in polished/ for ``record``, as the solution its solve returned."""
+    path = ResultStore(job.store).polished.solution_path(job.seed)
     stride = load_stride(path)
     last = job.settings.stages[-1]
     stage = replace(last, c3=tuple(record.relaxation_scale * c for c in last.c3))
@@ -201,12 +199,12 @@ def polish(
 ) -> list[SolveRecord]:
     """Refine the ``top`` polishable solves of lowest J_tot in ``template.store``.
 
-    Returns the refined records (stored in ``refined/``), lowest J_tot first.
+    Returns the polished records (stored in ``polished/``), lowest J_tot first.
     """
     todo = polish_jobs(template, top, intervals)
     with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
         pool_map(run_polish, todo, jobs, lambda record: bar.update())
-    done = ResultStore(template.store, REFINED).records_by_seed()
+    done = ResultStore(template.store).polished.records_by_seed()
     return sorted((done[s] for s in _top_seeds(template, top)), key=_cost)
 
 
@@ -215,7 +213,7 @@ def polish_seeds(
 ) -> dict[int, SolveRecord]:
     """Refine the stored solves of ``seeds`` in ``template.store`` that :func:`needs_polishing`.
 
-    Returns the refined records of ``seeds`` (stored in ``refined/``), keyed by seed.
+    Returns the polished records of ``seeds`` (stored in ``polished/``), keyed by seed.
     """
     wanted = set(seeds)
     todo = [
@@ -223,7 +221,7 @@ def polish_seeds(
         for s in _unfinished(template, sorted(wanted))
     ]
     pool_map(run_polish, todo, jobs)
-    done = ResultStore(template.store, REFINED).records_by_seed()
+    done = ResultStore(template.store).polished.records_by_seed()
     return {s: r for s, r in done.items() if s in wanted}
 
 
@@ -236,7 +234,7 @@ def polish_jobs(template: Job, top: int = 5, intervals: int = POLISH_INTERVALS) 
 
 
 def needs_polishing(record: SolveRecord | None, tightening: tuple[float, ...] = TIGHTENING) -> bool:
-    """Whether a seed whose refined/ record is ``record`` (None: none yet) has a re-solve to
+    """Whether a seed whose polished/ record is ``record`` (None: none yet) has a re-solve to
     run: none stored, or one that fails only the relaxed checks and Eq 21 and was not yet
     tightened by the largest factor of ``tightening``."""
     if record is None:
@@ -247,8 +245,8 @@ def needs_polishing(record: SolveRecord | None, tightening: tuple[float, ...] = 
 
 def _unfinished(template: Job, seeds) -> list[int]:
     """The ``seeds``, in their order, whose re-solve :func:`needs_polishing`."""
-    refined = ResultStore(template.store, REFINED).records_by_seed()
-    return [s for s in seeds if needs_polishing(refined.get(s))]
+    polished = ResultStore(template.store).polished.records_by_seed()
+    return [s for s in seeds if needs_polishing(polished.get(s))]
 
 
 def _failed_checks(job: Job, solution: StrideSolution) -> tuple[str, ...]:

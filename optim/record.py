@@ -1,20 +1,21 @@
-"""The record of one solve: what ``solves/guess_*.json`` and ``refined/guess_*.json`` hold.
+"""The record of one solve: what ``solves/guess_*.json`` and ``polished/guess_*.json`` hold.
 
 A :class:`SolveRecord` is written once, by the worker that solved the stride
 (:func:`quadgym.optim.job.store_solution`, through :meth:`quadgym.optim.store.ResultStore.write`),
 and every reader takes it back typed (:meth:`SolveRecord.read`). The names of its fields are the
 project's vocabulary (docs/names.md); a flat table names a nested value by its path joined with
 "_", without the block it sits in (``gait.duty_factor.LH`` is ``duty_factor_LH``;
-:func:`flatten`, :meth:`SolveRecord.entry`). The pseudo-global optimum of a store is chosen by
+:func:`flatten`, :class:`Entry`). The pseudo-global optimum of a store is chosen by
 :func:`best` alone.
 
-The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the current one::
+The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 3, the current one::
 
-    format_version      2
+    format_version      3
     seed                seed of the random guess, the record's key in its store
-    guess               "random" or "given" for a multistart solve, null for a re-solve
-    refined_from        null, or for a re-solve on a finer mesh the solve it started from:
-                        {mesh_intervals, cost_of_transport}
+    guess               "random" or "given" for a multistart solve, null for a polished
+                        re-solve
+    polished_from       null, or for a polished re-solve (quadgym.optim.polish) the
+                        multistart solve it started from: {mesh_intervals, cost_of_transport}
     relaxation_scale    factor on the last stage's relaxation weights c_3 (Eq 25) of the
                         final solve (quadgym.optim.solve.tighten); absent before it
                         existed: read as 1
@@ -37,11 +38,11 @@ The JSON form carries ``format_version`` (:data:`FORMAT_VERSION`). Format 2, the
 The repeated and summed values are written for readers without this package and are not read
 back. Non-finite numbers are stored as null and read back as NaN.
 
-A record without ``format_version`` is format 1 (written before the field existed) and is
-converted on read: its mesh was ``nlp {intervals, degree}``, ``refined_from`` held
-``intervals``, J_tot in ``validity.cost`` was ``total``, the gait's contact threshold was
-``threshold``, and re-solves had no ``guess``. Any other version is refused with
-:class:`RecordFormatError`.
+Older formats are converted on read. Format 2 named ``polished_from`` ``refined_from``. A
+record without ``format_version`` is format 1 (written before the field existed): its mesh was
+``nlp {intervals, degree}``, ``refined_from`` held ``intervals``, J_tot in ``validity.cost`` was
+``total``, the gait's contact threshold was ``threshold``, and re-solves had no ``guess``. Any
+other version is refused with :class:`RecordFormatError`.
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 from quadgym.cost import CostOfTransport
@@ -61,9 +62,12 @@ from quadgym.trajectory import LIMBS
 __all__ = [
     "ENTRY_COLUMNS",
     "FORMAT_VERSION",
+    "MULTISTART",
+    "POLISHED",
     "SUPPORTED_VERSIONS",
+    "Entry",
+    "PolishOrigin",
     "RecordFormatError",
-    "Refinement",
     "SolveRecord",
     "best",
     "finite",
@@ -71,9 +75,13 @@ __all__ = [
 ]
 
 #: Format version of the records this code writes.
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 #: Format versions it reads (1: records without ``format_version``).
-SUPPORTED_VERSIONS = (1, 2)
+SUPPORTED_VERSIONS = (1, 2, 3)
+
+#: The store folder of the multistart's own solves, and that of the polished re-solves: the
+#: values of :attr:`SolveRecord.folder`.
+MULTISTART, POLISHED = "solves", "polished"
 
 _PAIRS = ("fore", "hind")
 #: The :class:`~quadgym.gait.GaitSummary` fields of :meth:`SolveRecord.entry`.
@@ -134,8 +142,8 @@ def _float(value) -> float:
 
 
 @dataclass(frozen=True)
-class Refinement:
-    """The multistart solve a re-solve on a finer mesh started from.
+class PolishOrigin:
+    """The multistart solve a polished re-solve (on a finer mesh) started from.
 
     Attributes:
         mesh_intervals: its mesh; cost_of_transport: its J_tot (Eq 19).
@@ -158,8 +166,8 @@ class SolveRecord:
         mesh_intervals: mesh intervals of the final solve; collocation_degree: its degree.
         stages: what each IPOPT call did.
         seconds: wall time of the whole job, validation and storing included [s].
-        guess: "random" or "given" for a multistart solve, None for a re-solve.
-        refined_from: for a re-solve on a finer mesh, the solve it started from.
+        guess: "random" or "given" for a multistart solve, None for a polished re-solve.
+        polished_from: for a polished re-solve, the multistart solve it started from.
         relaxation_scale: factor on the last stage's relaxation weights c_3 (Eq 25) of the
             final solve: 1 for the paper's, more where polishing tightened the relaxation
             (:func:`quadgym.optim.solve.tighten`).
@@ -173,7 +181,7 @@ class SolveRecord:
     stages: tuple[StageReport, ...]
     seconds: float
     guess: str | None = None
-    refined_from: Refinement | None = None
+    polished_from: PolishOrigin | None = None
     relaxation_scale: float = 1.0
 
     @property
@@ -202,18 +210,19 @@ class SolveRecord:
         return sum(s.seconds for s in self.stages)
 
     @property
+    def polished(self) -> bool:
+        """Whether it is a polished re-solve."""
+        return self.polished_from is not None
+
+    @property
     def folder(self) -> str:
-        """The store folder it belongs in: "refined" for a re-solve, else "solves"."""
-        return "solves" if self.refined_from is None else "refined"
+        """The store folder it belongs in: :data:`POLISHED` for a polished re-solve, else
+        :data:`MULTISTART`."""
+        return POLISHED if self.polished else MULTISTART
 
     # -- the summary's view --------------------------------------------------------------------
-    def entry(self) -> dict:
-        """The record's headline values, keyed by the vocabulary (summary.json's ``best``).
-
-        Cost parts are per body weight and distance (Eq 17-19), ``overlength`` the largest
-        l'/l'_max - 1 of a loaded leg (:class:`~quadgym.optim.validate.Validity`), lags and
-        duty factors fractions of the stride, stiffness k' and contact threshold in m g.
-        Non-finite values are None; :func:`flatten` gives the table row (:data:`ENTRY_COLUMNS`).
+    def entry(self) -> Entry:
+        """The record's headline values (:class:`Entry`, summary.json's ``best``).
 
         Raises:
             ValueError: for a record without a gait readout (never a valid one).
@@ -222,7 +231,7 @@ class SolveRecord:
             raise ValueError(f"the solve of seed {self.seed} has no gait readout")
         gait = self.gait.as_dict()
         cost = self.cost
-        return finite(
+        return Entry.from_dict(
             {
                 "seed": self.seed,
                 "folder": self.folder,
@@ -245,7 +254,7 @@ class SolveRecord:
                 "format_version": FORMAT_VERSION,
                 "seed": self.seed,
                 "guess": self.guess,
-                "refined_from": None if self.refined_from is None else asdict(self.refined_from),
+                "polished_from": None if self.polished_from is None else asdict(self.polished_from),
                 "relaxation_scale": self.relaxation_scale,
                 "valid": self.valid,
                 "cost_of_transport": self.cost_of_transport,
@@ -278,7 +287,11 @@ class SolveRecord:
         if isinstance(version, bool) or version not in SUPPORTED_VERSIONS:
             raise RecordFormatError(source, version)
         try:
-            return _read(_upgrade_format_1(data) if version == 1 else data)
+            if version == 1:
+                data = _upgrade_format_1(data)
+            if version in (1, 2):
+                data = _upgrade_format_2(data)
+            return _read(data)
         except (KeyError, TypeError, ValueError, AttributeError) as err:
             raise ValueError(
                 f"{source}: not a format {version} solve record ({type(err).__name__}: {err})"
@@ -301,25 +314,32 @@ class SolveRecord:
 
 def _upgrade_format_1(data: dict) -> dict:
     """A format-1 record in the layout of format 2."""
-    refined, gait = data.get("refined_from"), data["gait"]
-    if refined is not None:
-        refined = {
-            "mesh_intervals": refined["intervals"],
-            "cost_of_transport": refined["cost_of_transport"],
+    origin, gait = data.get("refined_from"), data["gait"]
+    if origin is not None:
+        origin = {
+            "mesh_intervals": origin["intervals"],
+            "cost_of_transport": origin["cost_of_transport"],
         }
     return {
         **data,
         "guess": data.get("guess"),
-        "refined_from": refined,
+        "refined_from": origin,
         "gait": None if gait is None else {**gait, "contact_threshold": gait["threshold"]},
         "mesh_intervals": data["nlp"]["intervals"],
         "collocation_degree": data["nlp"]["degree"],
     }
 
 
+def _upgrade_format_2(data: dict) -> dict:
+    """A format-2 record in the layout of format 3."""
+    return {k: v for k, v in data.items() if k != "refined_from"} | {
+        "polished_from": data["refined_from"]
+    }
+
+
 def _read(data: dict) -> SolveRecord:
-    """The record of a format-2 dict."""
-    v, refined = data["validity"], data["refined_from"]
+    """The record of a format-3 dict."""
+    v, origin = data["validity"], data["polished_from"]
     cost = v["cost"]
     validity = Validity(
         solver_success=bool(v["solver_success"]),
@@ -347,9 +367,9 @@ def _read(data: dict) -> SolveRecord:
         ),
         seconds=_float(data["seconds"]),
         guess=data["guess"],
-        refined_from=None
-        if refined is None
-        else Refinement(int(refined["mesh_intervals"]), _float(refined["cost_of_transport"])),
+        polished_from=None
+        if origin is None
+        else PolishOrigin(int(origin["mesh_intervals"]), _float(origin["cost_of_transport"])),
         relaxation_scale=float(data.get("relaxation_scale", 1.0)),
     )
 
@@ -397,13 +417,91 @@ ENTRY_COLUMNS = (
 )
 
 
-def best(records: Iterable[SolveRecord], refined: Iterable[SolveRecord] = ()) -> SolveRecord | None:
+def _optional(value) -> float | None:
+    """A stored number as a float; null (a non-finite value) stays None."""
+    return None if value is None else float(value)
+
+
+@dataclass(frozen=True)
+class Entry:
+    """A record's headline values, keyed by the vocabulary: summary.json's ``best``.
+
+    Cost parts are per body weight and distance (Eq 17-19), ``overlength`` the largest
+    l'/l'_max - 1 of a loaded leg (:class:`~quadgym.optim.validate.Validity`; None in a summary
+    written before it was reported), lags and duty factors fractions of the stride, stiffness k'
+    and contact threshold in m g; ``folder`` is the record's :attr:`SolveRecord.folder`.
+    Non-finite values are None. :meth:`row` gives the flat table row (:data:`ENTRY_COLUMNS`).
+    """
+
+    seed: int
+    folder: str
+    mesh_intervals: int
+    cost_of_transport: float | None
+    work: float | None
+    force_rate: float | None
+    force_rate_share: float | None
+    overlength: float | None
+    relaxation_scale: float
+    gait: str
+    mechanics: str
+    hind_lag: float | None
+    pair_lag: float | None
+    fore_lag: float | None
+    forelimbs_swapped: bool
+    duty_factor: dict[str, float | None]
+    grf_humps: dict[str, int]
+    stiffness: dict[str, float | None]
+    contact_threshold: float
+
+    @property
+    def polished(self) -> bool:
+        """Whether it is a polished re-solve's."""
+        return self.folder == POLISHED
+
+    def as_dict(self) -> dict:
+        """The JSON form (nested, as summary.json holds it)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def row(self) -> dict:
+        """The flat table row, keyed by :data:`ENTRY_COLUMNS`."""
+        return flatten(self.as_dict())
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Entry:
+        """An entry from its JSON form, non-finite numbers as None; an entry written before
+        ``overlength`` and ``relaxation_scale`` existed reads them as None and 1, one of a
+        polished re-solve stored in ``refined/`` reads its folder as :data:`POLISHED`."""
+        data = finite(data)
+        return cls(
+            seed=int(data["seed"]),
+            folder=POLISHED if data["folder"] in (POLISHED, "refined") else MULTISTART,
+            mesh_intervals=int(data["mesh_intervals"]),
+            **{k: _optional(data[k]) for k in _ENTRY_COSTS},
+            overlength=_optional(data.get("overlength")),
+            relaxation_scale=float(data.get("relaxation_scale", 1.0)),
+            gait=str(data["gait"]),
+            mechanics=str(data["mechanics"]),
+            **{k: _optional(data[k]) for k in ("hind_lag", "pair_lag", "fore_lag")},
+            forelimbs_swapped=bool(data["forelimbs_swapped"]),
+            duty_factor={k: _optional(v) for k, v in data["duty_factor"].items()},
+            grf_humps={k: int(v) for k, v in data["grf_humps"].items()},
+            stiffness={k: _optional(v) for k, v in data["stiffness"].items()},
+            contact_threshold=float(data["contact_threshold"]),
+        )
+
+
+_ENTRY_COSTS = ("cost_of_transport", "work", "force_rate", "force_rate_share")
+
+
+def best(
+    records: Iterable[SolveRecord], polished: Iterable[SolveRecord] = ()
+) -> SolveRecord | None:
     """The pseudo-global optimum: the valid solve of lowest J_tot (Eq 19, without penalties).
 
-    As in the paper (Methods), chosen among the valid ``refined`` re-solves when there is one
+    As in the paper (Methods), chosen among the valid ``polished`` re-solves when there is one
     (:mod:`quadgym.optim.polish`), otherwise among the valid ``records`` of the multistart;
     ties go to the first. None when no solve is valid.
     """
-    polished = [r for r in refined if r.valid]
-    candidates = polished or [r for r in records if r.valid]
+    valid_polished = [r for r in polished if r.valid]
+    candidates = valid_polished or [r for r in records if r.valid]
     return min(candidates, key=lambda r: r.cost_of_transport, default=None)

@@ -11,12 +11,13 @@ from the same seeded random guesses, then its best valid solves polished on a fi
       sweep_summary.csv       one row per condition (columns: CSV_COLUMNS, below)
       conditions/<key>/       an ordinary results store (quadgym.optim.store), exactly what
                               ``quadgym solve --out`` writes: run.json, summary.json,
-                              solves/, refined/
+                              solves/, polished/
 
-The key of a condition is ``<preset>/U<U'_H>_c1D<c'_1D>``, e.g. ``malinois/U0.300_c1D3.0e-03``
-(numbers with more digits where needed to read back exactly); a custom morphology appends its
-parameters to the preset's name (``malinois_mF0.600_lH1.010_lF0.920/...``), a stride length
-other than the preset's D'(U'_H) adds ``_D<D'>``.
+The key of a condition is :func:`quadgym.optim.store.condition_key` of its preset:
+``<preset>/U<U'_H>_c1D<c'_1D>``, e.g. ``malinois/U0.300_c1D3.0e-03`` (numbers with more digits
+where needed to read back exactly); a custom morphology appends its parameters to the preset's
+name (``malinois_mF0.600_lH1.010_lF0.920/...``), a stride length other than the preset's
+D'(U'_H) adds ``_D<D'>``.
 
 All (condition, seed) solves of the sweep go into one task pool, seed by seed across the
 conditions (so a partial sweep covers every condition evenly), then all polishing re-solves
@@ -39,8 +40,6 @@ solution.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 from collections.abc import Mapping, Sequence
@@ -53,12 +52,20 @@ from quadgym.checks import check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job, run_job
-from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.multistart import write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, PolishJob, polish_jobs, run_polish
-from quadgym.optim.record import ENTRY_COLUMNS, flatten
+from quadgym.optim.record import ENTRY_COLUMNS
 from quadgym.optim.solve import SolverSettings
-from quadgym.optim.store import ResultStore, atomic_write
+from quadgym.optim.store import (
+    CONDITIONS,
+    ResultStore,
+    RunDescription,
+    atomic_write,
+    condition_key,
+)
+from quadgym.optim.summary import Summary
 from quadgym.optim.validate import Tolerances
+from quadgym.tables import csv_text
 
 __all__ = [
     "CSV_COLUMNS",
@@ -69,8 +76,6 @@ __all__ = [
     "parse_speeds",
     "run_sweep",
 ]
-
-CONDITIONS = "conditions"
 
 CSV_COLUMNS = (
     "key",
@@ -89,15 +94,6 @@ CSV_COLUMNS = (
 
 #: sweep.json entries that may change between runs of one sweep: they extend it.
 _EXTENDABLE = ("guesses", "first_seed", "polish")
-
-
-def _number(value: float, digits: int, kind: str) -> str:
-    """``value`` as ``f"{value:.{digits}{kind}}"``, with more digits until it reads back exactly."""
-    for d in range(digits, 18):
-        text = f"{value:.{d}{kind}}"
-        if float(text) == value:
-            return text
-    return repr(value)
 
 
 @dataclass(frozen=True)
@@ -119,24 +115,9 @@ class SweepPoint:
 
     @property
     def key(self) -> str:
-        """Folder of the condition below ``ROOT/conditions/``: stable and readable."""
-        base, m, c = preset(self.preset), self.morphology, self.condition
-        label = self.preset
-        if m != base.morphology:
-            label += (
-                f"_mF{_number(m.fore_mass, 3, 'f')}_lH{_number(m.hind_leg_length, 3, 'f')}"
-                f"_lF{_number(m.fore_leg_length, 3, 'f')}"
-            )
-            if m.body_length != base.morphology.body_length:
-                label += f"_lB{_number(m.body_length, 3, 'f')}"
-        name = f"U{_number(c.speed, 3, 'f')}"
-        if c.stride_length != base.stride(c.speed):
-            name += f"_D{_number(c.stride_length, 3, 'f')}"
-        if c.force_rate_coefficient_override is None:
-            name += f"_c1D{_number(c.force_rate_coefficient_dalmatian, 1, 'e')}"
-        else:
-            name += f"_c1{_number(c.force_rate_coefficient_override, 1, 'e')}"
-        return f"{label}/{name}"
+        """Folder of the condition below ``ROOT/conditions/``: stable and readable
+        (:func:`quadgym.optim.store.condition_key`)."""
+        return condition_key(self.morphology, self.condition, self.preset)
 
     def as_dict(self) -> dict:
         """The point's entry in sweep.json."""
@@ -346,7 +327,7 @@ def run_sweep(
     _check_spec(spec, root)
     templates = [spec.job(point, root) for point in spec.points]
     for template in templates:
-        ResultStore(template.store).check_run(run_description(template))
+        ResultStore(template.store).check_run(RunDescription.of(template))
     done = {t.store: ResultStore(t.store).completed() for t in templates}
     tasks = [replace(t, seed=s) for s in spec.seeds for t in templates if s not in done[t.store]]
     total = len(templates) * spec.guesses
@@ -375,10 +356,10 @@ def run_sweep(
     return rows
 
 
-def _row(point: SweepPoint, summary: dict) -> dict:
-    """The sweep_summary.csv row of one condition (its optimum: ``summary["best"]``)."""
+def _row(point: SweepPoint, summary: Summary) -> dict:
+    """The sweep_summary.csv row of one condition (its optimum: ``summary.best``)."""
     m, c = point.morphology, point.condition
-    best = flatten(summary["best"]) if summary["best"] else dict.fromkeys(ENTRY_COLUMNS)
+    best = summary.best.row() if summary.best else dict.fromkeys(ENTRY_COLUMNS)
     return {
         "key": point.key,
         "preset": point.preset,
@@ -389,16 +370,13 @@ def _row(point: SweepPoint, summary: dict) -> dict:
         "stride_length": c.stride_length,
         "force_rate_coefficient": c.force_rate_coefficient(m),
         "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
-        "guesses": summary["guesses"],
-        "valid_guesses": summary["valid_guesses"],
+        "guesses": summary.guesses,
+        "valid_guesses": summary.valid_guesses,
         **best,
     }
 
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
     """Write ``rows`` as CSV atomically (None as an empty cell)."""
-    text = io.StringIO()
-    writer = csv.DictWriter(text, fieldnames=CSV_COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    atomic_write(path, lambda tmp: tmp.write_text(text.getvalue()))
+    text = csv_text(rows, CSV_COLUMNS)
+    atomic_write(path, lambda tmp: tmp.write_text(text))

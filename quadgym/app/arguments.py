@@ -1,23 +1,25 @@
 """Argument groups shared by the ``quadgym`` subcommands: the problem (preset, speed, stride,
-custom morphology, force-rate coefficient), the multistart, the solver and the output folder, and
-their conversion into the library's types."""
+custom morphology, force-rate coefficient), the multistart, polishing, the solver and the output
+folder, and their conversion into the library's types. Values are checked by the library, once:
+a bad one raises its ``ValueError``, which :func:`quadgym.app.cli.main` reports."""
 
 from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 
 from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, LINEAR_SOLVERS
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = [
-    "check_solve_arguments",
     "command",
     "morphology_arguments",
     "morphology_overrides",
     "multistart_arguments",
     "output_arguments",
+    "polish_arguments",
     "problem",
     "problem_arguments",
     "solver_arguments",
@@ -101,20 +103,49 @@ def multistart_arguments(p) -> None:
     p.add_argument(
         "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
     )
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=5,
-        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
+    polish_arguments(
+        p,
+        5,
+        "re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
         "the optimum among them (0: report the multistart's own)",
     )
+    solver_arguments(p)
+
+
+class _Deprecated(argparse.Action):
+    """A deprecated alias of the flag that stores into ``dest``: one line on stderr, then the
+    value."""
+
+    def __init__(self, option_strings, dest, replacement: str, **kwargs):
+        self.replacement = replacement
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(
+            f"quadgym: {option_string} is deprecated; use {self.replacement}",
+            file=sys.stderr,
+        )
+        setattr(namespace, self.dest, values)
+
+
+def polish_arguments(p, default: int, help: str) -> None:
+    """``--polish`` (how many solves are polished: ``help``, default ``default``) and
+    ``--polish-intervals`` (their mesh; ``--polish-mesh``, its deprecated alias)."""
+    p.add_argument("--polish", type=int, default=default, help=help)
     p.add_argument(
-        "--polish-mesh",
+        "--polish-intervals",
         type=int,
         default=POLISH_INTERVALS,
         help="mesh intervals of the polishing re-solves",
     )
-    solver_arguments(p)
+    p.add_argument(
+        "--polish-mesh",
+        type=int,
+        dest="polish_intervals",
+        action=_Deprecated,
+        replacement="--polish-intervals",
+        help="deprecated alias of --polish-intervals",
+    )
 
 
 def solver_arguments(p) -> None:
@@ -210,18 +241,3 @@ def problem(args):
     )
     return morph, cond
 
-
-def check_solve_arguments(args) -> None:
-    """Reject bad counts and thresholds before anything is imported or solved."""
-    from quadgym.checks import check_count, check_range
-
-    for flag, value, low in (
-        ("--polish", args.polish, 0),
-        ("--polish-mesh", args.polish_mesh, 2),
-        ("--guesses", args.guesses, 1),
-        ("--jobs", args.jobs, 1),
-        ("--seed", args.seed, 0),
-    ):
-        check_count(flag, value, low)
-    check_range("--threshold (contact force, m g)", args.threshold, 0.0, 10.0)
-    check_range("--mesh-tolerance", args.mesh_tolerance, 0.0, 1.0)

@@ -33,7 +33,6 @@ def _solve_parser(sub) -> None:
 
 
 def _solve(args) -> int:
-    arguments.check_solve_arguments(args)
     from quadgym.optim.gait_search import find_optimal_gait
 
     morph, cond = arguments.problem(args)
@@ -47,7 +46,7 @@ def _solve(args) -> int:
         cond,
         guesses=args.guesses,
         polish=args.polish,
-        polish_intervals=args.polish_mesh,
+        polish_intervals=args.polish_intervals,
         seed=args.seed,
         out=args.out,
         jobs=args.jobs,
@@ -57,10 +56,8 @@ def _solve(args) -> int:
     print(search.table())
     best = search.best
     if best is not None:
-        title = (
-            f"{args.preset}, U'_H = {cond.speed}: {best['gait']}, "
-            f"J_tot = {best['cost_of_transport']:.4f}"
-        )
+        gait = "no gait readout" if best.gait is None else best.gait.gait
+        title = f"{args.preset}, U'_H = {cond.speed}: {gait}, J_tot = {best.cost_of_transport:.4f}"
         paths = search.save_figures(title=title)
         print("figures:", ", ".join(str(p) for p in paths))
     print(f"results: {args.out / 'summary.json'}")
@@ -120,11 +117,8 @@ def _sweep_parser(sub) -> None:
 
 
 def _sweep(args) -> int:
-    arguments.check_solve_arguments(args)
     from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
 
-    if args.address is not None and args.backend != "ray":
-        raise ValueError("--address needs --backend ray")
     names = parse_list("--preset", ",".join(args.preset or ["malinois"]), str)
     speeds = None if args.speeds is None else parse_speeds(args.speeds, "--speeds")
     c1d = parse_list("--c1d", args.c1d)
@@ -133,7 +127,7 @@ def _sweep(args) -> int:
         guesses=args.guesses,
         first_seed=args.seed,
         polish=args.polish,
-        polish_intervals=args.polish_mesh,
+        polish_intervals=args.polish_intervals,
         **arguments.solver_options(args),
     )
     print(

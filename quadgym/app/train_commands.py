@@ -11,7 +11,6 @@ from pathlib import Path
 
 from quadgym.app import arguments
 from quadgym.gait import GAIT_CLASSES
-from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = ["add_commands"]
 
@@ -194,18 +193,11 @@ def _loop_parser(sub) -> None:
         "(the first N of singlefoot walk, trot, transverse gallop, bound, pace, rotary gallop, "
         "the walk after the bound at a running duty factor; their optima teach too), 0-6",
     )
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=1,
-        help="re-solve this many of each condition's best solves per round (0: none; held-out "
+    arguments.polish_arguments(
+        p,
+        1,
+        "re-solve this many of each condition's best solves per round (0: none; held-out "
         "conditions also re-solve what their count to the reference needs)",
-    )
-    p.add_argument(
-        "--polish-mesh",
-        type=int,
-        default=POLISH_INTERVALS,
-        help="mesh intervals of the polishing re-solves",
     )
     p.add_argument(
         "--train-morphologies", type=int, default=8, help="training bodies N (Latin hypercube)"
@@ -306,8 +298,6 @@ def _references(text: str, heldout: list) -> list[float]:
 
 
 def _loop(args) -> int:
-    from quadgym.checks import check_count, check_range
-    from quadgym.envs.gait_templates import GAIT_TEMPLATES
     from quadgym.optim.sweep import parse_list
     from quadgym.train.clone import CloneSettings
     from quadgym.train.loop import (
@@ -318,24 +308,8 @@ def _loop(args) -> int:
         training_morphologies,
     )
 
-    for flag, value, low in (
-        ("--rounds", args.rounds, 1),
-        ("--warm", args.warm, 1),
-        ("--random", args.random, 0),
-        ("--templates", args.templates, 0),
-        ("--polish", args.polish, 0),
-        ("--polish-mesh", args.polish_mesh, 2),
-        ("--train-morphologies", args.train_morphologies, 1),
-        ("--seed", args.seed, 0),
-        ("--jobs", args.jobs, 1),
-    ):
-        check_count(flag, value, low)
-    if args.templates > len(GAIT_TEMPLATES):
-        raise ValueError(f"--templates must be at most {len(GAIT_TEMPLATES)}, got {args.templates}")
     speeds = parse_list("--train-speeds", args.train_speeds)
     scales = parse_list("--train-stride-scales", args.train_stride_scales)
-    for scale in scales:
-        check_range("--train-stride-scales", scale, 0.0, 5.0)
     training = [
         (m, relation_condition(u, args.c1d, s))
         for m in training_morphologies(args.train_morphologies, args.seed)
@@ -353,7 +327,7 @@ def _loop(args) -> int:
         random=args.random,
         templates=args.templates,
         polish=args.polish,
-        polish_intervals=args.polish_mesh,
+        polish_intervals=args.polish_intervals,
         clone=CloneSettings(
             episodes=args.episodes,
             action_noise=args.noise,
@@ -404,17 +378,10 @@ def _compare_parser(sub) -> None:
     )
     p.add_argument("--random", type=int, default=50, help="random guesses N")
     p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=3,
-        help="re-solve this many of each method's best solves on the polishing mesh (0: none)",
-    )
-    p.add_argument(
-        "--polish-mesh",
-        type=int,
-        default=POLISH_INTERVALS,
-        help="mesh intervals of the polishing re-solves",
+    arguments.polish_arguments(
+        p,
+        3,
+        "re-solve this many of each method's best solves on the polishing mesh (0: none)",
     )
     p.add_argument(
         "--policy",
@@ -435,13 +402,6 @@ def _compare_parser(sub) -> None:
 
 
 def _compare(args) -> int:
-    from quadgym.checks import check_range
-
-    check_range("--random", args.random, 1, 100000, open_low=False)
-    check_range("--warm", args.warm, 1, 1000, open_low=False)
-    check_range("--polish", args.polish, 0, 1000, open_low=False)
-    check_range("--polish-mesh", args.polish_mesh, 2, 1000, open_low=False)
-    check_range("--jobs", args.jobs, 1, 1024, open_low=False)
     if args.speeds is not None:
         return _compare_sweep(args)
     if args.reference is not None:
@@ -456,7 +416,7 @@ def _compare(args) -> int:
         random=args.random,
         warm=args.warm,
         polish=args.polish,
-        polish_intervals=args.polish_mesh,
+        polish_intervals=args.polish_intervals,
         out=args.out,
         jobs=args.jobs,
         progress=not args.no_progress,
@@ -490,7 +450,7 @@ def _compare_sweep(args) -> int:
         random=args.random,
         warm=args.warm,
         polish=args.polish,
-        polish_intervals=args.polish_mesh,
+        polish_intervals=args.polish_intervals,
         policy=args.policy,
         reference=args.reference,
         out=args.out,

@@ -16,8 +16,8 @@ from quadgym.app.report.gallery import gallery_section
 from quadgym.app.report.lag_space import lag_space_section
 from quadgym.app.report.speed import cost_section, speed_section
 from quadgym.app.report.table2_cases import table2_section
-from quadgym.app.report.tables import markdown_table, write_csv
 from quadgym.app.store_table import OPTIMUM_COLUMNS, StoreTable
+from quadgym.tables import markdown_table, write_csv
 
 __all__ = ["SECTIONS", "conditions_rows", "write_report"]
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 from quadgym import paper_values as paper
 from quadgym.app.report.drawing import MissingData
-from quadgym.app.report.tables import markdown_table, write_csv
 from quadgym.app.store_table import StoreTable
 from quadgym.paper_values import Stated
+from quadgym.tables import markdown_table, write_csv
 
 __all__ = ["NOT_OURS", "TABLE2_CITED", "Section", "cite"]
 

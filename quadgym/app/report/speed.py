@@ -25,8 +25,8 @@ from quadgym.app.report.drawing import (
     values,
 )
 from quadgym.app.report.section import NOT_OURS, Section, cite
-from quadgym.app.report.tables import format_cell
 from quadgym.app.store_table import RUNS, Optimum, StoreTable, paper_malinois
+from quadgym.tables import format_cell
 
 __all__ = [
     "cost_section",
