@@ -5,7 +5,7 @@ import math
 
 from quadgym.cost import CostOfTransport
 from quadgym.gait import GaitSummary
-from quadgym.optim.record import Refinement, SolveRecord
+from quadgym.optim.record import PolishOrigin, SolveRecord
 from quadgym.optim.solve import StageReport
 from quadgym.optim.validate import Validity
 from quadgym.trajectory import LIMBS
@@ -51,14 +51,14 @@ def solve_record(
     seconds=10.0,
     iterations=100,
     intervals=24,
-    refined_from=None,
+    polished_from=None,
 ):
     """A record of J_tot ``cost`` (a ``share`` of it force-rate cost) and verdict ``valid``.
 
     ``gait``: a :class:`GaitSummary`, a class name for :func:`gait_summary`, or None (no
     trajectory). ``reasons`` defaults to none for a valid record and a mesh-error failure for
-    an invalid one. ``refined_from``: the J_tot of the 24-interval solve it refines, making it
-    a re-solve.
+    an invalid one. ``polished_from``: the J_tot of the 24-interval solve it polishes, making it
+    a polished re-solve.
     """
     if reasons is None:
         reasons = () if valid else ("mesh_error 2.00e-03 > 1e-03",)
@@ -86,6 +86,6 @@ def solve_record(
         collocation_degree=3,
         stages=(StageReport(4, intervals, "Solve_Succeeded", True, iterations, seconds / 2, cost),),
         seconds=seconds,
-        guess=None if refined_from is not None else "random",
-        refined_from=None if refined_from is None else Refinement(24, refined_from),
+        guess=None if polished_from is not None else "random",
+        polished_from=None if polished_from is None else PolishOrigin(24, polished_from),
     )

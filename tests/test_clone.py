@@ -136,9 +136,9 @@ def _store(root: Path, name: str, cost: float, seed: int = 3, polished: bool = F
     store = ResultStore(root)
     store.solves.mkdir(parents=True, exist_ok=True)
     (store.root / "run.json").write_text("{}")
-    folder = ResultStore(root, "refined") if polished else store
+    folder = ResultStore(root).polished if polished else store
     folder.solves.mkdir(parents=True, exist_ok=True)
-    folder.write(solve_record(seed, cost, valid=True, refined_from=cost if polished else None))
+    folder.write(solve_record(seed, cost, valid=True, polished_from=cost if polished else None))
     shutil.copyfile(DATA / f"{name}.npz", folder.solution_path(seed))
 
 

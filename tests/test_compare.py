@@ -118,8 +118,8 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
     assert (tmp_path / "anytime.png").stat().st_size > 10_000
     assert "| policy warm starts (1) |" in (tmp_path / "comparison.md").read_text()
     assert results[1].policy_cost_of_transport == 0.9
-    # each method's best solve re-solved on a finer mesh, stored under refined/
-    assert (tmp_path / "random" / "refined").is_dir() and (tmp_path / "warm" / "refined").is_dir()
+    # each method's best solve re-solved on a finer mesh, stored under polished/
+    assert (tmp_path / "random" / "polished").is_dir() and (tmp_path / "warm" / "polished").is_dir()
     for r in results:
         if r.valid_guesses and math.isfinite(r.polished_cost_of_transport):
             assert r.polished_cost_of_transport == pytest.approx(r.cost_of_transport, rel=0.1)
@@ -164,8 +164,8 @@ def test_compare_and_evaluate_name_a_missing_policy(capsys, tmp_path):
         main(["compare", "--random", "0"])
     assert "--random" in capsys.readouterr().err
     with pytest.raises(SystemExit):
-        main(["compare", "--polish-mesh", "1"])
-    assert "--polish-mesh" in capsys.readouterr().err
+        main(["compare", "--polish-intervals", "1"])
+    assert "--polish-intervals" in capsys.readouterr().err
 
 
 def test_env_at_pins_a_speed_conditioned_env_to_the_condition():
@@ -228,7 +228,6 @@ def test_the_count_to_the_reference_is_taken_on_the_polishing_mesh(tmp_path):
     """Solves until a method's running best, re-solved, is within 1 % of the lowest re-solve
     of either method: random reaches it at its 4th solve (its re-solve 0.395 against warm's
     0.392), warm at its 2nd; every running best is re-solved already, so nothing is solved."""
-    from quadgym.optim.polish import REFINED
     from quadgym.train.compare import _counted
 
     methods = []
@@ -241,8 +240,8 @@ def test_the_count_to_the_reference_is_taken_on_the_polishing_mesh(tmp_path):
         for record in records:
             store.write(record)
         for seed, cost in refined.items():
-            ResultStore(tmp_path / name, REFINED).write(
-                solve_record(seed, cost, intervals=48, refined_from=costs[seed])
+            ResultStore(tmp_path / name).polished.write(
+                solve_record(seed, cost, intervals=48, polished_from=costs[seed])
             )
         methods.append(
             (

@@ -125,8 +125,8 @@ def test_continuation_sweeps_up_from_the_speed_below_then_down_from_the_one_abov
     assert continuation_seeds(5, True) == [0, 2, 4] and continuation_seeds(5, False) == [1, 3]
     (up, to_fast), (down, to_slow) = calls  # one warm guess each way
     assert (to_fast, to_slow) == SPEEDS[::-1]
-    assert up.relative_to(out / "conditions" / KEYS[0] / "continuation").parts[0] == "refined"
-    assert down.relative_to(out / "conditions" / KEYS[1] / "continuation").parts[0] == "refined"
+    assert up.relative_to(out / "conditions" / KEYS[0] / "continuation").parts[0] == "polished"
+    assert down.relative_to(out / "conditions" / KEYS[1] / "continuation").parts[0] == "polished"
     guesses = {
         key: [
             json.loads(p.read_text())["guess"]
@@ -260,14 +260,14 @@ def test_the_count_also_checks_the_solves_polishing_takes_below_every_valid_one(
         solve_record(3, 0.46, valid=False, reasons=[*reach, "constraint 1e-02 > 1e-05"]),
         solve_record(4, 0.49, seconds=4.0),  # above seed 2, polishable: not a new best
     ]
-    polished = {0: solve_record(0, 0.49, refined_from=0.5)}
+    polished = {0: solve_record(0, 0.49, polished_from=0.5)}
     assert next_to_polish(records, polished, 0.47) == 1
-    polished[1] = solve_record(1, 0.49, valid=False, reasons=reach, refined_from=0.47)
+    polished[1] = solve_record(1, 0.49, valid=False, reasons=reach, polished_from=0.47)
     assert next_to_polish(records, polished, 0.47) == 2  # seed 3 fails what no re-solve cures
-    polished[2] = solve_record(2, 0.474, refined_from=0.48)
+    polished[2] = solve_record(2, 0.474, polished_from=0.48)
     cells = method_at_speed(records, polished, 0.47)
     assert (cells.guesses_to_reference, cells.seconds_to_reference) == (3.0, 6.0)
-    polished[1] = solve_record(1, 0.4705, refined_from=0.47)
+    polished[1] = solve_record(1, 0.4705, polished_from=0.47)
     cells = method_at_speed(records, polished, 0.4705)
     assert (cells.guesses_to_reference, cells.seconds_to_reference) == (2.0, 3.0)
 
@@ -280,7 +280,7 @@ def test_solves_count_until_the_best_so_far_polished_is_within_one_percent():
         solve_record(3, 0.43, seconds=4.0),  # no better than seed 2: never polished
         solve_record(4, 0.40, seconds=5.0),
     ]
-    polished = {s: solve_record(s, c, refined_from=0.5) for s, c in ((0, 0.49), (2, 0.41))}
+    polished = {s: solve_record(s, c, polished_from=0.5) for s, c in ((0, 0.49), (2, 0.41))}
     assert next_to_polish(records, {}, 0.404) == 0
     assert next_to_polish(records, {0: polished[0]}, 0.404) == 2
     assert next_to_polish(records, polished, 0.404) == 4  # 0.41 > 1.01 x 0.404
@@ -288,7 +288,7 @@ def test_solves_count_until_the_best_so_far_polished_is_within_one_percent():
     cells = method_at_speed(records, polished, 0.406)
     assert (cells.guesses_to_reference, cells.seconds_to_reference) == (3.0, 6.0)
     assert cells.polished_cost_of_transport == 0.41 and cells.valid_guesses == 4
-    polished[4] = solve_record(4, 0.404, refined_from=0.40)
+    polished[4] = solve_record(4, 0.404, polished_from=0.40)
     cells = method_at_speed(records, polished, 0.404)
     assert (cells.guesses_to_reference, cells.seconds_to_reference) == (5.0, 15.0)
     assert cells.polished_gait == "walk" and cells.polished_pair_lag == 0.25

@@ -9,7 +9,16 @@ from quadgym.app.cli import main
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.validate import Tolerances
 
-SMALL = ["--mesh", "6,6,8,12", "--mesh-tolerance", "1e-2", "--polish", "1", "--polish-mesh", "12"]
+SMALL = [
+    "--mesh",
+    "6,6,8,12",
+    "--mesh-tolerance",
+    "1e-2",
+    "--polish",
+    "1",
+    "--polish-intervals",
+    "12",
+]
 
 
 def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):

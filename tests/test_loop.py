@@ -133,7 +133,7 @@ def test_the_next_policy_is_cloned_from_training_optima_only(looped):
     optima = {}
     for m, c in TRAINING:
         store = root / "out" / "round_0" / condition_key(m, c)
-        top = best(ResultStore(store).records(), ResultStore(store, "refined").records())
+        top = best(ResultStore(store).records(), ResultStore(store).polished.records())
         if top is not None:
             optima[condition_key(m, c)] = top.cost_of_transport
     assert optima and demos == pytest.approx(optima)
@@ -189,7 +189,7 @@ def test_random_guesses_and_templates_at_training_conditions_teach_beside_the_pr
         run = json.loads((proposals / "templates" / "run.json").read_text())
         assert run["templates"] == suited_templates(m, c)
         solves = [x for store in stores for x in ResultStore(store).records()]
-        polished = [x for store in stores for x in ResultStore(store, "refined").records()]
+        polished = [x for store in stores for x in ResultStore(store).polished.records()]
         top = best(solves, polished)
         if top is not None:
             optima[condition_key(m, c)] = top.cost_of_transport
@@ -298,7 +298,7 @@ def test_a_reference_is_read_from_a_stored_study_of_the_condition(tmp_path):
     store.check_run(run_description(problem_job(other, c, store.root)))
     store.write(solve_record(0, 0.31))
     store.write(solve_record(1, 0.2, valid=False))
-    ResultStore(store.root, "refined").write(solve_record(0, 0.305, refined_from=0.31))
+    ResultStore(store.root).polished.write(solve_record(0, 0.305, polished_from=0.31))
     assert store_reference(tmp_path / "compare", m, c) == pytest.approx(0.305)
     assert store_reference(store.root) == pytest.approx(0.305)
     # a stride given on the command line as 1.72 is the relation's 1.04 + 1.36 * 0.5
@@ -355,7 +355,7 @@ def test_teachers_teach_every_clone_beside_the_training_optima(looped, tmp_path)
         cloned = {row["condition"]: float(row["cost_of_transport"]) for row in csv.DictReader(fh)}
     own = best(
         ResultStore(out / "round_0" / condition_key(*TRAINING[0])).records(),
-        ResultStore(out / "round_0" / condition_key(*TRAINING[0]), "refined").records(),
+        ResultStore(out / "round_0" / condition_key(*TRAINING[0])).polished.records(),
     )
     taught = {d.key: d.cost_of_transport for d in demonstrations(teacher)}
     other = condition_key(*TRAINING[1])

@@ -10,7 +10,6 @@ from solve_records import solve_record
 from quadgym import Condition, Morphology
 from quadgym.optim.job import Job
 from quadgym.optim.polish import (
-    REFINED,
     curable,
     needs_polishing,
     polish_seeds,
@@ -127,7 +126,7 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
 
 
 def _refined(reasons, scale=1.0, valid=False):
-    record = solve_record(0, 0.2, valid=valid, reasons=reasons, refined_from=0.21)
+    record = solve_record(0, 0.2, valid=valid, reasons=reasons, polished_from=0.21)
     return replace(record, relaxation_scale=scale)
 
 
@@ -159,24 +158,24 @@ def test_polishing_tightens_a_re_solve_that_fails_only_eq_7(tmp_path):
     assert after.validity.reach < 0.7 * before.validity.reach
     assert after.validity.overlength < before.validity.overlength
     assert before.cost_of_transport < after.cost_of_transport < 1.02 * before.cost_of_transport
-    assert after.refined_from == before.refined_from
+    assert after.polished_from == before.polished_from
     assert after.stages[: len(before.stages)] == before.stages
     assert len(after.stages) == len(before.stages) + 1
     assert after.seconds > before.seconds
-    stored = SolveRecord.read(ResultStore(tmp_path, REFINED).record_path(before.seed))
+    stored = SolveRecord.read(ResultStore(tmp_path).polished.record_path(before.seed))
     assert stored == after
     assert not needs_polishing(after)
 
 
 def _polish_stored(tmp_path, name):
-    """Store the refined record and stride of ``DATA / name`` in a fresh store under
+    """Store the polished record and stride of ``DATA / name`` in a fresh store under
     ``tmp_path`` and polish its seed again; returns the record before and after."""
     path = DATA / name
     meta = read_metadata(path)
     before = SolveRecord.from_dict(meta)
-    refined = ResultStore(tmp_path, REFINED)
-    refined.write(before)
-    shutil.copy(path, refined.solution_path(before.seed))
+    polished = ResultStore(tmp_path).polished
+    polished.write(before)
+    shutil.copy(path, polished.solution_path(before.seed))
     job = Job(Morphology(**meta["morphology"]), Condition(**meta["condition"]), 0, str(tmp_path))
     return before, polish_seeds(job, [before.seed])[before.seed]
 

@@ -12,6 +12,7 @@ from solve_records import gait_summary, solve_record
 from quadgym.optim.record import (
     ENTRY_COLUMNS,
     FORMAT_VERSION,
+    Entry,
     RecordFormatError,
     SolveRecord,
     best,
@@ -24,20 +25,22 @@ FORMAT1 = Path(__file__).parent / "data" / "format1"
 
 
 def test_a_record_survives_its_json_round_trip():
-    record = solve_record(3, 0.25, gait=gait_summary(stiffness=(12.5, 3.0)), refined_from=0.26)
+    record = solve_record(3, 0.25, gait=gait_summary(stiffness=(12.5, 3.0)), polished_from=0.26)
     data = json.loads(record.to_json())
-    assert data["format_version"] == FORMAT_VERSION == 2
+    assert data["format_version"] == FORMAT_VERSION == 3
     assert data["cost_of_transport"] == record.cost_of_transport == 0.25
     assert data["validity"]["cost"]["cost_of_transport"] == 0.25
-    assert data["refined_from"] == {"mesh_intervals": 24, "cost_of_transport": 0.26}
+    assert data["polished_from"] == {"mesh_intervals": 24, "cost_of_transport": 0.26}
+    assert "refined_from" not in data
     assert data["gait"]["contact_threshold"] == 0.01
     assert (data["iterations"], data["solver_seconds"]) == (100, 5.0)
     assert SolveRecord.from_json(record.to_json()) == record
-    assert record.folder == "refined" and solve_record(0, 0.3).folder == "solves"
+    assert record.folder == "polished" and solve_record(0, 0.3).folder == "solves"
+    assert record.polished and not solve_record(0, 0.3).polished
 
 
 def test_the_relaxation_scale_round_trips_and_reads_as_1_where_absent():
-    record = replace(solve_record(3, 0.25, refined_from=0.26), relaxation_scale=2.0)
+    record = replace(solve_record(3, 0.25, polished_from=0.26), relaxation_scale=2.0)
     assert json.loads(record.to_json())["relaxation_scale"] == 2.0
     assert SolveRecord.from_json(record.to_json()) == record
     data = json.loads(record.to_json())
@@ -66,7 +69,7 @@ def test_a_format_1_record_is_converted_on_read():
     coarse = SolveRecord.read(FORMAT1 / "solves" / "guess_000000.json")
     stored = json.loads((FORMAT1 / "solves" / "guess_000000.json").read_text())
     assert "format_version" not in stored
-    assert (coarse.seed, coarse.valid, coarse.guess, coarse.refined_from) == (
+    assert (coarse.seed, coarse.valid, coarse.guess, coarse.polished_from) == (
         0,
         True,
         "random",
@@ -81,13 +84,23 @@ def test_a_format_1_record_is_converted_on_read():
     assert coarse.cost.force_rate_share == pytest.approx(
         stored["validity"]["cost"]["force_rate_share"]
     )
-    refined = SolveRecord.read(FORMAT1 / "refined" / "guess_000000.json")
-    assert refined.guess is None and refined.folder == "refined"
-    assert refined.refined_from.mesh_intervals == 24
-    assert refined.refined_from.cost_of_transport == coarse.cost_of_transport
-    assert refined.mesh_intervals == 48 and refined.gait.gait == "trot"
-    # written again, it is a format-2 record with the same content
-    assert SolveRecord.from_json(refined.to_json()) == refined
+    polished = SolveRecord.read(FORMAT1 / "refined" / "guess_000000.json")
+    assert polished.guess is None and polished.folder == "polished"
+    assert polished.polished_from.mesh_intervals == 24
+    assert polished.polished_from.cost_of_transport == coarse.cost_of_transport
+    assert polished.mesh_intervals == 48 and polished.gait.gait == "trot"
+    # written again, it is a format-3 record with the same content
+    assert SolveRecord.from_json(polished.to_json()) == polished
+
+
+def test_a_format_2_record_reads_its_refined_from_as_polished_from():
+    record = solve_record(3, 0.25, polished_from=0.26)
+    data = json.loads(record.to_json())
+    data["format_version"] = 2
+    data["refined_from"] = data.pop("polished_from")
+    assert SolveRecord.from_dict(data) == record
+    data["refined_from"] = None
+    assert SolveRecord.from_dict(data).polished_from is None
 
 
 def test_a_record_of_an_unknown_format_version_is_refused_naming_file_and_versions(tmp_path):
@@ -97,7 +110,7 @@ def test_a_record_of_an_unknown_format_version_is_refused_naming_file_and_versio
         SolveRecord.read(path)
     assert isinstance(err.value, ValueError) and err.value.version == 7
     message = str(err.value)
-    assert str(path) in message and "format version 7" in message and "1, 2" in message
+    assert str(path) in message and "format version 7" in message and "1, 2, 3" in message
 
 
 @pytest.mark.parametrize(
@@ -122,15 +135,18 @@ def test_the_store_writes_and_reads_records_of_every_supported_format(tmp_path):
     old = tmp_path / "old"
     shutil.copytree(FORMAT1, old)
     assert [r.seed for r in ResultStore(old).records()] == [0, 1]
-    assert ResultStore(old, "refined").records_by_seed()[0].mesh_intervals == 48
+    assert ResultStore(old).polished.records_by_seed()[0].mesh_intervals == 48
 
 
 def test_the_entry_flattens_to_the_vocabularys_columns():
     record = solve_record(4, 0.25, gait="trot")
-    row = flatten(record.entry())
+    entry = record.entry()
+    row = entry.row()
+    assert row == flatten(entry.as_dict())
     assert tuple(row) == ENTRY_COLUMNS
     assert row["duty_factor_RF"] == 0.63 and row["grf_humps_hind"] == 2
     assert row["stiffness_hind"] is None  # NaN: none
+    assert Entry.from_dict(json.loads(json.dumps(entry.as_dict()))) == entry
     assert (row["cost_of_transport"], row["force_rate_share"]) == (0.25, pytest.approx(0.2))
     with pytest.raises(ValueError, match="no gait readout"):
         solve_record(5, 0.2, valid=False, gait=None).entry()
@@ -149,18 +165,21 @@ def test_best_is_the_valid_solve_of_lowest_cost():
     assert best(COARSE[::-1]) == best(COARSE)
 
 
-def test_best_prefers_a_valid_refined_solve_even_if_a_coarse_one_is_cheaper():
-    refined = [solve_record(0, 0.27, refined_from=0.30), solve_record(2, 0.28, refined_from=0.25)]
-    chosen = best(COARSE, refined)
-    assert (chosen.seed, chosen.folder, chosen.cost_of_transport) == (0, "refined", 0.27)
+def test_best_prefers_a_valid_polished_solve_even_if_a_coarse_one_is_cheaper():
+    polished = [
+        solve_record(0, 0.27, polished_from=0.30),
+        solve_record(2, 0.28, polished_from=0.25),
+    ]
+    chosen = best(COARSE, polished)
+    assert (chosen.seed, chosen.folder, chosen.cost_of_transport) == (0, "polished", 0.27)
 
 
-def test_best_ignores_invalid_refined_solves():
-    refined = [solve_record(2, 0.05, valid=False, refined_from=0.25)]
-    assert best(COARSE, refined) is COARSE[2]
+def test_best_ignores_invalid_polished_solves():
+    polished = [solve_record(2, 0.05, valid=False, polished_from=0.25)]
+    assert best(COARSE, polished) is COARSE[2]
 
 
 def test_best_is_none_when_no_solve_is_valid():
     invalid = [solve_record(s, 0.1, valid=False) for s in range(3)]
-    assert best(invalid, [solve_record(0, 0.1, valid=False, refined_from=0.1)]) is None
+    assert best(invalid, [solve_record(0, 0.1, valid=False, polished_from=0.1)]) is None
     assert best([]) is None

@@ -127,8 +127,8 @@ def build_sweep(root):
         write_solve(
             folder, "solves", 2, solve_record(2, 0.1, valid=False, gait=walk)
         )  # invalid: not a row
-        polished = solve_record(0, refined, gait=walk, share=share, intervals=48, refined_from=j0)
-        write_solve(folder, "refined", 0, polished, tr)
+        polished = solve_record(0, refined, gait=walk, share=share, intervals=48, polished_from=j0)
+        write_solve(folder, "polished", 0, polished, tr)
     for speed, optima in SPEEDS.items():
         folder = add(f"malinois/U{speed:.3f}_c1D3.0e-03", "malinois", speed)
         for seed, (cost, g) in enumerate(optima):
@@ -154,12 +154,12 @@ def sweep_report(sweep, tmp_path_factory):
 
 
 # -- the table ---------------------------------------------------------------------------------
-def test_table_has_every_valid_optimum_refined_first(sweep):
+def test_table_has_every_valid_optimum_polished_first(sweep):
     table = load_store(sweep)
     assert table.kind == "sweep"
     assert [c.key for c in table.conditions][-1] == NOT_RUN
     dal = table.of("dalmatian/U0.390_c1D3.0e-03")
-    assert [(o.seed, o.folder) for o in dal] == [(0, "refined"), (1, "solves")]  # 2 invalid
+    assert [(o.seed, o.folder) for o in dal] == [(0, "polished"), (1, "solves")]  # 2 invalid
     best = table.best("dalmatian/U0.390_c1D3.0e-03")
     assert (best.seed, best.cost_of_transport, best.mesh_intervals) == (0, 0.19, 48)
     assert dal[1].relative_cost_of_transport == pytest.approx(0.25 / 0.19)
@@ -174,7 +174,7 @@ def test_table_has_every_valid_optimum_refined_first(sweep):
     assert malinois[1].duty_factor_mean == pytest.approx(0.615)
     assert malinois[1].as_row()["duty_factor_RF"] == 0.63
     assert len(table.optima) == 3 * 2 + 3 + 2 + 3 + 2
-    counts = {c.key: (c.guesses, c.valid_guesses, c.refined) for c in table.conditions}
+    counts = {c.key: (c.guesses, c.valid_guesses, c.polished) for c in table.conditions}
     assert counts["dalmatian/U0.390_c1D3.0e-05"] == (3, 2, 1)
     assert counts[NOT_RUN] == (0, 0, 0)
     assert any(f"{NOT_RUN}: no folder" in note for note in table.notes)
@@ -251,7 +251,7 @@ def test_an_older_store_is_read_and_figures_without_data_are_skipped(tmp_path):
     (folder / "solves" / "guess_000008.json").write_text(json.dumps({"format_version": 9}))
     table = load_store(folder)
     assert table.kind == "single run" and table.conditions[0].preset == "labrador"
-    assert [(o.seed, o.folder) for o in table.optima] == [(0, "refined"), (1, "solves")]
+    assert [(o.seed, o.folder) for o in table.optima] == [(0, "polished"), (1, "solves")]
     best = table.best("old")
     assert (best.seed, best.mesh_intervals, best.gait) == (0, 48, "trot")
     assert best.cost_of_transport == pytest.approx(0.43751, abs=1e-5)
@@ -275,7 +275,7 @@ def test_an_older_store_is_read_and_figures_without_data_are_skipped(tmp_path):
     assert "Fig 10: needs valid optima at two speeds or more" in text
     assert "format version 9" in text
     shutil.rmtree(folder / "refined")
-    assert any("no refined/ folder" in note for note in load_store(folder).notes)
+    assert any("no polished/ folder" in note for note in load_store(folder).notes)
 
 
 # -- Fig 6: the gallery of distinct optima -----------------------------------------------------

@@ -35,7 +35,7 @@ def command(out: Path) -> list[str]:
         "1e-2",
         "--polish",
         "1",
-        "--polish-mesh",
+        "--polish-intervals",
         "12",
         "--no-progress",
         "--out",
@@ -91,7 +91,7 @@ def test_sigkill_and_restart_solves_each_guess_once(tmp_path):
     assert not list(out.glob("solves/.*.tmp")), "temporary files left behind"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["guesses"] == GUESSES
-    assert summary["refined"] == 1 and len(list(out.glob("refined/guess_*.npz"))) == 1
+    assert summary["polished"] == 1 and len(list(out.glob("polished/guess_*.npz"))) == 1
     for seed in range(GUESSES):
         record = SolveRecord.read(out / "solves" / f"guess_{seed:06d}.json")
         assert record.seed == seed
@@ -106,7 +106,7 @@ def compare_command(out: Path) -> list[str]:
     return [
         *(sys.executable, "-m", "quadgym.app.cli", "compare", "--preset", "malinois"),
         *("--speeds", "1.0,1.5", "--random", "2", "--warm", "2", "--polish", "1"),
-        *("--polish-mesh", "12"),
+        *("--polish-intervals", "12"),
         *("--jobs", "2", "--mesh", "4,4,6,8", "--mesh-tolerance", "1e-2"),
         *("--no-progress", "--out", str(out)),
     ]

@@ -2,15 +2,33 @@
 
 import json
 import math
+import shutil
+from dataclasses import replace
+from pathlib import Path
 
 import pytest
 from solve_records import solve_record
 
-from quadgym import preset
+from quadgym import Condition, Morphology, preset
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import multistart, run_description
-from quadgym.optim.store import ResultStore, atomic_write
-from quadgym.optim.summary import gait_table, summarise
+from quadgym.optim.multistart import multistart
+from quadgym.optim.store import (
+    COMPARISON,
+    CONDITIONS,
+    LOOP,
+    SINGLE_RUN,
+    SPEED_COMPARISON,
+    SWEEP,
+    ResultStore,
+    RunDescription,
+    atomic_write,
+    condition_folder,
+    condition_key,
+)
+from quadgym.optim.summary import CostSpread, Summary, gait_table, summarise
+
+#: A labrador store as the code before format versions wrote it (2 guesses, 1 polished).
+FORMAT1 = Path(__file__).parent / "data" / "format1"
 
 
 def files_in(folder):
@@ -119,23 +137,130 @@ def test_non_finite_numbers_are_stored_as_null(tmp_path):
     assert data["cost"] != data["cost"]  # the caller's dict is not modified
 
 
+DALMATIAN = preset("dalmatian")
+
+
+def _job(root, **changes):
+    return Job(DALMATIAN.morphology, DALMATIAN.condition(**changes), 0, str(root))
+
+
 def test_check_run_stores_the_first_run_and_accepts_it_again(tmp_path):
     store = ResultStore(tmp_path / "run")
-    run = {"condition": {"speed": 0.39, "stride_length": 1.21}, "contact_threshold": 0.01}
+    run = RunDescription.of(_job(store.root), method="loop", round=0)
+    assert store.run is None
     store.check_run(run)
-    assert json.loads((tmp_path / "run" / "run.json").read_text()) == run
+    stored = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert stored == run.to_dict()
+    assert (stored["method"], stored["condition"]["speed"]) == ("loop", 0.39)
+    assert store.run == run  # read back typed
     store.check_run(run)  # a resumed run
-    ResultStore(tmp_path / "run").check_run(dict(run))
+    ResultStore(tmp_path / "run").check_run(
+        RunDescription.of(_job(store.root)).with_method(method="loop", round=0)
+    )
 
 
 def test_check_run_refuses_a_different_run(tmp_path):
     store = ResultStore(tmp_path)
-    run = {"condition": {"speed": 0.39, "stride_length": 1.21}, "contact_threshold": 0.01}
+    run = RunDescription.of(_job(tmp_path))
     store.check_run(run)
-    other = {**run, "condition": {"speed": 1.15, "stride_length": 2.0}}
+    other = RunDescription.of(_job(tmp_path, speed=1.15))
+    assert store.differing(other) == ["condition"]
     with pytest.raises(ValueError, match=r"holds a different run \(differing in condition;"):
         store.check_run(other)
-    assert json.loads((tmp_path / "run.json").read_text()) == run  # not overwritten
+    assert json.loads((tmp_path / "run.json").read_text()) == run.to_dict()  # not overwritten
+
+
+def test_a_run_json_written_before_formulations_reads_typed():
+    run = ResultStore(FORMAT1).run
+    assert run.morphology == preset("labrador").morphology
+    assert run.condition == preset("labrador").condition()
+    assert run.formulation is None and run.tolerances.cost_gap == 5e-3
+    assert run.contact_threshold == 0.01 and run.method == {}
+
+
+def test_a_broken_run_json_is_named(tmp_path):
+    (tmp_path / "run.json").write_text('{"morphology": {"fore_mass": 2.0}}')
+    with pytest.raises(ValueError, match=r"run.json: not a run description"):
+        _ = ResultStore(tmp_path).run
+    (tmp_path / "run.json").write_text("{")
+    with pytest.raises(ValueError, match=r"run.json: unreadable"):
+        _ = ResultStore(tmp_path).run
+
+
+# -- kinds, condition stores and the polished folder -------------------------------------------
+def test_the_kind_of_a_folder_is_told_by_its_files(tmp_path):
+    assert ResultStore(tmp_path).kind is None
+    assert ResultStore(FORMAT1).kind == SINGLE_RUN
+    (tmp_path / "solves").mkdir()
+    assert ResultStore(tmp_path).kind == SINGLE_RUN
+    compare = tmp_path / "compare"
+    ResultStore(compare / "random").check_run(RunDescription.of(_job(compare / "random")))
+    assert ResultStore(compare).kind == COMPARISON
+    assert [k for k, _ in ResultStore(compare).condition_stores()] == ["random", "warm"]
+    speeds = tmp_path / "speeds"
+    for key in ("dalmatian/U0.390_c1D3.0e-03/random", "dalmatian/U0.390_c1D3.0e-03/policy"):
+        ResultStore(speeds / CONDITIONS / key).check_run(RunDescription.of(_job(tmp_path)))
+    assert ResultStore(speeds).kind == SPEED_COMPARISON
+    assert [k for k, _ in ResultStore(speeds).condition_stores()] == [
+        "dalmatian/U0.390_c1D3.0e-03/policy",
+        "dalmatian/U0.390_c1D3.0e-03/random",
+    ]
+    (tmp_path / "loop.json").write_text('{"training": []}')
+    assert ResultStore(tmp_path).kind == LOOP and ResultStore(tmp_path).spec() == {"training": []}
+    sweep = tmp_path / "sweep"
+    (sweep / CONDITIONS / "b").mkdir(parents=True)
+    (sweep / "sweep.json").write_text('{"conditions": [{"key": "a"}, {"key": "b"}]}')
+    assert ResultStore(sweep).kind == SWEEP
+    assert [(k, s.root) for k, s in ResultStore(sweep).condition_stores()] == [
+        ("b", sweep / CONDITIONS / "b")  # a: not run yet
+    ]
+    with pytest.raises(ValueError, match="no quadgym sweep or loop folder"):
+        ResultStore(compare).spec()
+
+
+def test_polished_solves_go_to_polished_and_an_earlier_refined_folder_is_read(tmp_path):
+    store = ResultStore(tmp_path / "new")
+    assert store.polished.solves == tmp_path / "new" / "polished"
+    polished = solve_record(0, 0.28, polished_from=0.3)
+    store.write(solve_record(0, 0.3))
+    store.polished.write(polished)
+    assert store.best() == polished and store.store_of(polished).solves.name == "polished"
+    old = tmp_path / "old"
+    shutil.copytree(FORMAT1, old)
+    assert ResultStore(old).polished.solves == old / "refined"
+    assert ResultStore(old).best().mesh_intervals == 48
+    assert ResultStore(old).store_of(ResultStore(old).best()).solves == old / "refined"
+
+
+# -- condition keys ----------------------------------------------------------------------------
+def test_one_condition_key_for_sweeps_and_loops():
+    malinois = preset("malinois")
+    assert condition_key(malinois.morphology, malinois.condition(0.3), "malinois") == (
+        "malinois/U0.300_c1D3.0e-03"
+    )
+    body = Morphology(0.6, 1.01, 0.92)
+    walk = malinois.condition(1.0)
+    assert condition_key(body, walk) == "mF0.600_lH1.010_lF0.920/U1.000_c1D3.0e-03"
+    assert condition_key(body, walk, "malinois") == (
+        "malinois_mF0.600_lH1.010_lF0.920_lB1.000/U1.000_c1D3.0e-03"
+    )
+    odd = Condition(1.0, 2.5, force_rate_coefficient_override=1e-3)
+    assert condition_key(Morphology(0.612345, 0.9, 0.8, 0.5), odd) == (
+        "mF0.612345_lH0.900_lF0.800_lB0.500/U1.000_D2.500_c11.0e-03"
+    )
+    with pytest.raises(ValueError, match="preset must be one of"):
+        condition_key(body, walk, "beagle")
+
+
+def test_a_condition_folder_of_a_loop_written_with_the_earlier_keys_is_found(tmp_path):
+    body, walk = Morphology(0.6, 1.01, 0.92), preset("malinois").condition(1.0)
+    assert condition_folder(tmp_path, body, walk) == tmp_path / "mF0.600_lH1.010_lF0.920" / (
+        "U1.000_c1D3.0e-03"
+    )
+    earlier = tmp_path / "mF0.6000_lH1.0100_lF0.9200_U1.0000_c1D3.0e-03"
+    earlier.mkdir()
+    assert condition_folder(tmp_path, body, walk) == earlier
+    assert condition_folder(tmp_path, body, walk, "malinois").parent.name.startswith("malinois_")
 
 
 def test_a_store_of_another_nlp_formulation_is_not_resumed(tmp_path):
@@ -143,8 +268,8 @@ def test_a_store_of_another_nlp_formulation_is_not_resumed(tmp_path):
     formulation without the hand-over term of deviation 13) holds solves of another problem."""
     dog = preset("dalmatian")
     job = Job(dog.morphology, dog.condition(), 0, str(tmp_path))
-    earlier = run_description(job)
-    del earlier["formulation"]
+    earlier = replace(RunDescription.of(job), formulation=None)
+    assert "formulation" not in earlier.to_dict()
     ResultStore(tmp_path).check_run(earlier)
     with pytest.raises(ValueError, match=r"differing in formulation;.*another NLP formulation"):
         multistart(job, 1)
@@ -171,40 +296,40 @@ RECORDS = [
 def test_summarise_picks_the_cheapest_valid_record():
     s = summarise(RECORDS)
     # Seeds 3 (0.05) and 1 (0.10) are cheaper but invalid; the best valid one is seed 2.
-    assert s["best"]["seed"] == 2
-    assert s["best"]["cost_of_transport"] == 0.25
-    assert s["best"]["work"] == pytest.approx(0.2)
-    assert s["best"]["force_rate"] == pytest.approx(0.05)
-    assert s["best"]["gait"] == "trot"
-    assert s["best"]["pair_lag"] == 0.25
-    assert s["best"]["duty_factor"]["RF"] == 0.63
-    assert s["best"]["contact_threshold"] == 0.01
-    assert s["guesses"] == 5
-    assert s["valid_guesses"] == 3
-    assert s["valid_cost_of_transport"] == {"min": 0.25, "median": 0.28, "max": 0.30}
-    assert s["valid_gaits"] == {"walk": 2, "trot": 1}
-    assert s["invalid_reasons"] == {"mesh_error": 1, "reach": 1, "solver": 1}
-    assert s["median_seconds_per_guess"] == 30.0
-    assert s["median_iterations"] == 200.0
+    assert s.best.seed == 2
+    assert s.best.cost_of_transport == 0.25
+    assert s.best.work == pytest.approx(0.2)
+    assert s.best.force_rate == pytest.approx(0.05)
+    assert s.best.gait == "trot"
+    assert s.best.pair_lag == 0.25
+    assert s.best.duty_factor["RF"] == 0.63
+    assert s.best.contact_threshold == 0.01
+    assert s.guesses == 5
+    assert s.valid_guesses == 3
+    assert s.valid_cost_of_transport == CostSpread(0.25, 0.28, 0.30)
+    assert s.valid_gaits == {"walk": 2, "trot": 1}
+    assert s.invalid_reasons == {"mesh_error": 1, "reach": 1, "solver": 1}
+    assert s.median_seconds_per_guess == 30.0
+    assert s.median_iterations == 200.0
 
 
 def test_summarise_does_not_depend_on_record_order():
-    assert summarise(RECORDS[::-1])["best"] == summarise(RECORDS)["best"]
+    assert summarise(RECORDS[::-1]).best == summarise(RECORDS).best
 
 
 def test_summarise_without_valid_records():
     s = summarise([r for r in RECORDS if not r.valid])
-    assert s["best"] is None
-    assert (s["guesses"], s["valid_guesses"]) == (2, 0)
-    assert s["valid_cost_of_transport"] is None
-    assert s["valid_gaits"] == {}
-    assert s["median_seconds_per_guess"] == 45.0
+    assert s.best is None
+    assert (s.guesses, s.valid_guesses) == (2, 0)
+    assert s.valid_cost_of_transport is None
+    assert s.valid_gaits == {}
+    assert s.median_seconds_per_guess == 45.0
 
 
 def test_summarise_no_records():
     s = summarise([])
-    assert (s["guesses"], s["valid_guesses"], s["best"]) == (0, 0, None)
-    assert s["median_seconds_per_guess"] is None and s["median_iterations"] is None
+    assert (s.guesses, s.valid_guesses, s.best) == (0, 0, None)
+    assert s.median_seconds_per_guess is None and s.median_iterations is None
 
 
 def test_summary_of_stored_records_with_nan_cost(tmp_path):
@@ -213,10 +338,51 @@ def test_summary_of_stored_records_with_nan_cost(tmp_path):
     for r in (solve_record(0, 0.3), solve_record(1, math.nan, valid=False)):
         store.write(r)
     s = summarise(store.records())
-    assert s["best"]["seed"] == 0
-    assert (s["guesses"], s["valid_guesses"]) == (2, 1)
-    store.write_json(tmp_path / "summary.json", s)
-    assert json.loads((tmp_path / "summary.json").read_text()) == s
+    assert s.best.seed == 0
+    assert (s.guesses, s.valid_guesses) == (2, 1)
+    store.write_json(tmp_path / "summary.json", s.to_dict())
+    assert json.loads((tmp_path / "summary.json").read_text()) == s.to_dict()
+    assert store.summary == s
+
+
+def test_the_summary_survives_its_json_round_trip_with_the_current_keys():
+    summary = summarise(RECORDS, [solve_record(4, 0.29, polished_from=0.28)])
+    data = json.loads(json.dumps(summary.to_dict()))
+    assert list(data) == [
+        "guesses",
+        "valid_guesses",
+        "polished",
+        "valid_polished",
+        "best",
+        "best_multistart",
+        "valid_cost_of_transport",
+        "valid_gaits",
+        "invalid_reasons",
+        "median_seconds_per_guess",
+        "median_iterations",
+    ]
+    assert data["best"]["folder"] == "polished"
+    assert data["valid_cost_of_transport"] == {"min": 0.25, "median": 0.28, "max": 0.30}
+    assert Summary.from_dict(data) == summary
+
+
+def test_a_summary_written_with_refined_counts_and_older_entries_reads(tmp_path):
+    """summary.json as stores wrote it when polished re-solves were "refined" and before the
+    entry had overlength and relaxation_scale."""
+    data = json.loads(
+        json.dumps(summarise(RECORDS, [solve_record(4, 0.29, polished_from=0.28)]).to_dict())
+    )
+    data["refined"], data["valid_refined"] = data.pop("polished"), data.pop("valid_polished")
+    data["best"]["folder"] = "refined"
+    del data["best"]["overlength"], data["best"]["relaxation_scale"]
+    (tmp_path / "summary.json").write_text(json.dumps(data))
+    summary = ResultStore(tmp_path).summary
+    assert (summary.polished, summary.valid_polished) == (1, 1)
+    assert summary.best.folder == "polished" and summary.best.polished
+    assert (summary.best.overlength, summary.best.relaxation_scale) == (None, 1.0)
+    (tmp_path / "summary.json").write_text('{"guesses": 2}')
+    with pytest.raises(ValueError, match="summary.json: not a summary"):
+        _ = ResultStore(tmp_path).summary
 
 
 def test_gait_table_with_a_best_gait():
@@ -243,14 +409,14 @@ def test_gait_table_without_a_valid_solution():
     assert table == "No valid solution among 2 guesses."
 
 
-def test_refined_solves_take_precedence_for_the_best():
-    refined = [
-        solve_record(4, 0.29, gait="singlefoot", intervals=48, refined_from=0.28),
-        solve_record(2, 0.18, valid=False, refined_from=0.25),
+def test_polished_solves_take_precedence_for_the_best():
+    polished = [
+        solve_record(4, 0.29, gait="singlefoot", intervals=48, polished_from=0.28),
+        solve_record(2, 0.18, valid=False, polished_from=0.25),
     ]
-    summary = summarise(RECORDS, refined)
-    best = summary["best"]
-    assert (best["seed"], best["folder"], best["mesh_intervals"]) == (4, "refined", 48)
-    assert summary["best_multistart"] == summarise(RECORDS)["best"]
-    assert summary["best_multistart"]["folder"] == "solves"
-    assert (summary["refined"], summary["valid_refined"]) == (2, 1)
+    summary = summarise(RECORDS, polished)
+    best = summary.best
+    assert (best.seed, best.folder, best.mesh_intervals) == (4, "polished", 48)
+    assert summary.best_multistart == summarise(RECORDS).best
+    assert summary.best_multistart.folder == "solves"
+    assert (summary.polished, summary.valid_polished) == (2, 1)

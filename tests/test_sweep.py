@@ -25,7 +25,16 @@ from quadgym.optim.validate import Tolerances
 
 SPEEDS = (0.5, 1.0)
 KEYS = ["malinois/U0.500_c1D3.0e-03", "malinois/U1.000_c1D3.0e-03"]
-TINY = ["--mesh", "6,6,8,10", "--mesh-tolerance", "1e-2", "--polish", "1", "--polish-mesh", "12"]
+TINY = [
+    "--mesh",
+    "6,6,8,10",
+    "--mesh-tolerance",
+    "1e-2",
+    "--polish",
+    "1",
+    "--polish-intervals",
+    "12",
+]
 ARGS = ["--preset", "malinois", "--speeds", "0.5,1.0", "--guesses", "2", *TINY, "--no-progress"]
 
 

@@ -28,7 +28,7 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
-from quadgym.train.compare import write_table
+from quadgym.tables import write_table
 from quadgym.train.config import POLICY_FILES, TrainConfig, parse_zoo_dict
 from quadgym.train.evaluate import rollout
 

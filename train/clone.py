@@ -41,7 +41,6 @@ above U'_H 2 beside the trots that are the optima there; the two propose togethe
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -50,11 +49,10 @@ import numpy as np
 
 from quadgym.checks import check_count
 from quadgym.gait import GAIT_CLASSES, mechanics, phase_lags
-from quadgym.optim.polish import REFINED
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_trajectory
-from quadgym.optim.store import ResultStore
-from quadgym.optim.sweep import CONDITIONS
+from quadgym.optim.store import LOOP, SINGLE_RUN, SPEED_COMPARISON, SWEEP, ResultStore
+from quadgym.tables import write_csv
 from quadgym.train.config import TrainConfig, git_revision
 
 __all__ = [
@@ -78,7 +76,7 @@ class Demonstration:
         trajectory: its dense stride (:class:`quadgym.trajectory.Trajectory`), with the
             morphology and condition it solves: the env is stepped at those.
         pattern: the footfall pattern it shows (:class:`AsymmetricFootfallPattern`).
-        polished: whether the optimum is a polishing re-solve (``refined/``).
+        polished: whether the optimum is a polished re-solve (``polished/``).
     """
 
     key: str
@@ -119,7 +117,7 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01, gait: str | No
 
     Args:
         sources: one path, or several, each one of
-            - a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``refined``): each
+            - a ``quadgym sweep`` folder (``conditions/<key>/solves``, ``polished``): each
               condition's pseudo-global optimum;
             - a ``quadgym compare --speeds`` folder (``conditions/<key>/<method>/``): each
               method's optimum at each condition;
@@ -127,7 +125,7 @@ def demonstrations(sources, speeds=None, threshold: float = 0.01, gait: str | No
               over the rounds (:func:`quadgym.train.loop.training_optima`); held-out conditions
               never;
             - a results store (a ``quadgym solve`` folder: ``run.json``, ``solves``,
-              ``refined``): its pseudo-global optimum.
+              ``polished``): its pseudo-global optimum.
         speeds: only the conditions at these U'_H (None: every condition).
         threshold: contact threshold of the pattern's footfalls [m g].
         gait: only solves of this gait class (one of :data:`quadgym.gait.GAIT_CLASSES`, by the
@@ -181,21 +179,22 @@ def _optima(source: Path, gait: str | None = None) -> list:
     """(key, store, record) of each store's optimum in ``source`` (see :func:`demonstrations`),
     among its solves of class ``gait`` if given; stores without such a valid solve are left
     out."""
-    if (source / "loop.json").is_file():
+    study = ResultStore(source)
+    kind = study.kind
+    if kind == LOOP:
         if gait is not None:
             raise ValueError(f"{source} is a loop folder: gait applies to stores and studies")
         from quadgym.train.loop import training_optima
 
         return training_optima(source)
-    roots = sorted(p.parent for p in (source / CONDITIONS).glob("**/run.json"))
-    if not roots and (source / "run.json").is_file():
-        roots, keys = [source], [str(source)]
+    if kind == SINGLE_RUN:
+        stores = [(str(source), study)]
+    elif kind in (SWEEP, SPEED_COMPARISON):
+        stores = study.condition_stores()
     else:
-        keys = [str(root.relative_to(source / CONDITIONS)) for root in roots]
-    if not roots:
         raise ValueError(
             f"{source} is no study: expected a `quadgym sweep` or `quadgym compare --speeds` "
-            f"folder ({CONDITIONS}/**/run.json), a `quadgym loop` folder (loop.json) or a "
+            "folder (conditions/**/run.json), a `quadgym loop` folder (loop.json) or a "
             "results store (run.json)"
         )
 
@@ -203,11 +202,10 @@ def _optima(source: Path, gait: str | None = None) -> list:
         return [r for r in records if gait is None or (r.gait is not None and r.gait.gait == gait)]
 
     optima = []
-    for key, root in zip(keys, roots, strict=True):
-        solves, refined = ResultStore(root).records(), ResultStore(root, REFINED).records()
-        optimum = best(in_gait(solves), in_gait(refined))
+    for key, store in stores:
+        optimum = best(in_gait(store.records()), in_gait(store.polished.records()))
         if optimum is not None:
-            optima.append((key, root, optimum))
+            optima.append((key, store.root, optimum))
     return optima
 
 
@@ -218,15 +216,16 @@ def demonstration_from_record(
     morphology and condition (those of its solution file).
 
     Args:
-        store_root: the results store (``solves/``, ``refined/``) that holds ``record``.
+        store_root: the results store (``solves/``, ``polished/``) that holds ``record``.
         record: a :class:`~quadgym.optim.record.SolveRecord` of it, read from its folder
-            (``record.folder``: ``refined/`` for a polishing re-solve, else ``solves/``).
+            (``polished/`` for a polished re-solve, else ``solves/``).
         key: the demonstration's condition key (default: ``store_root``).
         threshold: contact threshold of the pattern's footfalls [m g].
     """
     from quadgym.envs.pattern_fit import pattern_from_trajectory
 
-    trajectory = load_trajectory(ResultStore(store_root, record.folder).solution_path(record.seed))
+    path = ResultStore(store_root).store_of(record).solution_path(record.seed)
+    trajectory = load_trajectory(path)
     pattern = pattern_from_trajectory(trajectory, threshold=threshold)
     pattern = _labelled(pattern, running=mechanics(trajectory) == "run")
     return Demonstration(
@@ -236,7 +235,7 @@ def demonstration_from_record(
         record.cost_of_transport,
         trajectory,
         pattern,
-        record.folder == REFINED,
+        record.polished,
     )
 
 
@@ -385,8 +384,4 @@ def clone(config: TrainConfig, demos, folder: str | Path, settings: CloneSetting
 
 def _write_demonstrations(path: Path, demos) -> None:
     """One row per demonstration: its condition, seed, J_tot and pattern entries."""
-    rows = [{**d.source(), **asdict(d.pattern)} for d in demos]
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(path, [{**d.source(), **asdict(d.pattern)} for d in demos])

@@ -16,7 +16,6 @@ finer mesh (``POLISH_INTERVALS``) and the best of those is reported too.
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -36,8 +35,9 @@ from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_best
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
-from quadgym.optim.store import ResultStore
+from quadgym.optim.store import ResultStore, RunDescription
 from quadgym.optim.validate import Tolerances
+from quadgym.tables import write_table
 
 __all__ = [
     "Comparison",
@@ -52,7 +52,6 @@ __all__ = [
     "policy_warm_starts",
     "proposer_warm_starts",
     "solve_guesses",
-    "write_table",
 ]
 
 #: How close to the best found by either method counts as "reached" (relative).
@@ -183,7 +182,7 @@ def compare(
     description = {"warm_starts": len(proposals)}
     if any(q is not None for q in queries):  # the speeds whose mean patterns were proposed
         description["query_speeds"] = queries
-    ResultStore(out / "warm").check_run(description)
+    ResultStore(out / "warm").check_run(RunDescription(method=description))
     solve_guesses(warm_job, {i: p.guess for i, p in enumerate(proposals)}, jobs)
     random_records = ResultStore(out / "random").records()[:random]
     warm_records = ResultStore(out / "warm").records()[: len(proposals)]
@@ -211,17 +210,17 @@ def compare(
 def _counted(results: list[MethodResult], methods, intervals: int, jobs: int):
     """``results`` with their solves to within 1 % of the reference on the polishing mesh,
     after re-solving each running best that the count needs (and the reference with them)."""
-    from quadgym.optim.polish import REFINED, polish_seeds
+    from quadgym.optim.polish import polish_seeds
     from quadgym.train.sweep_table import method_at_speed, settle_reference
 
-    def refined(job):
-        return ResultStore(job.store, REFINED).records_by_seed()
+    def polished(job):
+        return ResultStore(job.store).polished.records_by_seed()
 
     reference = settle_reference(
-        lambda: {i: (records, refined(job)) for i, (job, records) in enumerate(methods)},
+        lambda: {i: (records, polished(job)) for i, (job, records) in enumerate(methods)},
         lambda i, seed: polish_seeds(methods[i][0], [seed], intervals, jobs),
     )
-    counts = [method_at_speed(records, refined(job), reference) for job, records in methods]
+    counts = [method_at_speed(records, polished(job), reference) for job, records in methods]
     return [
         replace(
             r,
@@ -232,10 +231,10 @@ def _counted(results: list[MethodResult], methods, intervals: int, jobs: int):
     ]
 
 
-def _with_polished(result: MethodResult, refined: list[SolveRecord]) -> MethodResult:
-    """``result`` with the best valid of its ``refined`` re-solves."""
-    top = best(refined)
-    if top is None:
+def _with_polished(result: MethodResult, polished: list[SolveRecord]) -> MethodResult:
+    """``result`` with the best valid of its ``polished`` re-solves."""
+    top = best(polished)
+    if top is None or top.gait is None:
         return result
     return replace(
         result,
@@ -245,23 +244,6 @@ def _with_polished(result: MethodResult, refined: list[SolveRecord]) -> MethodRe
         polished_hind_lag=top.gait.hind_lag,
         polished_fore_lag=top.gait.fore_lag,
     )
-
-
-def _cell(value) -> str:
-    """A comparison.md cell: numbers to 4 significant digits."""
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
-
-
-def write_table(out: Path, stem: str, rows: list[dict], notes: str = "") -> None:
-    """``rows`` (dicts with the same keys, at least one) as ``out/stem.csv`` and
-    ``out/stem.md`` (a Markdown table, numbers to 4 significant digits, then ``notes``)."""
-    with (out / f"{stem}.csv").open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    lines = ["| " + " | ".join(rows[0]) + " |", "|" + " --- |" * len(rows[0])]
-    lines += ["| " + " | ".join(map(_cell, row.values())) + " |" for row in rows]
-    (out / f"{stem}.md").write_text("\n".join(lines) + "\n" + (f"\n{notes}\n" if notes else ""))
 
 
 def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
@@ -368,6 +350,7 @@ def compare_warm_starts(
         ("warm", warm, 1),
         ("polish", polish, 0),
         ("polish_intervals", polish_intervals, 2),
+        ("jobs", 1 if jobs is None else jobs, 1),
     ):
         check_count(name, value, low)
     template = problem_job(

@@ -51,29 +51,30 @@ def continuation_seeds(warm: int, upward: bool) -> list[int]:
 
 
 def continuation_sources(
-    store: str | Path, seeds: Iterable[int], refined: dict[int, SolveRecord]
+    store: str | Path, seeds: Iterable[int], polished: dict[int, SolveRecord]
 ) -> list[Path]:
     """Solution files of the valid solves of ``seeds`` in ``store``, best first.
 
     Args:
         store: the neighbour's results store.
         seeds: the solves that may serve (one sweep's, or all of them).
-        refined: their re-solves on the polishing mesh, by seed (those polished).
+        polished: their polished re-solves, by seed (those polished).
 
     Returns:
-        The valid re-solves by J_tot, then the other valid multistart solves by J_tot.
+        The valid polished re-solves by J_tot, then the other valid multistart solves by
+        J_tot.
     """
     seeds = set(seeds)
-    polished = sorted(
-        (r for s, r in refined.items() if s in seeds and r.valid),
+    again = sorted(
+        (r for s, r in polished.items() if s in seeds and r.valid),
         key=lambda r: r.cost_of_transport,
     )
-    used = {r.seed for r in polished}
+    used = {r.seed for r in again}
     coarse = sorted(
         (r for r in ResultStore(store).records() if r.seed in seeds - used and r.valid),
         key=lambda r: r.cost_of_transport,
     )
-    return [ResultStore(store, r.folder).solution_path(r.seed) for r in polished + coarse]
+    return [ResultStore(store).store_of(r).solution_path(r.seed) for r in again + coarse]
 
 
 def continuation_guess(
@@ -82,7 +83,7 @@ def continuation_guess(
     """The optimiser guess at ``condition`` from a stored solution of a neighbouring speed.
 
     Args:
-        solution: a solution file (``solves/`` or ``refined/guess_*.npz``) of the neighbour.
+        solution: a solution file (``solves/`` or ``polished/guess_*.npz``) of the neighbour.
         condition: the speed to solve (its D').
         bounds: the optimiser's variable bounds.
         threshold: contact force threshold of the trailing/leading split [m g].

@@ -34,9 +34,11 @@ Layout of ``out``::
     out/
       loop.json                 the loop's conditions, references and settings (a rerun with
                                 others is refused; more rounds extend it)
-      round_<r>/<key>/          one results store per condition (``key``: condition_key) and
-                                round, with proposals.json (proposals solved, the policy's own
-                                cost of transport in simulation, why none if none)
+      round_<r>/<key>/          one results store per condition (``key``:
+                                quadgym.optim.store.condition_key, without a preset; a loop
+                                written with the earlier one-folder keys keeps them) and
+                                round, with proposals.json (proposals solved, the policy's
+                                own cost of transport in simulation, why none if none)
       round_<r>/<key>/random/   the round's random guesses at a training condition (a results
                                 store; with LoopSpec.random > 0)
       round_0/<key>/templates/  the gait templates' solves at a training condition (a results
@@ -70,14 +72,21 @@ from quadgym.envs.gait_templates import GAIT_TEMPLATES
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import multistart, run_description, write_summary
-from quadgym.optim.polish import POLISH_INTERVALS, REFINED, polish_seeds, top_polishable
+from quadgym.optim.multistart import multistart, write_summary
+from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
-from quadgym.optim.store import ResultStore
+from quadgym.optim.store import (
+    COMPARISON,
+    ResultStore,
+    RunDescription,
+    condition_folder,
+    condition_key,
+)
 from quadgym.optim.validate import Tolerances
+from quadgym.tables import write_table
 from quadgym.train.clone import CloneSettings
-from quadgym.train.compare import solve_guesses, write_table
+from quadgym.train.compare import solve_guesses
 from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.sweep_table import method_at_speed, next_to_polish
 
@@ -86,7 +95,6 @@ __all__ = [
     "LoopResult",
     "LoopRow",
     "LoopSpec",
-    "condition_key",
     "relation_condition",
     "run_loop",
     "store_reference",
@@ -159,22 +167,6 @@ def training_morphologies(
     return [Morphology(*(round(float(v), 6) for v in row)) for row in values]
 
 
-def condition_key(morphology: Morphology, condition: Condition) -> str:
-    """The folder name of a (morphology, condition) in a round: m'_F, l'_Hmax, l'_Fmax and U'_H
-    to 4 decimals, l_B and D' where they differ from 1 and from the relation, then c'_1D (or
-    c'_1, where given as is)."""
-    m, c = morphology, condition
-    key = f"mF{m.fore_mass:.4f}_lH{m.hind_leg_length:.4f}_lF{m.fore_leg_length:.4f}"
-    if m.body_length != 1.0:
-        key += f"_lB{m.body_length:.4f}"
-    key += f"_U{c.speed:.4f}"
-    if not math.isclose(c.stride_length, _stride_relation()(c.speed), abs_tol=1e-9):
-        key += f"_D{c.stride_length:.4f}"
-    if c.force_rate_coefficient_override is None:
-        return key + f"_c1D{c.force_rate_coefficient_dalmatian:.1e}"
-    return key + f"_c1{c.force_rate_coefficient_override:.1e}"
-
-
 def store_reference(
     folder: str | Path, morphology: Morphology | None = None, condition: Condition | None = None
 ) -> float:
@@ -187,36 +179,44 @@ def store_reference(
             ``morphology`` (its m'_F, l'_Hmax, l'_Fmax) and ``condition`` (when given), or it
             has no valid solve.
     """
-    root = Path(folder)
-    if (root / "random" / "run.json").is_file():
-        root = root / "random"
-    run = root / "run.json"
-    if not run.is_file():
+    store = ResultStore(folder)
+    if store.kind == COMPARISON:
+        store = ResultStore(store.root / "random")
+    run = store.run
+    if run is None:
         raise ValueError(f"reference {folder} holds no results store (no run.json)")
-    stored = json.loads(run.read_text())
-    for name, wanted in (("morphology", morphology), ("condition", condition)):
-        if wanted is None:
-            continue
-        wanted = _plain(asdict(wanted))
-        if name == "morphology":  # l_B sets physical units only: any body length will do
-            wanted.pop("body_length")
-        given = {k: v for k, v in (stored.get(name) or {}).items() if k in wanted}
-        if given.keys() != wanted.keys() or not all(_same(given[k], wanted[k]) for k in wanted):
+    # l_B sets physical units only: any body length will do
+    for name, stored, wanted in (
+        ("morphology", _unit(run.morphology), _unit(morphology)),
+        ("condition", run.condition, condition),
+    ):
+        if wanted is not None and not _same(stored, wanted):
             raise ValueError(
-                f"reference {folder} solves {name} {stored.get(name)}, not the held-out "
-                f"condition's {wanted}"
+                f"reference {folder} solves {name} {stored}, not the held-out condition's {wanted}"
             )
-    top = best(ResultStore(root).records(), ResultStore(root, REFINED).records())
+    top = store.best()
     if top is None:
         raise ValueError(f"reference {folder} has no valid solve")
     return top.cost_of_transport
 
 
+def _unit(morphology: Morphology | None) -> Morphology | None:
+    """``morphology`` at l_B = 1."""
+    return None if morphology is None else replace(morphology, body_length=1.0)
+
+
 def _same(a, b) -> bool:
-    """Equal, numbers to a relative 1e-9 (a stride written as 1.72 is 1.04 + 1.36 * 0.5)."""
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
-    return a == b
+    """Equal dataclasses, numbers to a relative 1e-9 (a stride written as 1.72 is
+    1.04 + 1.36 * 0.5)."""
+    if a is None or b is None:
+        return a is b
+    pairs = [(getattr(a, f), getattr(b, f)) for f in a.__dataclass_fields__]
+    return type(a) is type(b) and all(
+        math.isclose(x, y, rel_tol=1e-9, abs_tol=1e-12)
+        if isinstance(x, int | float) and isinstance(y, int | float)
+        else x == y
+        for x, y in pairs
+    )
 
 
 def _plain(data: dict) -> dict:
@@ -425,10 +425,28 @@ class LoopResult:
         return (self.out / "loop.md").read_text()
 
 
+def _rekeyed(description: dict) -> dict:
+    """``description`` (a loop.json) with each condition keyed by :func:`condition_key`, the
+    references too: a loop written with the earlier keys reads as written with these."""
+    keys = {
+        pair["key"]: condition_key(Morphology(**pair["morphology"]), Condition(**pair["condition"]))
+        for side in ("training", "heldout")
+        for pair in description.get(side, [])
+    }
+    return {
+        **description,
+        **{
+            side: [{**pair, "key": keys[pair["key"]]} for pair in description.get(side, [])]
+            for side in ("training", "heldout")
+        },
+        "references": {keys.get(k, k): v for k, v in description.get("references", {}).items()},
+    }
+
+
 def _check_description(out: Path, description: dict) -> None:
     path = out / "loop.json"
     if path.is_file():
-        if json.loads(path.read_text()) != description:
+        if _rekeyed(ResultStore(out).spec()) != description:
             raise ValueError(
                 f"out folder {out} holds a different loop (see {path}); choose another out "
                 "or delete it"
@@ -483,12 +501,12 @@ def _explore(
         job = spec.job(morphology, condition, root / TEMPLATES)
         seeds = solve_templates(job, spec.templates, jobs)
         explored.append((job, [x for x in ResultStore(job.store).records() if x.seed in seeds]))
-    records, refined = [], []
+    records, polished = [], []
     for job, mine in explored:
         top = top_polishable(mine, spec.polish)
         records += mine
-        refined += polish_seeds(job, top, spec.polish_intervals, jobs).values()
-    return records, refined
+        polished += polish_seeds(job, top, spec.polish_intervals, jobs).values()
+    return records, polished
 
 
 def _propose_and_solve(spec: LoopSpec, job: Job, folder: Path, policies, jobs: int) -> dict:
@@ -527,19 +545,20 @@ def _polish(spec: LoopSpec, job: Job, records, reference: float | None, jobs: in
     re-solves by seed."""
     intervals = spec.polish_intervals
     polish_seeds(job, top_polishable(records, spec.polish), intervals, jobs)
+    polished = ResultStore(job.store).polished
     while reference is not None:
-        refined = ResultStore(job.store, REFINED).records_by_seed()
-        seed = next_to_polish(records, refined, reference)
+        seed = next_to_polish(records, polished.records_by_seed(), reference)
         if seed is None:
             break
         polish_seeds(job, [seed], intervals, jobs)
-    refined = ResultStore(job.store, REFINED).records_by_seed()
     seeds = {r.seed for r in records}
-    return {s: r for s, r in refined.items() if s in seeds}
+    return {s: r for s, r in polished.records_by_seed().items() if s in seeds}
 
 
 def training_optima(
-    out: str | Path, keys: Sequence[str] | None = None, last: int | None = None
+    out: str | Path,
+    training: Sequence[tuple[Morphology, Condition]] | None = None,
+    last: int | None = None,
 ) -> list[tuple[str, Path, SolveRecord]]:
     """(key, store, record) of each training condition's best valid optimum in rounds
     0 .. ``last`` of the loop in ``out`` (polished re-solves first, as :func:`best`; ties: the
@@ -547,37 +566,41 @@ def training_optima(
 
     Args:
         out: a ``quadgym loop`` folder.
-        keys: the training conditions' keys (default: those of ``out/loop.json``); held-out
-            conditions are never among them.
+        training: the training conditions, (Morphology, Condition) pairs (default: those of
+            ``out/loop.json``); held-out conditions are never among them.
         last: the last round read (default: every round stored).
+
+    Raises:
+        ValueError: if ``out`` is no loop folder.
     """
     out = Path(out)
-    if keys is None:
-        path = out / "loop.json"
-        if not path.is_file():
-            raise ValueError(f"{out} is no loop folder (no loop.json)")
-        keys = [pair["key"] for pair in json.loads(path.read_text())["training"]]
+    if training is None:
+        training = [
+            (Morphology(**pair["morphology"]), Condition(**pair["condition"]))
+            for pair in ResultStore(out).spec()["training"]
+        ]
     if last is None:
         last = max((int(p.name.split("_")[1]) for p in out.glob("round_*")), default=-1)
     optima = []
-    for key in keys:
+    for m, c in training:
         solves, polished = [], []
         for r in range(last + 1):
-            root = out / f"round_{r}" / key
+            root = condition_folder(out / f"round_{r}", m, c)
             path = root / PROPOSALS
             if not path.is_file():
                 continue
             seeds = range(json.loads(path.read_text())["proposals"])
-            solves += [(root, x) for x in ResultStore(root).records() if x.seed in seeds]
-            polished += [(root, x) for x in ResultStore(root, REFINED).records() if x.seed in seeds]
-            for guessed in (root / name for name in EXPLORERS):
-                if guessed.is_dir():
-                    solves += [(guessed, x) for x in ResultStore(guessed).records()]
-                    polished += [(guessed, x) for x in ResultStore(guessed, REFINED).records()]
+            store = ResultStore(root)
+            solves += [(root, x) for x in store.records() if x.seed in seeds]
+            polished += [(root, x) for x in store.polished.records() if x.seed in seeds]
+            for guessed in (ResultStore(root / name) for name in EXPLORERS):
+                if guessed.root.is_dir():
+                    solves += [(guessed.root, x) for x in guessed.records()]
+                    polished += [(guessed.root, x) for x in guessed.polished.records()]
         top = best([x for _, x in solves], [x for _, x in polished])
         if top is not None:
             root = next(root for root, x in (*polished, *solves) if x is top)
-            optima.append((key, root, top))
+            optima.append((condition_key(m, c), root, top))
     return optima
 
 
@@ -716,23 +739,25 @@ class _Outcome:
 def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition, loader, jobs):
     """Propose, solve and polish at one condition in round ``r`` (resumable)."""
     m, c = point.morphology, point.condition
-    job = spec.job(m, c, out / f"round_{r}" / point.key)
+    job = spec.job(m, c, condition_folder(out / f"round_{r}", m, c))
     policy = str(folder) if r == 0 else f"round_{r}/policy"
-    description = {"method": "loop", "round": r, "policy": policy, "speed_step": NEIGHBOUR_STEP}
-    ResultStore(job.store).check_run({**run_description(job), **description})
+    description = RunDescription.of(
+        job, method="loop", round=r, policy=policy, speed_step=NEIGHBOUR_STEP
+    )
+    ResultStore(job.store).check_run(description)
     info = _propose_and_solve(spec, job, folder, loader, jobs)
     records = _records(job, info)
     reference = spec.references[point.key] if point.heldout else None
-    refined = _polish(spec, job, records, reference, jobs)
+    again = _polish(spec, job, records, reference, jobs)
     if records:
         write_summary(ResultStore(job.store))
-    seconds = sum(x.seconds for x in (*records, *refined.values()))
+    seconds = sum(x.seconds for x in (*records, *again.values()))
     if not point.heldout:
         guessed, polished = _explore(spec, r, m, c, Path(job.store), jobs)
         seconds += sum(x.seconds for x in (*guessed, *polished))
-        top = best([*records, *guessed], [*refined.values(), *polished])
+        top = best([*records, *guessed], [*again.values(), *polished])
         return _Outcome(None, top.cost_of_transport if top else math.nan, seconds)
-    cells = method_at_speed(records, refined, reference)
+    cells = method_at_speed(records, again, reference)
     polished = cells.polished_cost_of_transport
     row = LoopRow(
         round=r,
@@ -753,7 +778,7 @@ def _round_at(spec: LoopSpec, out: Path, r: int, folder: Path, point: _Condition
         policy_cost_of_transport=info.get("policy_cost_of_transport") or math.nan,
         demonstrations=0,
     )
-    top = best(records, refined.values())
+    top = best(records, again.values())
     return _Outcome(row, top.cost_of_transport if top else math.nan, seconds)
 
 
@@ -810,7 +835,7 @@ def run_loop(
                     bar.set_postfix_str(f"condition {i + 1}/{len(points)}")
                     outcomes.append(_round_at(spec, out, r, policies[-1], point, loader, jobs))
                 bar.set_postfix_str("cloning")
-                optima = training_optima(out, spec.training_keys(), r)
+                optima = training_optima(out, spec.training, r)
                 policies.append(_clone_next(spec, out, r, config, optima, teachers))
                 mine = [replace(o.row, demonstrations=len(optima)) for o in outcomes if o.row]
                 rows += mine

@@ -15,7 +15,6 @@ latest checkpoint (same configuration required) up to ``config.total_timesteps``
 
 from __future__ import annotations
 
-import csv
 import re
 from pathlib import Path
 
@@ -27,6 +26,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import VecNormalize
 
 import quadgym  # noqa: F401  (registers the env ids)
+from quadgym.tables import append_csv_row
 from quadgym.train.config import TrainConfig, check_policy_folder, git_revision
 from quadgym.train.evaluate import rollout
 
@@ -74,12 +74,7 @@ class GaitEvaluation(BaseCallback):
         }
         for key in ("cost_of_transport", "speed_ratio", "strides"):
             self.logger.record(f"eval/{key}", row[key])
-        new = not self.path.exists()
-        with self.path.open("a", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=list(row))
-            if new:
-                writer.writeheader()
-            writer.writerow(row)
+        append_csv_row(self.path, row)
         return row
 
 

@@ -3,25 +3,20 @@
 A sweep folder written by ``quadgym sweep`` (:mod:`quadgym.optim.sweep`) holds each condition's
 seeded random solves in ``ROOT/conditions/<key>/``. :func:`reuse_study` copies the solves of the
 wanted seeds of one condition into the comparison's own random store (record and solution file,
-each atomically, the solution first, as every store is written), and their re-solves when the
-study polished on the same mesh, so that the comparison solves only the seeds the study lacks
-and its folder stands on its own. The study must have solved the same problem with the same
+each atomically, the solution first, as every store is written), and their polished re-solves
+when the study polished on the same mesh, so that the comparison solves only the seeds the study
+lacks and its folder stands on its own. The study must have solved the same problem with the same
 settings (its ``run.json`` equal to the comparison's); the study itself is left untouched.
 """
 
 from __future__ import annotations
 
-import json
 import shutil
 from collections.abc import Iterable
 from pathlib import Path
 
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description
-from quadgym.optim.polish import REFINED
-from quadgym.optim.record import finite
-from quadgym.optim.store import ResultStore, atomic_write
-from quadgym.optim.sweep import CONDITIONS
+from quadgym.optim.store import CONDITIONS, SWEEP, ResultStore, RunDescription, atomic_write
 
 __all__ = ["read_study", "reuse_study"]
 
@@ -41,10 +36,10 @@ def read_study(study: str | Path) -> dict:
     Raises:
         ValueError: if ``study`` is no sweep folder.
     """
-    path = Path(study) / "sweep.json"
-    if not path.is_file():
+    store = ResultStore(study)
+    if store.kind != SWEEP:
         raise ValueError(f"reference {study} is not a quadgym sweep folder (no sweep.json)")
-    return json.loads(path.read_text())
+    return store.spec()
 
 
 def reuse_study(
@@ -70,11 +65,9 @@ def reuse_study(
     """
     spec = read_study(study)
     source = ResultStore(Path(study) / CONDITIONS / key)
-    if not (source.root / "run.json").is_file():
+    if source.run is None:
         return 0
-    stored = json.loads((source.root / "run.json").read_text())
-    wanted = json.loads(json.dumps(finite(run_description(job))))  # as stored
-    differ = sorted(k for k in wanted.keys() | stored.keys() if stored.get(k) != wanted.get(k))
+    differ = source.differing(RunDescription.of(job))
     if differ:
         hint = (
             "it holds solves of another NLP formulation, made by another version of quadgym: "
@@ -88,11 +81,11 @@ def reuse_study(
             f"comparison (see its run.json): {hint}"
         )
     seeds = set(seeds)
-    folders = ["solves"]
+    target = ResultStore(job.store)
+    pairs = [(source, target)]
     if spec.get("polish_intervals") == polish_intervals:
-        folders.append(REFINED)
-    for folder in folders:
-        src, dst = ResultStore(source.root, folder), ResultStore(job.store, folder)
+        pairs.append((source.polished, target.polished))
+    for src, dst in pairs:
         for seed in sorted((src.completed() & seeds) - dst.completed()):
             _copy(src, dst, seed)
     return len(source.completed() & seeds)

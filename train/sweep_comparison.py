@@ -51,11 +51,11 @@ from tqdm import tqdm
 from quadgym.checks import check_count, check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.multistart import write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
-from quadgym.optim.store import ResultStore
+from quadgym.optim.store import ResultStore, RunDescription
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train.compare import check_policy_slots, policy_folders, solve_guesses
@@ -171,18 +171,20 @@ class _Speed:
         seeds = self.seeds[method]
         return [r for r in ResultStore(self.jobs[store].store).records() if r.seed in seeds]
 
-    def refined(self, method: str) -> dict[int, SolveRecord]:
+    def polished(self, method: str) -> dict[int, SolveRecord]:
+        """The method's polished re-solves at this speed, by seed."""
         store = "random" if method == "random_k" else method
-        return ResultStore(self.jobs[store].store, "refined").records_by_seed()
+        return ResultStore(self.jobs[store].store).polished.records_by_seed()
 
 
-def _check(store: str | Path, description: dict) -> None:
-    ResultStore(store).check_run(description)
+def _check(job: Job, **method) -> None:
+    """Store (or check) the run description of ``job``'s store, with the ``method``'s entries."""
+    ResultStore(job.store).check_run(RunDescription.of(job, **method))
 
 
 def _random(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
     job = speed.jobs["random"]
-    _check(job.store, run_description(job))
+    _check(job)
     seeds = range(spec.sweep.guesses)
     if spec.reference is not None:
         speed.reused = reuse_study(
@@ -208,12 +210,12 @@ def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None
         speed.unavailable["policy"] = str(err)
         return
     named = [str(f) for f in folders]
-    description = {
-        "method": "policy",
-        "policy": named[0] if len(named) == 1 else named,
-        "speed_step": NEIGHBOUR_STEP,
-    }
-    _check(job.store, {**run_description(job), **description})
+    _check(
+        job,
+        method="policy",
+        policy=named[0] if len(named) == 1 else named,
+        speed_step=NEIGHBOUR_STEP,
+    )
     info_path = Path(job.store) / "policy.json"
     info = json.loads(info_path.read_text()) if info_path.is_file() else None
     done = ResultStore(job.store).completed()
@@ -268,8 +270,8 @@ def _continue(spec, speeds: list[_Speed], i: int, upward: bool, jobs: int) -> No
         given = continuation_seeds(spec.warm, True) if upward else range(spec.warm)
         near = speeds[neighbour].jobs["continuation"]
         records = [r for r in ResultStore(near.store).records() if r.seed in given]
-        refined = _polished(near, records, spec.sweep.polish, spec.sweep.polish_intervals, jobs)
-        sources = continuation_sources(near.store, given, refined)
+        polished = _polished(near, records, spec.sweep.polish, spec.sweep.polish_intervals, jobs)
+        sources = continuation_sources(near.store, given, polished)
     guesses = {
         s: continuation_guess(
             sources[seeds.index(s)], job.condition, job.settings.bounds, job.contact_threshold
@@ -285,16 +287,15 @@ def _continuation(spec, speeds: list[_Speed], jobs: int, bar) -> None:
     values = [s.point.condition.speed for s in speeds]
     for i, speed in enumerate(speeds):
         job = speed.jobs["continuation"]
-        description = {
-            **run_description(job),
-            "method": "continuation",
-            "warm": spec.warm,
-            "polish": spec.sweep.polish,
-            "polish_intervals": spec.sweep.polish_intervals,
-            "below": values[i - 1] if i > 0 else None,
-            "above": values[i + 1] if i + 1 < len(values) else None,
-        }
-        _check(job.store, description)
+        _check(
+            job,
+            method="continuation",
+            warm=spec.warm,
+            polish=spec.sweep.polish,
+            polish_intervals=spec.sweep.polish_intervals,
+            below=values[i - 1] if i > 0 else None,
+            above=values[i + 1] if i + 1 < len(values) else None,
+        )
         speed.seeds["continuation"] = range(spec.warm)
     order = [(i, True) for i in range(len(speeds))]
     if spec.warm > 1:
@@ -324,7 +325,7 @@ def _count(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> float:
         polish_seeds(speed.jobs[store], [seed], spec.sweep.polish_intervals, jobs)
 
     return settle_reference(
-        lambda: {m: (speed.records(m), speed.refined(m)) for m in methods}, polish
+        lambda: {m: (speed.records(m), speed.polished(m)) for m in methods}, polish
     )
 
 
@@ -379,7 +380,7 @@ def run_sweep_comparison(
                 write_summary(ResultStore(speed.jobs[store].store))
     results = [
         {
-            m: method_at_speed(s.records(m), s.refined(m), ref)
+            m: method_at_speed(s.records(m), s.polished(m), ref)
             for m in METHODS
             if m not in s.unavailable
         }
@@ -447,7 +448,12 @@ def compare_sweep(
     Raises:
         ValueError: naming the parameter, for a bad count, speed or reference.
     """
-    for name, value, low in (("random", random, 1), ("warm", warm, 1), ("polish", polish, 1)):
+    for name, value, low in (
+        ("random", random, 1),
+        ("warm", warm, 1),
+        ("polish", polish, 1),
+        ("jobs", 1 if jobs is None else jobs, 1),
+    ):
         check_count(name, value, low)
     speeds = list(speeds)
     if not speeds:

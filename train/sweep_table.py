@@ -22,7 +22,8 @@ import numpy as np
 
 from quadgym.optim.polish import top_polishable
 from quadgym.optim.record import SolveRecord
-from quadgym.train.compare import WITHIN, write_table
+from quadgym.tables import write_table
+from quadgym.train.compare import WITHIN
 
 __all__ = [
     "METHODS",
@@ -74,21 +75,21 @@ class MethodAtSpeed:
 METHOD_COLUMNS = tuple(MethodAtSpeed.__dataclass_fields__)
 
 
-def _polished(records: list[SolveRecord], refined: dict[int, SolveRecord]) -> list[SolveRecord]:
-    """The valid re-solves of ``records``."""
+def _polished(records: list[SolveRecord], polished: dict[int, SolveRecord]) -> list[SolveRecord]:
+    """The valid polished re-solves of ``records``."""
     seeds = {r.seed for r in records}
-    return [r for s, r in refined.items() if s in seeds and r.valid]
+    return [r for s, r in polished.items() if s in seeds and r.valid]
 
 
 def reference_cost(methods: list[tuple[list[SolveRecord], dict[int, SolveRecord]]]) -> float:
-    """The lowest valid re-solve J_tot of all ``(records, refined)`` methods; inf if none."""
+    """The lowest valid re-solve J_tot of all ``(records, polished)`` methods; inf if none."""
     return min(
-        (r.cost_of_transport for records, refined in methods for r in _polished(records, refined)),
+        (r.cost_of_transport for records, done in methods for r in _polished(records, done)),
         default=math.inf,
     )
 
 
-def _reach(records: list[SolveRecord], refined: dict[int, SolveRecord], reference: float):
+def _reach(records: list[SolveRecord], polished: dict[int, SolveRecord], reference: float):
     """(guesses, seconds, seed): where the method reached the reference (module docstring),
     or (NaN, NaN, the seed whose re-solve is needed to tell; None if none is)."""
     ordered = sorted(records, key=lambda r: r.seed)
@@ -96,19 +97,19 @@ def _reach(records: list[SolveRecord], refined: dict[int, SolveRecord], referenc
     for i, record in enumerate(ordered):
         if record.seed not in top_polishable(ordered[: i + 1], 1):
             continue  # not a solve that polishing would take after the first i + 1
-        if record.seed not in refined:
+        if record.seed not in polished:
             return math.nan, math.nan, record.seed
-        polished = refined[record.seed]
-        if polished.valid and polished.cost_of_transport <= reference * (1 + WITHIN):
+        again = polished[record.seed]
+        if again.valid and again.cost_of_transport <= reference * (1 + WITHIN):
             return float(i + 1), float(seconds[i]), None
     return math.nan, math.nan, None
 
 
 def next_to_polish(
-    records: list[SolveRecord], refined: dict[int, SolveRecord], reference: float
+    records: list[SolveRecord], polished: dict[int, SolveRecord], reference: float
 ) -> int | None:
     """The seed whose re-solve the count to the reference needs next; None when it is known."""
-    return _reach(records, refined, reference)[2]
+    return _reach(records, polished, reference)[2]
 
 
 def settle_reference(sides, polish) -> float:
@@ -116,7 +117,7 @@ def settle_reference(sides, polish) -> float:
     (:func:`next_to_polish`), the reference falling with them, until no count needs one.
 
     Args:
-        sides: a callable returning, per method name, its ``(records, refined by seed)``.
+        sides: a callable returning, per method name, its ``(records, polished re-solves by seed)``.
         polish: a callable ``(method name, seed)`` that re-solves that solve.
 
     Returns:
@@ -134,11 +135,11 @@ def settle_reference(sides, polish) -> float:
 
 
 def method_at_speed(
-    records: list[SolveRecord], refined: dict[int, SolveRecord], reference: float
+    records: list[SolveRecord], polished: dict[int, SolveRecord], reference: float
 ) -> MethodAtSpeed:
-    """A method's cells at one speed from its solves and their re-solves (by seed)."""
-    guesses, seconds, _ = _reach(records, refined, reference)
-    top = min(_polished(records, refined), key=lambda r: r.cost_of_transport, default=None)
+    """A method's cells at one speed from its solves and their polished re-solves (by seed)."""
+    guesses, seconds, _ = _reach(records, polished, reference)
+    top = min(_polished(records, polished), key=lambda r: r.cost_of_transport, default=None)
     gait = top.gait if top is not None else None
     return MethodAtSpeed(
         guesses=len(records),

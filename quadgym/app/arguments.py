@@ -240,4 +240,3 @@ def problem(args):
         force_rate_coefficient_override=args.c1,
     )
     return morph, cond
-

@@ -1,21 +1,24 @@
 """Reading a results store into a :class:`~quadgym.app.store_table.StoreTable`.
 
-Every solve record is read typed (:class:`quadgym.optim.record.SolveRecord`, format 1 or 2); a
-record that is unreadable, of an unknown format version or no solve record at all is skipped
-and listed in :attr:`StoreTable.notes`, as are a missing ``refined/`` folder, run.json or
-sweep folder: the values they would have given stay empty (``None``).
+The folder is read through :class:`quadgym.optim.store.ResultStore` (its kind, its run, its
+solves and polished solves). Every solve record is read typed
+(:class:`quadgym.optim.record.SolveRecord`, any supported format); a record that is unreadable,
+of an unknown format version or no solve record at all is skipped and listed in
+:attr:`StoreTable.notes`, as are a missing polished folder, run.json or sweep folder: the
+values they would have given stay empty (``None``).
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import replace
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
 
 from quadgym.app.store_table import ConditionRun, Optimum, StoreTable, preset_of
 from quadgym.optim.record import SolveRecord, best
+from quadgym.optim.store import CONDITIONS, SINGLE_RUN, SWEEP, ResultStore
 
 __all__ = ["load_store"]
 
@@ -30,18 +33,24 @@ def load_store(path) -> StoreTable:
     if not root.is_dir():
         raise ValueError(f"store {str(root)!r} is not a folder")
     notes: list[str] = []
-    sweep = root / "sweep.json"
-    if sweep.is_file():
-        entries = (_read_json(sweep, notes) or {}).get("conditions")
+    store = ResultStore(root)
+    kind = store.kind
+    if kind == SWEEP:
+        kind = SWEEP
+        try:
+            entries = store.spec().get("conditions")
+        except ValueError as err:
+            notes.append(f"{err}, skipped")
+            entries = None
         if not isinstance(entries, list):
-            raise ValueError(f"store {str(root)!r}: {sweep.name} has no list of conditions")
+            raise ValueError(f"store {str(root)!r}: sweep.json has no list of conditions")
         bad = [e for e in entries if not (isinstance(e, dict) and "key" in e)]
         if bad:
-            notes.append(f"{sweep}: {len(bad)} condition(s) without a key, skipped")
-        kind = "sweep"
+            notes.append(f"{root / 'sweep.json'}: {len(bad)} condition(s) without a key, skipped")
         runs = [_sweep_condition(root, e, notes) for e in entries if e not in bad]
-    elif (root / "run.json").is_file() or (root / "solves").is_dir():
-        kind, runs = "single run", [_single_run(root, root.resolve().name, notes)]
+    elif kind == SINGLE_RUN:
+        kind = SINGLE_RUN
+        runs = [_single_run(store, root.resolve().name, notes)]
     else:
         raise ValueError(
             f"store {str(root)!r} is neither a sweep (no sweep.json) nor a quadgym solve "
@@ -55,65 +64,65 @@ def load_store(path) -> StoreTable:
     return StoreTable(root, kind, tuple(conditions), tuple(optima), tuple(notes))
 
 
-def _read_json(path: Path, notes: list[str]) -> dict | None:
-    try:
-        return json.loads(path.read_text())
-    except FileNotFoundError:
-        return None
-    except (OSError, ValueError) as err:
-        notes.append(f"{path}: unreadable ({err}), skipped")
-        return None
-
-
-def _records(folder: Path, notes: list[str]) -> dict[int, tuple[SolveRecord, Path | None]]:
-    """Records of one store subfolder by seed, each with its solution file (None if absent)."""
+def _records(store: ResultStore, notes: list[str]) -> dict[int, tuple[SolveRecord, Path | None]]:
+    """Records of one store folder by seed, each with its solution file (None if absent)."""
     out = {}
-    for path in sorted(folder.glob("guess_*.json")) if folder.is_dir() else []:
+    for seed in sorted(store.completed()):
+        path = store.record_path(seed)
         try:
             record = SolveRecord.read(path)
         except (OSError, ValueError) as err:  # each names the file; RecordFormatError included
             notes.append(f"{err}; skipped")
             continue
-        npz = path.with_suffix(".npz")
+        npz = store.solution_path(seed)
         out[record.seed] = (record, npz if npz.is_file() else None)
     return out
 
 
 def _condition_optima(run: ConditionRun, notes: list[str]) -> tuple[ConditionRun, list[Optimum]]:
     """Read one condition folder: its counts and its valid optima, relative costs filled in."""
-    coarse = _records(run.folder / "solves", notes)
-    refined = _records(run.folder / "refined", notes)
-    chosen = best([r for r, _ in coarse.values()], [r for r, _ in refined.values()])
+    store = ResultStore(run.folder)
+    coarse = _records(store, notes)
+    polished = _records(store.polished, notes)
+    chosen = best([r for r, _ in coarse.values()], [r for r, _ in polished.values()])
     rows = []
-    for seed in sorted(set(coarse) | set(refined)):
-        usable = [refined.get(seed), coarse.get(seed)]
+    for seed in sorted(set(coarse) | set(polished)):
+        usable = [polished.get(seed), coarse.get(seed)]
         found = next((pair for pair in usable if pair is not None and pair[0].valid), None)
-        if found is not None:
+        if found is not None and chosen is not None:
             rows.append(Optimum.of(run, *found, chosen))
-    if rows and not (run.folder / "refined").is_dir():
-        notes.append(f"{run.key}: no refined/ folder; optima are the multistart's own solves")
+    if rows and not store.polished.solves.is_dir():
+        notes.append(f"{run.key}: no polished/ folder; optima are the multistart's own solves")
     counts = replace(
         run,
         guesses=len(coarse),
         valid_guesses=sum(r.valid for r, _ in coarse.values()),
-        refined=len(refined),
+        polished=len(polished),
     )
     return counts, rows
 
 
-def _single_run(root: Path, key: str, notes: list[str]) -> ConditionRun:
-    """A condition from one store folder's run.json (or, lacking it, a solution's metadata)."""
-    run = _read_json(root / "run.json", notes)
-    if run is None:
-        npz = next(iter(sorted((root / "solves").glob("guess_*.npz"))), None)
-        run = _solution_metadata(npz, notes) if npz else None
-        notes.append(
-            f"{key}: no run.json; "
-            + (f"problem read from {npz.name}" if run else "its problem is unknown")
-        )
-    run = run or {}
-    morphology = run.get("morphology") or {}
-    return ConditionRun(key, root, preset_of(morphology), morphology, run.get("condition") or {})
+def _single_run(store: ResultStore, key: str, notes: list[str]) -> ConditionRun:
+    """A condition from one store's run.json (or, lacking it, a solution's metadata)."""
+    try:
+        run = store.run
+    except ValueError as err:
+        notes.append(f"{err}, skipped")
+        run = None
+    if run is not None:
+        morphology = {} if run.morphology is None else asdict(run.morphology)
+        condition = {} if run.condition is None else asdict(run.condition)
+    else:
+        npz = next(iter(sorted(store.solves.glob("guess_*.npz"))), None)
+        metadata = (_solution_metadata(npz, notes) if npz else None) or {}
+        if not store.run_path.is_file():
+            notes.append(
+                f"{key}: no run.json; "
+                + (f"problem read from {npz.name}" if metadata else "its problem is unknown")
+            )
+        morphology = metadata.get("morphology") or {}
+        condition = metadata.get("condition") or {}
+    return ConditionRun(key, store.root, preset_of(morphology), morphology, condition)
 
 
 def _solution_metadata(path: Path, notes: list[str]) -> dict | None:
@@ -130,10 +139,14 @@ def _sweep_condition(root: Path, entry: dict, notes: list[str]) -> ConditionRun:
     field the entry lacks. The preset is the Table 2 case whose morphology it has: a sweep's
     ``preset`` names the base of a custom morphology too."""
     key = str(entry["key"])
-    folder = root / "conditions" / key
+    folder = root / CONDITIONS / key
     if not folder.is_dir():
         notes.append(f"{key}: no folder {folder}, not run yet")
-    stored = _single_run(folder, key, []) if folder.is_dir() else ConditionRun(key, folder, None)
+    stored = (
+        _single_run(ResultStore(folder), key, [])
+        if folder.is_dir()
+        else ConditionRun(key, folder, None)
+    )
     morphology = entry.get("morphology") or stored.morphology
     return ConditionRun(
         key,

@@ -3,12 +3,12 @@
 A store is either a sweep (``ROOT/sweep.json`` listing its conditions, one ordinary store folder
 per condition at ``ROOT/conditions/<key>/``) or the folder of one ``quadgym solve`` run, read as a
 one-condition sweep (:func:`quadgym.app.store_reader.load_store`). Of each condition every valid
-local optimum is a row of the table (:class:`Optimum`), taken from ``refined/`` where that seed
-was re-solved validly on the finer mesh and from ``solves/`` otherwise. The best of a condition
-(its pseudo-global optimum) is :func:`quadgym.optim.record.best`'s choice, as in the optimiser's
-summary: the valid refined re-solve of lowest J_tot (Eq 19) if there is one, else the valid
-solve of lowest J_tot; each row's relative cost is J_tot / J_tot of that best (an unrefined row
-can read below 1 where the coarse mesh under-estimates J_tot).
+local optimum is a row of the table (:class:`Optimum`), taken from ``polished/`` where that seed
+was polished validly (re-solved on the finer mesh) and from ``solves/`` otherwise. The best of a
+condition (its pseudo-global optimum) is :func:`quadgym.optim.record.best`'s choice, as in the
+optimiser's summary: the valid polished re-solve of lowest J_tot (Eq 19) if there is one, else
+the valid solve of lowest J_tot; each row's relative cost is J_tot / J_tot of that best (an
+unpolished row can read below 1 where the coarse mesh under-estimates J_tot).
 
 Names are the project's vocabulary (docs/names.md). Units: phase lags and duty factors are
 fractions of the stride, speed U'_H = U / sqrt(g l_Hmax) (Eq 28), stride_length D' in l_B,
@@ -31,7 +31,7 @@ from quadgym.morphology import (
     Condition,
     Morphology,
 )
-from quadgym.optim.record import SolveRecord, flatten
+from quadgym.optim.record import SolveRecord
 
 __all__ = [
     "OPTIMUM_COLUMNS",
@@ -61,8 +61,8 @@ class ConditionRun:
         preset: the Table 2 case (``quadgym.PRESETS`` name) whose morphology it uses, else None.
         morphology, condition: the stored :class:`~quadgym.morphology.Morphology` and
             :class:`~quadgym.morphology.Condition` fields; empty when the store lacks them.
-        guesses: records in ``solves/``; valid_guesses: of them valid; refined: records in
-            ``refined/``.
+        guesses: records in ``solves/``; valid_guesses: of them valid; polished: records of
+            polished re-solves (``polished/``).
     """
 
     key: str
@@ -72,7 +72,7 @@ class ConditionRun:
     condition: dict = field(default_factory=dict)
     guesses: int = 0
     valid_guesses: int = 0
-    refined: int = 0
+    polished: int = 0
 
     @property
     def speed(self) -> float | None:
@@ -104,7 +104,7 @@ class Optimum:
     Attributes:
         condition: its :attr:`ConditionRun.key`; preset, speed (U'_H), stride_length (D'),
             force_rate_coefficient_dalmatian (c'_1D): of that condition.
-        seed, folder ("refined" or "solves": the record used), mesh_intervals, cost_of_transport
+        seed, folder ("polished" or "solves": the record used), mesh_intervals, cost_of_transport
             (J_tot, Eq 19), work and force_rate (its parts, Eq 17, 18), force_rate_share (of
             J_tot), overlength (the largest l'/l'_max - 1 of a loaded leg, Eq 7; None for a
             record written before it was reported), relaxation_scale (the factor on c_3, Eq 25,
@@ -161,14 +161,13 @@ class Optimum:
         cls, run: ConditionRun, record: SolveRecord, solution: Path | None, best: SolveRecord
     ) -> Optimum:
         """The row of valid ``record`` of condition ``run``, ranked against its ``best``."""
-        entry = flatten(record.entry())
-        pl, fl = entry["pair_lag"], entry["fore_lag"]
+        typed = record.entry()
+        entry = typed.row()
+        pl, fl = typed.pair_lag, typed.fore_lag
         raw_pl = raw_fl = None
         if pl is not None and fl is not None:
             # The transformation swapped LF and RF: PL = RF - LH, FL = LF - RF (quadgym.gait).
-            raw_pl, raw_fl = (
-                ((pl + fl) % 1.0, (-fl) % 1.0) if record.gait.forelimbs_swapped else (pl, fl)
-            )
+            raw_pl, raw_fl = ((pl + fl) % 1.0, (-fl) % 1.0) if typed.forelimbs_swapped else (pl, fl)
         lowest = best.cost_of_transport
         return cls(
             condition=run.key,
@@ -224,7 +223,8 @@ class StoreTable:
     """A store read for reporting: its conditions and every valid local optimum.
 
     Attributes:
-        root: the store folder; kind: "sweep" or "single run".
+        root: the store folder; kind: its :attr:`~quadgym.optim.store.ResultStore.kind`,
+            "sweep" or "single run".
         conditions: in the store's order; optima: by condition, then seed.
         notes: what was missing or unreadable and how it was treated.
     """

@@ -298,11 +298,11 @@ def _references(text: str, heldout: list) -> list[float]:
 
 
 def _loop(args) -> int:
+    from quadgym.optim.store import condition_key
     from quadgym.optim.sweep import parse_list
     from quadgym.train.clone import CloneSettings
     from quadgym.train.loop import (
         LoopSpec,
-        condition_key,
         relation_condition,
         run_loop,
         training_morphologies,
@@ -502,9 +502,9 @@ def _evaluate(args) -> int:
     from quadgym.checks import check_range
 
     check_range("--seeds", args.seeds, 1, 1000, open_low=False)
-    from quadgym.app.report import markdown_table, write_csv
     from quadgym.morphology import preset
     from quadgym.optim.sweep import parse_speeds
+    from quadgym.tables import markdown_table, write_csv
     from quadgym.train.evaluate import speed_figure, speed_table
     from quadgym.train.policies import shipped_policy
     from quadgym.train.ppo import load_policy
@@ -600,7 +600,7 @@ def _baselines(args) -> int:
     check_range("--tolerance", args.tolerance, 0.0, 1.0)
     from tqdm import tqdm
 
-    from quadgym.app.report import markdown_table
+    from quadgym.tables import markdown_table
     from quadgym.train.baselines import evaluate_agent, find_agents, write_baselines
 
     agents = find_agents(args.agents)

@@ -24,12 +24,9 @@ To change ..., open:
 from quadgym.app.report.page import write_report
 from quadgym.app.report.section import Section
 from quadgym.app.store_reader import load_store
-from quadgym.tables import markdown_table, write_csv
 
 __all__ = [
     "Section",
     "load_store",
-    "markdown_table",
-    "write_csv",
     "write_report",
 ]

@@ -7,7 +7,7 @@ one condition of the store: among the conditions with a valid optimum whose stri
 (a solution file), the one whose speed is nearest the walking speed and, of those at another
 speed, the one nearest the running speed (a single-speed store gives one gallery, named after
 the paper speed it is nearer); ties go to the paper's c'_1D = 3e-3, then to the store's order.
-Its valid optima (the refined re-solve where there is one, as in the rest of the report) with a
+Its valid optima (the polished re-solve where there is one, as in the rest of the report) with a
 stored stride are grouped (:func:`distinct_optima`): two are the same optimum when their gait
 classes match and their Hind, Pair and Fore Lag (after the left/right transformation, modulo
 the stride) and their four duty factors each differ by at most :data:`SAME_TOLERANCE` of the

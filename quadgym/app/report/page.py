@@ -46,7 +46,7 @@ def conditions_rows(table: StoreTable) -> list[dict]:
                 "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
                 "guesses": c.guesses,
                 "valid_guesses": c.valid_guesses,
-                "refined": c.refined,
+                "polished": c.polished,
                 "valid_optima": len(table.of(c.key)),
                 "best_cost_of_transport": best and best.cost_of_transport,
                 "best_gait": best and best.gait,
@@ -69,7 +69,7 @@ def write_report(table: StoreTable, out_dir) -> Path:
         f"# Report: {table.root}",
         "",
         f"A {table.kind} of {len(table.conditions)} condition(s) with {len(table.optima)} valid "
-        "local optima. Each condition's best is its lowest-J_tot valid solve, refined solves "
+        "local optima. Each condition's best is its lowest-J_tot valid solve, polished solves "
         "first (as the optimiser's summary); relative_cost_of_transport is J_tot / best J_tot. "
         "Contact "
         f"threshold of the gait readout: {', '.join(f'{t:g}' for t in thresholds) or 'unknown'} "
