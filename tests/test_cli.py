@@ -37,6 +37,10 @@ BAD_INPUT = [
     (["--guesses", "0"], r"guesses must be an integer >= 1, got 0"),
     (["--guesses", "-3"], r"guesses must be an integer >= 1, got -3"),
     (["--jobs", "0"], r"jobs must be an integer >= 1, got 0"),
+    (["--polish", "-1"], r"polish must be an integer >= 0, got -1"),
+    (["--polish-intervals", "1"], r"polish_intervals must be an integer >= 2, got 1"),
+    (["--threshold", "0"], r"contact_threshold \(m g\) must lie in \(0.0, 10.0\), got 0.0"),
+    (["--mesh-tolerance", "0"], r"tolerance mesh_error must lie in \(0.0, inf\), got 0.0"),
 ]
 
 
@@ -97,3 +101,19 @@ def test_solve_help(capsys):
         assert term in text, term
     for name in ("ridgeback_mix", "dalmatian", "labrador", "malinois"):
         assert name in text
+
+
+@pytest.mark.usefixtures("no_solve")
+def test_the_deprecated_polish_mesh_says_so_in_one_line_and_sets_the_polish_intervals(
+    tmp_path, capsys
+):
+    out = tmp_path / "out"
+    with pytest.raises(SystemExit) as exc:
+        main(["solve", "--no-progress", "--out", str(out), "--polish-mesh", "1"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err == [
+        "quadgym: --polish-mesh is deprecated; use --polish-intervals",
+        "quadgym solve: error: polish_intervals must be an integer >= 2, got 1",
+    ]
+    assert not out.exists()

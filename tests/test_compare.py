@@ -162,10 +162,10 @@ def test_compare_and_evaluate_name_a_missing_policy(capsys, tmp_path):
     assert "no is no policy folder: it lacks policy.zip" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["compare", "--random", "0"])
-    assert "--random" in capsys.readouterr().err
+    assert "quadgym compare: error: random must be an integer >= 1" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["compare", "--polish-intervals", "1"])
-    assert "--polish-intervals" in capsys.readouterr().err
+    assert "polish_intervals must be an integer >= 2, got 1" in capsys.readouterr().err
 
 
 def test_env_at_pins_a_speed_conditioned_env_to_the_condition():

@@ -40,8 +40,9 @@ def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):
     )
     summary = json.loads((cli / "summary.json").read_text())
     assert status == 0 and search.best is not None
-    assert search.best["seed"] == summary["best"]["seed"]
-    assert search.best["cost_of_transport"] == pytest.approx(
+    assert search.best.entry() == search.summary.best
+    assert search.best.seed == summary["best"]["seed"]
+    assert search.best.cost_of_transport == pytest.approx(
         summary["best"]["cost_of_transport"], rel=1e-9
     )
     assert search.table().startswith("| quantity | value |")
@@ -61,6 +62,9 @@ def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):
         ({"guesses": 0}, "guesses must be an integer >= 1, got 0"),
         ({"polish": -1}, "polish must be an integer >= 0, got -1"),
         ({"seed": 1.5}, "seed must be an integer >= 0, got 1.5"),
+        ({"jobs": 0}, "jobs must be an integer >= 1, got 0"),
+        ({"polish_intervals": 1}, "polish_intervals must be an integer >= 2, got 1"),
+        ({"contact_threshold": 0.0}, r"contact_threshold \(m g\) must lie in \(0.0, 10.0\)"),
         ({"morphology": quadgym.preset("labrador").morphology}, "condition is required"),
         ({"morphology": "greyhound"}, "greyhound"),
     ],
