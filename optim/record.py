@@ -129,7 +129,7 @@ def finite(value):
 
 def flatten(values: dict, prefix: str = "") -> dict:
     """A nested dict as one level, each key its path joined with "_" (``duty_factor_LH``)."""
-    out = {}
+    out: dict = {}
     for key, value in values.items():
         name = f"{prefix}{key}"
         out |= flatten(value, f"{name}_") if isinstance(value, dict) else {name: value}

@@ -133,8 +133,8 @@ def summarise(records: list[SolveRecord], polished: Iterable[SolveRecord] = ()) 
         valid_guesses=len(valid),
         polished=len(polished),
         valid_polished=sum(r.valid for r in polished),
-        best=chosen and chosen.entry(),
-        best_multistart=multistart and multistart.entry(),
+        best=None if chosen is None else chosen.entry(),
+        best_multistart=None if multistart is None else multistart.entry(),
         valid_cost_of_transport=CostSpread(
             float(costs.min()), float(np.median(costs)), float(costs.max())
         )

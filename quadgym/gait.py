@@ -391,9 +391,10 @@ def analyse_gait(
     _check_symmetry_tolerance(symmetry_tolerance)
     intervals = contact_intervals(trajectory.time, trajectory.force, threshold)
     longest = [longest_stance(limb) for limb in intervals]
-    has_touchdown = [s is not None and _stance_length(s) < 1.0 for s in longest]
-    touchdown = [s[0] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
-    liftoff = [s[1] if ok else math.nan for s, ok in zip(longest, has_touchdown, strict=True)]
+    stances = [s if s is not None and _stance_length(s) < 1.0 else None for s in longest]
+    has_touchdown = [s is not None for s in stances]
+    touchdown = [math.nan if s is None else s[0] for s in stances]
+    liftoff = [math.nan if s is None else s[1] for s in stances]
     energetics = mechanics(trajectory)
     lags = phase_lags(touchdown, running={"run": True, "walk": False}.get(energetics))
     n_down = sum(has_touchdown)

@@ -23,7 +23,7 @@ from quadgym.envs.footfall_morphology_v0 import STRIDE_RELATION  # noqa: E402
 from quadgym.morphology import PRESETS, Condition, Morphology  # noqa: E402
 from quadgym.optim.record import best  # noqa: E402
 from quadgym.optim.solve import SolverSettings  # noqa: E402
-from quadgym.optim.store import ResultStore  # noqa: E402
+from quadgym.optim.store import ResultStore, RunDescription, condition_key  # noqa: E402
 from quadgym.optim.validate import Tolerances  # noqa: E402
 from quadgym.train.clone import (  # noqa: E402
     CloneSettings,
@@ -37,7 +37,6 @@ from quadgym.train.loop import (  # noqa: E402
     BODY_RANGES,
     LoopRow,
     LoopSpec,
-    condition_key,
     relation_condition,
     run_loop,
     store_reference,
@@ -290,12 +289,11 @@ def test_loop_spec_refuses_bad_input(changes, message):
 
 def test_a_reference_is_read_from_a_stored_study_of_the_condition(tmp_path):
     from quadgym.optim.gait_search import problem_job
-    from quadgym.optim.multistart import run_description
 
     m, c = HELDOUT[0]
     other = replace(m, body_length=0.48)  # a preset's body length: the same problem
     store = ResultStore(tmp_path / "compare" / "random")
-    store.check_run(run_description(problem_job(other, c, store.root)))
+    store.check_run(RunDescription.of(problem_job(other, c, store.root)))
     store.write(solve_record(0, 0.31))
     store.write(solve_record(1, 0.2, valid=False))
     ResultStore(store.root).polished.write(solve_record(0, 0.305, polished_from=0.31))
@@ -306,7 +304,7 @@ def test_a_reference_is_read_from_a_stored_study_of_the_condition(tmp_path):
     walk = relation_condition(0.5)
     written = replace(walk, stride_length=1.72)
     assert written.stride_length != walk.stride_length
-    typed.check_run(run_description(problem_job(m, written, typed.root)))
+    typed.check_run(RunDescription.of(problem_job(m, written, typed.root)))
     typed.write(solve_record(0, 0.3))
     assert store_reference(typed.root, m, walk) == pytest.approx(0.3)
     with pytest.raises(ValueError, match="not the held-out"):

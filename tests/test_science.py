@@ -76,21 +76,21 @@ def fifty_guesses(name, store):
 
 def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
     summary = fifty_guesses("dalmatian", tmp_path)
-    best = summary["best"]
+    best = summary.best
     # Measured: 24 of 50 valid; 21 load a limb through both footholds at once (rejected).
-    assert summary["valid_guesses"] >= 20
-    assert best["gait"] == "singlefoot"
-    assert 0.18 <= best["pair_lag"] <= 0.32
-    assert all(0.55 <= df <= 0.72 for df in best["duty_factor"].values())
-    assert best["grf_humps"]["fore"] == 2
+    assert summary.valid_guesses >= 20
+    assert best.gait == "singlefoot"
+    assert 0.18 <= best.pair_lag <= 0.32
+    assert all(0.55 <= df <= 0.72 for df in best.duty_factor.values())
+    assert best.grf_humps["fore"] == 2
 
 
 def test_labrador_optimum_is_a_single_hump_trot(tmp_path):
     summary = fifty_guesses("labrador", tmp_path)
-    best = summary["best"]
-    assert summary["valid_guesses"] >= 35
-    assert best["mechanics"] == "run"
-    assert best["grf_humps"] == {"fore": 1, "hind": 1}
+    best = summary.best
+    assert summary.valid_guesses >= 35
+    assert best.mechanics == "run"
+    assert best.grf_humps == {"fore": 1, "hind": 1}
     # Measured: PL 0.559, inside the trot class (7/16, 9/16] by 0.004 (README, "Results
     # against the paper").
-    assert best["gait"] == "trot"
+    assert best.gait == "trot"

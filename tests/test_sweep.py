@@ -17,9 +17,9 @@ from quadgym.app.cli import main
 from quadgym.morphology import Condition, preset
 from quadgym.optim.backends import Backend
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
+from quadgym.optim.store import RunDescription
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid, parse_speeds
 from quadgym.optim.validate import Tolerances
 
@@ -86,7 +86,7 @@ def test_sweep_writes_one_solve_store_per_condition_and_a_csv_row_each(local):
             settings=SolverSettings().with_mesh((6, 6, 8, 10)),
             tolerances=Tolerances(mesh_error=1e-2),
         )
-        assert json.loads((folder / "run.json").read_text()) == run_description(job)
+        assert json.loads((folder / "run.json").read_text()) == RunDescription.of(job).to_dict()
         for seed in (0, 1):
             assert (folder / "solves" / f"guess_{seed:06d}.json").exists()
             assert (folder / "solves" / f"guess_{seed:06d}.npz").exists()
@@ -97,7 +97,7 @@ def test_sweep_writes_one_solve_store_per_condition_and_a_csv_row_each(local):
         assert float(row["stride_length"]) == condition.stride_length
         assert float(row["force_rate_coefficient_dalmatian"]) == 3e-3
         if summary["valid_guesses"]:
-            assert len(list(folder.glob("refined/guess_*.json"))) == 1
+            assert len(list(folder.glob("polished/guess_*.json"))) == 1
             best = summary["best"]
             assert float(row["cost_of_transport"]) == best["cost_of_transport"]
             assert row["gait"] == best["gait"]

@@ -117,15 +117,16 @@ def _summarise(method: str, records: list[SolveRecord], target: float, policy_co
     running, seconds = anytime(records)
     reached = np.flatnonzero(running <= target * (1 + WITHIN))
     top = best(records)
+    gait = None if top is None else top.gait
     return MethodResult(
         method=method,
         guesses=len(records),
         valid_guesses=sum(r.valid for r in records),
         cost_of_transport=top.cost_of_transport if top else math.nan,
-        gait=top.gait.gait if top else "none",
-        hind_lag=top.gait.hind_lag if top else math.nan,
-        pair_lag=top.gait.pair_lag if top else math.nan,
-        fore_lag=top.gait.fore_lag if top else math.nan,
+        gait=gait.gait if gait else "none",
+        hind_lag=gait.hind_lag if gait else math.nan,
+        pair_lag=gait.pair_lag if gait else math.nan,
+        fore_lag=gait.fore_lag if gait else math.nan,
         guesses_to_best=float(reached[0] + 1) if reached.size else math.nan,
         seconds_to_best=float(seconds[reached[0]]) if reached.size else math.nan,
         policy_cost_of_transport=policy_cot,
@@ -179,7 +180,7 @@ def compare(
     multistart(random_job, random, first_seed=0, jobs=jobs, progress=progress)
     warm_job = replace(template, store=str(out / "warm"))
     queries = [p.query_speed for p in proposals]
-    description = {"warm_starts": len(proposals)}
+    description: dict[str, object] = {"warm_starts": len(proposals)}
     if any(q is not None for q in queries):  # the speeds whose mean patterns were proposed
         description["query_speeds"] = queries
     ResultStore(out / "warm").check_run(RunDescription(method=description))
@@ -234,15 +235,16 @@ def _counted(results: list[MethodResult], methods, intervals: int, jobs: int):
 def _with_polished(result: MethodResult, polished: list[SolveRecord]) -> MethodResult:
     """``result`` with the best valid of its ``polished`` re-solves."""
     top = best(polished)
-    if top is None or top.gait is None:
+    gait = None if top is None else top.gait
+    if top is None or gait is None:  # a valid solve always has its gait readout
         return result
     return replace(
         result,
         polished_cost_of_transport=top.cost_of_transport,
-        polished_gait=top.gait.gait,
-        polished_pair_lag=top.gait.pair_lag,
-        polished_hind_lag=top.gait.hind_lag,
-        polished_fore_lag=top.gait.fore_lag,
+        polished_gait=gait.gait,
+        polished_pair_lag=gait.pair_lag,
+        polished_hind_lag=gait.hind_lag,
+        polished_fore_lag=gait.fore_lag,
     )
 
 
