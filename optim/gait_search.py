@@ -25,9 +25,9 @@ from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_store
+from quadgym.optim.record import SolveRecord
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
-from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import Summary, gait_table
 from quadgym.optim.validate import Tolerances

@@ -288,7 +288,7 @@ def test_comparison_files_take_a_best_solve_without_lags(tmp_path):
     _write(tmp_path, rows, [lagless], [_record(0, 0.6)])
     table = (tmp_path / "comparison.md").read_text().splitlines()
     assert table[2].startswith(
-        "| random multistart (1) | 1 | 1 | 0.5 | walk | nan | nan | nan | 1 |"
+        "| random multistart (1) | 1 | 1 | 0.5 | walk | \u2013 | \u2013 | \u2013 | 1 |"
     )
     with (tmp_path / "comparison.csv").open() as fh:
         assert [r["pair_lag"] for r in csv.DictReader(fh)] == ["nan", "0.25"]

@@ -361,7 +361,8 @@ def test_the_files_are_written_when_no_method_has_a_valid_solve(tmp_path):
     assert math.isnan(rows[0]["reference_cost_of_transport"])
     assert rows[1]["random_polished_gait"] == "not available"
     table = (tmp_path / "sweep_comparison.md").read_text()
-    assert "\n| 1 | 2.4 | nan | 1 | 0 | nan | none | nan | nan | nan | nan | nan |" in table
+    dash = "\u2013"  # a missing value
+    assert f"\n| 1 | 2.4 | {dash} | 1 | 0 | {dash} | none | {' | '.join([dash] * 5)} |" in table
     assert table.endswith("- policy not available at U'_H = 1.5: no policy\n")
     assert (tmp_path / "sweep_comparison.png").stat().st_size > 10_000
 

@@ -178,8 +178,10 @@ def refused(capsys, *argv: str) -> str:
 
 
 BAD_INPUT = [
-    (["--guesses", "-1"], r"--guesses must be an integer >= 1, got -1"),
-    (["--polish", "-2"], r"--polish must be an integer >= 0, got -2"),
+    (["--guesses", "-1"], r"guesses must be an integer >= 1, got -1"),
+    (["--polish", "-2"], r"polish must be an integer >= 0, got -2"),
+    (["--polish-intervals", "1"], r"polish_intervals must be an integer >= 2, got 1"),
+    (["--jobs", "0"], r"jobs must be an integer >= 1, got 0"),
     (["--speeds", ""], r"--speeds must list at least one value"),
     (["--speeds", ","], r"--speeds must list at least one value"),
     (["--speeds", "fast"], r"--speeds must be a comma-separated list of float values"),
@@ -194,14 +196,14 @@ BAD_INPUT = [
     (["--preset", "beagle"], r"preset must be one of \["),
     (["--preset", ","], r"--preset must list at least one value"),
     (["--fore-mass", "1.5"], r"fore_mass \(m'_F\) must lie in \(0.0, 1.0\), got 1.5"),
-    (["--address", "head:6379"], r"--address needs --backend ray"),
+    (["--address", "head:6379"], r"an address needs the ray backend, got backend 'local'"),
     (["--mesh", "6,x"], r"mesh must be comma-separated integers"),
 ]
 
 
 @pytest.mark.parametrize(("args", "message"), BAD_INPUT, ids=[" ".join(a) for a, _ in BAD_INPUT])
 @pytest.mark.usefixtures("no_solve")
-def test_bad_input_exits_2_naming_the_flag(args, message, tmp_path, capsys):
+def test_bad_input_exits_2_naming_the_parameter(args, message, tmp_path, capsys):
     out = tmp_path / "out"
     err = refused(capsys, "--no-progress", "--jobs", "1", "--out", str(out), *args)
     assert err.startswith("quadgym sweep: error: ") and re.search(message, err), err

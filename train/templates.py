@@ -35,8 +35,7 @@ from quadgym.envs.gait_templates import duty_factor, gait_template
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, guess_from_trajectory
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description
-from quadgym.optim.store import ResultStore
+from quadgym.optim.store import ResultStore, RunDescription
 
 __all__ = ["solve_templates", "suited_templates", "template_guess"]
 
@@ -82,7 +81,7 @@ def solve_templates(job: Job, count: int, jobs: int = 1) -> range:
     from quadgym.train.compare import solve_guesses
 
     names = suited_templates(job.morphology, job.condition)
-    description = {**run_description(job), "method": "templates", "templates": names}
+    description = RunDescription.of(job, method="templates", templates=names)
     ResultStore(job.store).check_run(description)
     names = names[:count]
     done = ResultStore(job.store).completed()
