@@ -22,7 +22,8 @@ To change ..., open:
   IPOPT factorises with QDLDL: ``_qdldl_pardiso.c``
 - one seeded solve as a job (solve, validate, analyse, store): ``job.py``
 - what a stored solve record holds: ``record.py``
-- the results store on disk (kill-safe, resumable): ``store.py``
+- the results store on disk (kill-safe, resumable), any results folder read (its kind, run,
+  summary, polished solves), condition keys: ``store.py``
 - random multistart on the local cores: ``multistart.py``
 - polishing the best optima on a finer mesh: ``polish.py``
 - a multistart's summary (pseudo-global optimum, spread of optima): ``summary.py``

@@ -41,6 +41,7 @@ from quadgym.train.loop import (  # noqa: E402
     run_loop,
     store_reference,
     training_morphologies,
+    training_optima,
 )
 
 DATA = Path(__file__).parent / "data"
@@ -88,7 +89,7 @@ def _spec(**changes) -> LoopSpec:
 
 def _records(out: Path) -> dict[Path, float]:
     """Every stored solve and re-solve record, with its modification time."""
-    return {p: p.stat().st_mtime_ns for p in sorted(out.glob("round_*/*/*/guess_*.json"))}
+    return {p: p.stat().st_mtime_ns for p in sorted(out.glob("round_*/**/guess_*.json"))}
 
 
 @pytest.fixture(scope="module")
@@ -165,6 +166,47 @@ def test_a_rerun_solves_and_clones_nothing(looped, monkeypatch):
     again = run_loop(_spec(), root / "out", policy, progress=False)
     assert _records(root / "out") == before
     assert again.rows == result.rows
+
+
+def _earlier_key(m, c) -> str:
+    """The one-folder key loops gave a condition (on the stride relation, l_B 1) before they
+    shared the sweeps' keys."""
+    return (
+        f"mF{m.fore_mass:.4f}_lH{m.hind_leg_length:.4f}_lF{m.fore_leg_length:.4f}"
+        f"_U{c.speed:.4f}_c1D{c.force_rate_coefficient_dalmatian:.1e}"
+    )
+
+
+def test_a_loop_written_with_the_earlier_keys_resumes_in_its_folders(looped, tmp_path, monkeypatch):
+    root, policy, result, _ = looped
+    out = tmp_path / "out"
+    shutil.copytree(root / "out", out)
+    keys = {condition_key(m, c): _earlier_key(m, c) for m, c in (*TRAINING, *HELDOUT)}
+    for new, old in keys.items():
+        (out / "round_0" / new).rename(out / "round_0" / old)
+        (out / "round_0" / new).parent.rmdir()
+    described = json.loads((out / "loop.json").read_text())
+    for side in ("training", "heldout"):
+        for pair in described[side]:
+            pair["key"] = keys[pair["key"]]
+    described["references"] = {keys[k]: v for k, v in described["references"].items()}
+    (out / "loop.json").write_text(json.dumps(described))
+    before = _records(out)
+    assert before
+
+    def fail(*args, **kwargs):
+        raise AssertionError("solved or cloned again")
+
+    monkeypatch.setattr("quadgym.train.compare.run_job", fail)
+    monkeypatch.setattr("quadgym.optim.polish.run_polish", fail)
+    monkeypatch.setattr("quadgym.train.clone.clone", fail)
+    again = run_loop(_spec(), out, policy, progress=False)
+    assert again.rows == result.rows
+    assert _records(out) == before
+    assert sorted(p.name for p in (out / "round_0").iterdir()) == sorted(keys.values())
+    optima = {key: root for key, root, _ in training_optima(out)}
+    assert optima and all(root.parent.name == "round_0" for root in optima.values())
+    assert set(optima) <= {condition_key(m, c) for m, c in TRAINING}
 
 
 def test_random_guesses_and_templates_at_training_conditions_teach_beside_the_proposals(
