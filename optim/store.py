@@ -97,12 +97,6 @@ def atomic_write(path: Path, write: Callable[[Path], object]) -> None:
             os.unlink(tmp)
 
 
-def write_json(path: Path, data: Any) -> None:
-    """Write ``data`` as JSON atomically; non-finite numbers are stored as null."""
-    text = json.dumps(finite(data), indent=1, allow_nan=False)
-    atomic_write(path, lambda tmp: tmp.write_text(text))
-
-
 def _read_json(path: Path) -> Any:
     """The JSON of ``path``; ValueError naming it if unreadable."""
     try:
@@ -305,7 +299,8 @@ class ResultStore:
 
     def write_json(self, path: Path, data: Any) -> None:
         """Write ``data`` as JSON atomically; non-finite numbers are stored as null."""
-        write_json(path, data)
+        text = json.dumps(finite(data), indent=1, allow_nan=False)
+        atomic_write(path, lambda tmp: tmp.write_text(text))
 
     def write(self, record: SolveRecord) -> None:
         """Store ``record`` at :meth:`record_path` of its seed, atomically."""

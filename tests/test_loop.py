@@ -363,13 +363,15 @@ def test_run_loop_refuses_a_folder_without_a_policy(tmp_path):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--warm", "0"], "--warm must be an integer >= 1"),
-        (["--random", "-1"], "--random must be an integer >= 0"),
-        (["--templates", "7"], "--templates must be at most 6"),
+        (["--warm", "0"], "warm must be an integer >= 1, got 0"),
+        (["--random", "-1"], "random must be an integer >= 0, got -1"),
+        (["--templates", "7"], "templates must be an integer in [0, 6]"),
+        (["--polish-intervals", "1"], "polish_intervals must be an integer >= 2, got 1"),
+        (["--jobs", "0"], "jobs must be an integer >= 1, got 0"),
         (["--heldout", "0.6,0.9,0.8"], "--heldout must be a semicolon list"),
         (["--reference", "0.3;0.4"], "--reference must give 1 entries"),
         (["--train-speeds", "fast"], "--train-speeds"),
-        (["--train-stride-scales", "0"], "--train-stride-scales"),
+        (["--train-stride-scales", "0"], "stride_scale must be > 0, got 0.0"),
         (["--heldout", "0.6,0.9,0.8,1.0,2.0,3"], "four or five numbers each"),
     ],
 )
