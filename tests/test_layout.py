@@ -84,4 +84,4 @@ def test_a_users_own_optim_and_train_do_not_shadow_quadgym(tmp_path):
     assert imports.returncode == 0, imports.stderr
     cli = _run(sys.executable, "-m", "quadgym.app.cli", "solve", "--guesses", "0", cwd=tmp_path)
     assert cli.returncode == 2
-    assert "--guesses must be an integer >= 1" in cli.stderr
+    assert "quadgym solve: error: guesses must be an integer >= 1" in cli.stderr
