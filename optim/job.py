@@ -1,9 +1,15 @@
-"""One multistart job: solve from one seeded random guess, validate, analyse, store."""
+"""One multistart job: solve from one seeded random guess, validate, analyse, store.
+
+A converged solve whose only fault is its discretisation error is not discarded: as GPOPS-II
+refines its mesh until the error tolerance holds, it is solved again from its own optimum and
+multipliers on a mesh refined where the error is large (:func:`refine_mesh`), and judged there.
+"""
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -12,13 +18,25 @@ from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import Guess, random_guess
 from quadgym.optim.record import Refinement, SolveRecord
 from quadgym.optim.solution_file import save_solution
-from quadgym.optim.solve import SolverSettings, StrideSolution, solve_stride
+from quadgym.optim.solve import SolverSettings, StrideSolution, refine, solve_stride
 from quadgym.optim.store import ResultStore
 from quadgym.optim.stride_trajectory import ContactOverlapError, to_trajectory
 from quadgym.optim.transcription import NLPStructure
-from quadgym.optim.validate import Tolerances, validate
+from quadgym.optim.validate import Tolerances, Validity, validate
 
-__all__ = ["Job", "run_job", "store_solution"]
+__all__ = [
+    "MESH_REFINEMENTS",
+    "Job",
+    "refine_mesh",
+    "refined_intervals",
+    "run_job",
+    "store_solution",
+]
+
+#: Error-driven mesh refinements of a solve that fails the discretisation-error check alone.
+MESH_REFINEMENTS = 2
+#: Safety factor on the interval count that the error's convergence order asks for.
+_REFINEMENT_MARGIN = 1.25
 
 
 @dataclass(frozen=True)
@@ -59,8 +77,72 @@ def run_job(job: Job) -> SolveRecord:
         job.settings.bounds,
     )
     solution = solve_stride(m, c, guess, job.settings)
+    solution, validity = refine_mesh(solution, job)
     guess_kind = "given" if job.guess is not None else "random"
-    return store_solution(job, ResultStore(job.store), solution, start, guess=guess_kind)
+    return store_solution(
+        job, ResultStore(job.store), solution, start, guess=guess_kind, validity=validity
+    )
+
+
+def _mesh_error_only(validity: Validity) -> bool:
+    """Whether the solver converged and the discretisation error is the only failed check."""
+    return (
+        validity.solver_success
+        and not validity.valid
+        and all(reason.startswith("mesh_error ") for reason in validity.reasons)
+    )
+
+
+def refined_intervals(intervals: int, error: float, tolerance: float, degree: int) -> int:
+    """Mesh intervals for a discretisation error ``error`` to fall below ``tolerance``.
+
+    The error of Radau collocation of degree d on intervals of width h falls as h^(d+1), so
+    N' = ceil(1.25 N (error / tolerance)^(1 / (d + 1))) intervals (1.25: a margin for the error
+    estimate's own spread), and at least N + 1.
+    """
+    ratio = max(error / tolerance, 1.0)
+    return max(
+        intervals + 1, math.ceil(_REFINEMENT_MARGIN * intervals * ratio ** (1 / (degree + 1)))
+    )
+
+
+def refine_mesh(
+    solution: StrideSolution, job: Job, refinements: int = MESH_REFINEMENTS
+) -> tuple[StrideSolution, Validity]:
+    """``solution`` and its validation, solved again on refined meshes while it fails the
+    discretisation-error check alone (at most ``refinements`` times).
+
+    Each refinement starts from the current optimum and its multipliers
+    (:func:`quadgym.optim.solve.refine`, ``mesh="error"``: intervals spread to equalise its
+    error estimate, their number from :func:`refined_intervals`). The refined solve is kept
+    if IPOPT converges on it; its stage reports follow the solution's own, so the record shows
+    the refinement. A refinement that does not converge leaves the solve as it was.
+    """
+    m, c = job.morphology, job.condition
+    validity = validate(solution, m, c, job.tolerances)
+    for _ in range(refinements):
+        if not _mesh_error_only(validity) or solution.multipliers is None:
+            break
+        intervals = refined_intervals(
+            solution.structure.intervals,
+            validity.mesh_error,
+            job.tolerances.mesh_error,
+            solution.structure.degree,
+        )
+        refined = refine(
+            solution.stride,
+            m,
+            c,
+            intervals,
+            job.settings,
+            mesh="error",
+            multipliers=solution.multipliers,
+        )
+        if not refined.success:
+            break
+        solution = replace(refined, reports=[*solution.reports, *refined.reports])
+        validity = validate(solution, m, c, job.tolerances)
+    return solution, validity
 
 
 def store_solution(
@@ -71,19 +153,21 @@ def store_solution(
     guess: str | None = None,
     refined_from: Refinement | None = None,
     relaxation_scale: float = 1.0,
+    validity: Validity | None = None,
 ) -> SolveRecord:
     """Validate and analyse ``solution``, write its record and solution file to ``store``.
 
     ``start`` is the job's :func:`time.perf_counter` at its start; ``guess``,
     ``refined_from`` and ``relaxation_scale`` are the record's
-    (:class:`~quadgym.optim.record.SolveRecord`).
+    (:class:`~quadgym.optim.record.SolveRecord`); ``validity``: the solution's validation
+    where the caller has it (else it is validated here).
 
     A stride that loads a limb through both footholds at once is no trajectory
     (:class:`~quadgym.optim.stride_trajectory.ContactOverlapError`): it is stored invalid, with
     no gait and no dense per-limb arrays.
     """
     m, c = job.morphology, job.condition
-    validity = validate(solution, m, c, job.tolerances)
+    validity = validity or validate(solution, m, c, job.tolerances)
     try:
         trajectory = to_trajectory(solution.stride, m, c, tolerance=job.tolerances.overlap)
     except ContactOverlapError:
