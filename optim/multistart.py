@@ -17,20 +17,22 @@ import multiprocessing as mp
 import os
 import signal
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, replace
+from pathlib import Path
 from typing import TypeVar
 
 from tqdm import tqdm
 
+from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
 from quadgym.optim.transcription import FORMULATION, prebuild
 
-__all__ = ["multistart", "pool_map", "run_description", "write_summary"]
+__all__ = ["multistart", "pool_map", "run_description", "solve_guesses", "write_summary"]
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -125,6 +127,24 @@ def multistart(
     pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
     bar.close()
     return write_summary(store)
+
+
+def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:
+    """Solve each ``seed: guess`` not yet in ``template.store``, resumably.
+
+    A given guess is a warm start: solved with ``template.settings.warm()`` (no first
+    continuation stage); ``None`` is the seeded random guess of that seed, solved with every
+    stage.
+    """
+    done = ResultStore(Path(template.store)).completed()
+    tasks = [
+        replace(template, seed=seed, guess=guess)
+        if guess is None
+        else replace(template, seed=seed, guess=guess, settings=template.settings.warm())
+        for seed, guess in guesses.items()
+        if seed not in done
+    ]
+    pool_map(run_job, tasks, jobs)
 
 
 def run_description(template: Job) -> dict:

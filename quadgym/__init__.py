@@ -43,7 +43,7 @@ __all__ = [
 
 #: Library calls of the layers above the core, imported on first access.
 _LAZY = {
-    "find_optimal_gait": "quadgym.optim.gait_search",
+    "find_optimal_gait": "quadgym.train.portfolio",
     "GaitSearch": "quadgym.optim.gait_search",
     "run_sweep": "quadgym.optim.sweep",
     "SweepSpec": "quadgym.optim.sweep",

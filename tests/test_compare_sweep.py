@@ -81,7 +81,7 @@ def _no_solving(patch):
     def fail(task):
         raise AssertionError(f"solved {task}")
 
-    patch.setattr("quadgym.train.compare.run_job", fail)
+    patch.setattr("quadgym.optim.multistart.run_job", fail)
     patch.setattr("quadgym.optim.polish.run_polish", fail)
 
 
@@ -160,7 +160,7 @@ def _rerun_without(out: Path, fresh: Path, method: str, **kwargs):
         return run_job(job)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr("quadgym.train.compare.run_job", recording)
+        patch.setattr("quadgym.optim.multistart.run_job", recording)
         result = compare_sweep("malinois", SPEEDS, out=fresh, **kwargs, **OPTIONS)
     return fresh, result, solved
 

@@ -160,7 +160,7 @@ def test_a_rerun_solves_and_clones_nothing(looped, monkeypatch):
     def fail(*args, **kwargs):
         raise AssertionError("solved or cloned again")
 
-    monkeypatch.setattr("quadgym.train.compare.run_job", fail)
+    monkeypatch.setattr("quadgym.optim.multistart.run_job", fail)
     monkeypatch.setattr("quadgym.optim.polish.run_polish", fail)
     monkeypatch.setattr("quadgym.train.clone.clone", fail)
     again = run_loop(_spec(), root / "out", policy, progress=False)

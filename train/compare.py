@@ -19,7 +19,7 @@ from __future__ import annotations
 import csv
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -29,9 +29,8 @@ from quadgym.checks import check_count, check_range
 from quadgym.gait import analyse_gait, footfall_distance
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.gait_search import problem_job
-from quadgym.optim.guess import Guess
-from quadgym.optim.job import Job, run_job
-from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.job import Job
+from quadgym.optim.multistart import multistart, solve_guesses
 from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_best
 from quadgym.optim.record import SolveRecord, best
@@ -51,7 +50,6 @@ __all__ = [
     "policy_folders",
     "policy_warm_starts",
     "proposer_warm_starts",
-    "solve_guesses",
     "write_table",
 ]
 
@@ -131,24 +129,6 @@ def _summarise(method: str, records: list[SolveRecord], target: float, policy_co
         seconds_to_best=float(seconds[reached[0]]) if reached.size else math.nan,
         policy_cost_of_transport=policy_cot,
     )
-
-
-def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:
-    """Solve each ``seed: guess`` not yet in ``template.store``, resumably.
-
-    A given guess is a warm start: solved with ``template.settings.warm()`` (no first
-    continuation stage); ``None`` is the seeded random guess of that seed, solved with every
-    stage.
-    """
-    done = ResultStore(Path(template.store)).completed()
-    tasks = [
-        replace(template, seed=seed, guess=guess)
-        if guess is None
-        else replace(template, seed=seed, guess=guess, settings=template.settings.warm())
-        for seed, guess in guesses.items()
-        if seed not in done
-    ]
-    pool_map(run_job, tasks, jobs)
 
 
 def compare(

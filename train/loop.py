@@ -8,7 +8,7 @@ cloned; round r > 0: the one cloned after round r - 1), and:
    condition (:func:`~quadgym.train.compare.policy_warm_starts`: a pattern policy's patterns
    as built strides);
 2. **solves** them without the first continuation stage
-   (:func:`~quadgym.train.compare.solve_guesses`) and **polishes** the ``polish`` best of each
+   (:func:`~quadgym.optim.multistart.solve_guesses`) and **polishes** the ``polish`` best of each
    condition on ``polish_intervals`` mesh intervals; at a held-out condition also each new best
    solve, in proposal order, until one comes within 1 % of the condition's reference J_tot, the
    count of :mod:`quadgym.train.sweep_table`; at a training condition it also solves
@@ -70,14 +70,14 @@ from quadgym.envs.gait_templates import GAIT_TEMPLATES
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import multistart, run_description, write_summary
+from quadgym.optim.multistart import multistart, run_description, solve_guesses, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, REFINED, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
 from quadgym.train.clone import CloneSettings
-from quadgym.train.compare import solve_guesses, write_table
+from quadgym.train.compare import write_table
 from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.sweep_table import method_at_speed, next_to_polish
 

@@ -51,14 +51,14 @@ from tqdm import tqdm
 from quadgym.checks import check_count, check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.multistart import run_description, solve_guesses, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import check_policy_slots, policy_folders, solve_guesses
+from quadgym.train.compare import check_policy_slots, policy_folders
 from quadgym.train.continuation import (
     continuation_guess,
     continuation_seeds,

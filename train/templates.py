@@ -79,7 +79,7 @@ def solve_templates(job: Job, count: int, jobs: int = 1) -> range:
     The store's run description lists every suited template in order, so a store of another
     template order is refused.
     """
-    from quadgym.train.compare import solve_guesses
+    from quadgym.optim.multistart import solve_guesses
 
     names = suited_templates(job.morphology, job.condition)
     description = {**run_description(job), "method": "templates", "templates": names}

@@ -117,6 +117,34 @@ def multistart_arguments(p) -> None:
     solver_arguments(p)
 
 
+def portfolio_arguments(p) -> None:
+    """The methods of the default search beside the random guesses (solve)."""
+    from quadgym.train.portfolio import METHODS, PROPOSALS, TEMPLATES
+
+    p.add_argument(
+        "--methods",
+        default=",".join(METHODS),
+        help="comma-separated methods of the search: random (seeded random guesses, the "
+        "paper's method), templates (the gait templates suited to the condition), proposer "
+        "(the preset's shipped policy where it was trained at the condition, else the general "
+        "proposer where the body and speed lie in its ranges); the answer is the best valid "
+        "optimum of all, and the summary names the methods within 1 %% of it",
+    )
+    p.add_argument("--templates", type=int, default=TEMPLATES, help="gait templates solved (0-6)")
+    p.add_argument("--proposals", type=int, default=PROPOSALS, help="proposer warm starts solved")
+
+
+def methods(args) -> tuple[str, ...]:
+    """The ``--methods`` list, checked against the portfolio's methods."""
+    from quadgym.train.portfolio import METHODS
+
+    chosen = tuple(m.strip() for m in args.methods.split(",") if m.strip())
+    unknown = [m for m in chosen if m not in METHODS]
+    if unknown or not chosen:
+        raise ValueError(f"--methods must list some of {', '.join(METHODS)}, got {args.methods!r}")
+    return chosen
+
+
 def solver_arguments(p) -> None:
     """Workers, continuation meshes and validity flags (solve, sweep, compare)."""
     p.add_argument(

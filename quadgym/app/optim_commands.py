@@ -15,17 +15,20 @@ def _solve_parser(sub) -> None:
     p = arguments.command(
         sub,
         "solve",
-        help="find the energetically optimal gait by random multistart trajectory optimisation",
+        help="find the energetically optimal gait by multistart trajectory optimisation",
         description=(
             "Optimise one periodic stride of the Polet & Bertram (2019) quadruped for limb work "
             "plus a force-rate penalty per weight and distance (J_tot, Eq 19) from N seeded "
-            "random initial guesses, validate every local optimum, and report the valid one of "
-            "lowest cost (the pseudo-global optimum) with its gait. Every solve is stored in "
-            "--out as it completes; rerunning the same command resumes where it stopped."
+            "random initial guesses and the warm starts of the gait templates and the shipped "
+            "proposer, validate every local optimum, and report the valid one of lowest cost "
+            "(the pseudo-global optimum) with its gait and the methods that agree with it. "
+            "Every solve is stored in --out as it completes; rerunning the same command "
+            "resumes where it stopped."
         ),
     )
     arguments.problem_arguments(p, "dalmatian")
     arguments.multistart_arguments(p)
+    arguments.portfolio_arguments(p)
     arguments.output_arguments(
         p, "runs/dalmatian", "results folder: summary.json, solves/, figures/"
     )
@@ -34,7 +37,7 @@ def _solve_parser(sub) -> None:
 
 def _solve(args) -> int:
     arguments.check_solve_arguments(args)
-    from quadgym.optim.gait_search import find_optimal_gait
+    from quadgym.train.portfolio import find_optimal_gait
 
     morph, cond = arguments.problem(args)
     print(
@@ -46,6 +49,9 @@ def _solve(args) -> int:
         morph,
         cond,
         guesses=args.guesses,
+        methods=arguments.methods(args),
+        templates=args.templates,
+        proposals=args.proposals,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
         seed=args.seed,
@@ -55,6 +61,7 @@ def _solve(args) -> int:
         **arguments.solver_options(args),
     )
     print(search.table())
+    print(search.methods_table())
     best = search.best
     if best is not None:
         title = (
