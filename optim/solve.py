@@ -1,9 +1,16 @@
 """Solve one stride from one initial guess by the paper's continuation (Methods, "Implementation").
 
 Stage 1 finds a stride without complementarity penalties (c_2 = c_3 = 0, Eq 21 through the
-cost); later stages add the penalties of Eq 25-27 with growing c_3 on finer meshes.
-Each stage starts from the previous one's polynomials sampled on its own mesh; within a stage
-the mesh may be redistributed to equalise the estimated discretisation error.
+cost); later stages add the penalties of Eq 25-27 with growing c_3. Each stage starts from the
+previous one's polynomials sampled on its own mesh; within a stage the mesh may be
+redistributed to equalise the estimated discretisation error.
+
+The continuations by name (:data:`CONTINUATIONS`): ``fine``, the default, solves every stage on
+the final mesh (24 intervals); ``coarse`` solves the first two stages on 8 intervals and the
+third on 16, as the paper's growing meshes do; ``coarse-redistributed`` is ``coarse`` with the
+third stage solved once more on a mesh that equalises its error. On coarse meshes most random
+guesses of a condition fall into a few basins in the first two stages (docs: benchmarks,
+"Search at held-out conditions"), so the default keeps every stage on the final mesh.
 """
 
 from __future__ import annotations
@@ -34,14 +41,18 @@ from quadgym.optim.transcription import (
 )
 
 __all__ = [
+    "COARSE_REDISTRIBUTED_STAGES",
+    "COARSE_STAGES",
     "CONTINUATIONS",
-    "PAPER_STAGES",
-    "PAPER_STAGES_V1",
+    "DEFAULT_CONTINUATION",
+    "FINE_STAGES",
+    "RENAMED_CONTINUATIONS",
     "Stage",
     "SolverSettings",
     "StageReport",
     "StrideSolution",
     "WARM_STAGES",
+    "continuation",
     "refine",
     "solve_stride",
     "tighten",
@@ -77,32 +88,66 @@ class Stage:
         return NLPStructure(self.intervals, degree, self.complementarity, self.relaxed)
 
 
-#: The paper's continuation (Methods): a first stage without complementarity penalties
-#: (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then twice c_3 = [1000, 100, 100],
-#: on meshes that grow between stages.
-#: Departures, measured (README, "How the optimiser works"): stage 1 imposes Eq 21 through the
-#: cost (minimising p + q with p - q fixed by Eq 20 puts one of them at zero) instead of as
-#: p q = 0, which is degenerate for an interior-point solver (deviation 5; on Dalmatian guesses
-#: p q = 0 and p q <= 0 took 5-10x longer in stage 1 and often failed); and the mesh schedule,
-#: 8, 8, 16 and 24 intervals of 3 Radau points, each uniform, where the paper refines the mesh.
-PAPER_STAGES = (
+#: The paper's continuation (Methods) on the paper's growing meshes: a first stage without
+#: complementarity penalties (c_2 = c_3 = 0), then c_2 = 1e-3 with c_3 = [100, 10, 10], then
+#: twice c_3 = [1000, 100, 100], on 8, 8, 16 and 24 uniform intervals of 3 Radau points.
+#: Departures (docs/deviations.md): stage 1 imposes Eq 21 through the cost (minimising p + q
+#: with p - q fixed by Eq 20 puts one of them at zero) instead of as p q = 0, which is
+#: degenerate for an interior-point solver; and the meshes are uniform, where the paper refines
+#: them.
+COARSE_STAGES = (
     Stage(8, complementarity="penalty", relaxed=False, max_iter=1500),
     Stage(8, 1e-3, (100.0, 10.0, 10.0), max_iter=500),
     Stage(16, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
     Stage(24, 1e-3, (1000.0, 100.0, 100.0), max_iter=500),
 )
-#: The stages of the first versions of this optimiser (``--continuation v1``): as
-#: :data:`PAPER_STAGES`, with stage 3's mesh redistributed once to equalise its estimated
-#: discretisation error. Stores made with them resume with them.
-PAPER_STAGES_V1 = (*PAPER_STAGES[:2], replace(PAPER_STAGES[2], redistributions=1), PAPER_STAGES[3])
-#: The continuations by name (``--continuation``): ``v2`` (the default) and ``v1``.
-CONTINUATIONS = {"v2": PAPER_STAGES, "v1": PAPER_STAGES_V1}
+#: :data:`COARSE_STAGES` with stage 3's mesh redistributed once to equalise its estimated
+#: discretisation error before stage 4.
+COARSE_REDISTRIBUTED_STAGES = (
+    *COARSE_STAGES[:2],
+    replace(COARSE_STAGES[2], redistributions=1),
+    COARSE_STAGES[3],
+)
+#: The default: the same four stages, every one on the final mesh of 24 intervals.
+FINE_STAGES = tuple(replace(stage, intervals=24) for stage in COARSE_STAGES)
+#: The continuations by name (``--continuation``).
+CONTINUATIONS = {
+    "fine": FINE_STAGES,
+    "coarse": COARSE_STAGES,
+    "coarse-redistributed": COARSE_REDISTRIBUTED_STAGES,
+}
+#: The default continuation's name.
+DEFAULT_CONTINUATION = "fine"
+#: Names that earlier releases gave the continuations, accepted by :func:`continuation` with a
+#: deprecation notice.
+RENAMED_CONTINUATIONS = {"v2": "coarse", "v1": "coarse-redistributed"}
+
+
+def continuation(name: str) -> tuple[Stage, ...]:
+    """The stages of the continuation ``name`` (a key of :data:`CONTINUATIONS`, or a renamed
+    one of :data:`RENAMED_CONTINUATIONS`, which warns).
+
+    Raises:
+        ValueError: for an unknown name (the message lists the names).
+    """
+    if name in RENAMED_CONTINUATIONS:
+        import warnings
+
+        warnings.warn(
+            f"continuation {name!r} is now called {RENAMED_CONTINUATIONS[name]!r}",
+            FutureWarning,
+            stacklevel=2,
+        )
+        name = RENAMED_CONTINUATIONS[name]
+    if name not in CONTINUATIONS:
+        raise ValueError(f"continuation must be one of {sorted(CONTINUATIONS)}, got {name!r}")
+    return CONTINUATIONS[name]
+
+
 #: Stages for a warm start (a guess that already has a footfall pattern, e.g. from a policy):
-#: the paper's stages without the first. Stage 1 (no complementarity penalties) exists to let a
-#: random guess find a footfall structure; from a good guess it wanders off (measured: the
-#: Labrador trot optimum, phase-shifted, came back at J_tot 2.9 through stage 1 and 0.458
-#: without it, against 0.449 on the same 24-interval mesh).
-WARM_STAGES = PAPER_STAGES[1:]
+#: the default continuation without its first stage. Stage 1 (no complementarity penalties)
+#: exists to let a random guess find a footfall structure; from a good guess it wanders off.
+WARM_STAGES = FINE_STAGES[1:]
 
 
 def _start_near_optimum(mu_init: float) -> tuple[tuple[str, object], ...]:
@@ -155,7 +200,7 @@ class SolverSettings:
             from 1e-4 the Dalmatian's guesses took 2.3x the iterations).
     """
 
-    stages: tuple[Stage, ...] = PAPER_STAGES
+    stages: tuple[Stage, ...] = FINE_STAGES
     degree: int = 3
     bounds: Bounds = field(default_factory=Bounds)
     tol: float = 1e-6

@@ -4,39 +4,57 @@ import argparse
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from quadgym import preset
 from quadgym.app import arguments
 from quadgym.optim.guess import random_guess
 from quadgym.optim.solve import (
+    COARSE_REDISTRIBUTED_STAGES,
+    COARSE_STAGES,
     CONTINUATIONS,
-    PAPER_STAGES,
-    PAPER_STAGES_V1,
+    FINE_STAGES,
     SolverSettings,
+    continuation,
     solve_stride,
 )
 from quadgym.optim.transcription import Bounds
 
 
-def test_v1_settings_keep_the_repr_that_stores_made_with_them_hold():
-    """A results store compares the settings' repr: v1's third stage must print as it did
-    (this string is in such stores' run.json), and v2's differently."""
-    assert repr(PAPER_STAGES_V1[2]) == (
+def test_stored_settings_keep_their_repr():
+    """A results store compares the settings' repr: the coarse-redistributed third stage must
+    print as it did (this string is in such stores' run.json), and the others differently."""
+    assert repr(COARSE_REDISTRIBUTED_STAGES[2]) == (
         "Stage(intervals=16, c2=0.001, c3=(1000.0, 100.0, 100.0), complementarity='penalty', "
         "relaxed=True, max_iter=500, redistributions=1, tol=None)"
     )
-    assert repr(SolverSettings()) != repr(SolverSettings(stages=PAPER_STAGES_V1))
+    reprs = {repr(SolverSettings(stages=stages)) for stages in CONTINUATIONS.values()}
+    assert len(reprs) == len(CONTINUATIONS)
+    assert SolverSettings().stages == FINE_STAGES
 
 
-def test_the_continuations_differ_only_in_the_redistribution_of_stage_3():
-    assert [replace(s, redistributions=0) for s in PAPER_STAGES_V1] == list(PAPER_STAGES)
-    assert [s.redistributions for s in PAPER_STAGES_V1] == [0, 0, 1, 0]
-    assert [s.redistributions for s in PAPER_STAGES] == [0, 0, 0, 0]
+def test_the_continuations_differ_in_their_meshes_and_the_redistribution_of_stage_3():
+    assert [replace(s, redistributions=0) for s in COARSE_REDISTRIBUTED_STAGES] == list(
+        COARSE_STAGES
+    )
+    assert [s.redistributions for s in COARSE_REDISTRIBUTED_STAGES] == [0, 0, 1, 0]
+    assert [s.intervals for s in COARSE_STAGES] == [8, 8, 16, 24]
+    assert [s.intervals for s in FINE_STAGES] == [24, 24, 24, 24]
+    assert [replace(s, intervals=24) for s in COARSE_STAGES] == list(FINE_STAGES)
+
+
+def test_renamed_continuations_are_accepted_with_a_notice_and_unknown_ones_refused():
+    with pytest.warns(FutureWarning, match="now called 'coarse'"):
+        assert continuation("v2") == COARSE_STAGES
+    with pytest.warns(FutureWarning, match="coarse-redistributed"):
+        assert continuation("v1") == COARSE_REDISTRIBUTED_STAGES
+    with pytest.raises(ValueError, match="continuation must be one of"):
+        continuation("v3")
 
 
 def test_each_continuation_solves_its_stages_in_order():
-    """v2 makes one IPOPT call per stage, v1 two in stage 3 (the second on the redistributed
-    mesh); both end valid on a small mesh from the same guess."""
+    """fine and coarse make one IPOPT call per stage, coarse-redistributed two in stage 3 (the
+    second on the redistributed mesh); all end valid on a small mesh from the same guess."""
     p = preset("labrador")
     m, c = p.morphology, p.condition()
     legs = (m.hind_leg_length, m.fore_leg_length)
@@ -47,15 +65,19 @@ def test_each_continuation_solves_its_stages_in_order():
         solution = solve_stride(m, c, guess, settings)
         assert all(r.success for r in solution.reports), name
         calls[name] = [r.stage for r in solution.reports]
-    assert calls == {"v2": [1, 2, 3, 4], "v1": [1, 2, 3, 3, 4]}
+    assert calls == {
+        "fine": [1, 2, 3, 4],
+        "coarse": [1, 2, 3, 4],
+        "coarse-redistributed": [1, 2, 3, 3, 4],
+    }
 
 
 def test_the_command_line_chooses_the_continuation():
     parser = argparse.ArgumentParser()
     arguments.solver_arguments(parser)
-    flag = next(a for a in parser._actions if a.dest == "continuation")
-    assert set(flag.choices) == set(CONTINUATIONS)
-    chosen = arguments.solver_options(parser.parse_args(["--continuation", "v1"]))["settings"]
-    assert chosen.stages == PAPER_STAGES_V1
+    chosen = arguments.solver_options(parser.parse_args(["--continuation", "coarse"]))
+    assert chosen["settings"].stages == COARSE_STAGES
     default = arguments.solver_options(parser.parse_args([]))["settings"]
-    assert default.stages == PAPER_STAGES
+    assert default.stages == FINE_STAGES
+    meshed = arguments.solver_options(parser.parse_args(["--mesh", "6,6,8,12"]))["settings"]
+    assert [s.intervals for s in meshed.stages] == [6, 6, 8, 12]

@@ -123,7 +123,8 @@ def small_solve():
 
 
 def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
-    """With the v1 continuation (stage 3 redistributed once): the redistribution of stage 3 and
+    """With the coarse-redistributed continuation (stage 3
+    redistributed once): the redistribution of stage 3 and
     stage 4 (12 intervals) start from the previous optimum's multipliers carried onto their
     mesh, with the stage_start options; stage 3 (the NLP of stage 2) from stage 2's own, with
     the warm_start options. Three guesses solved from the resampled strides alone
@@ -132,7 +133,7 @@ def test_stages_on_a_new_mesh_start_from_the_carried_multipliers(monkeypatch):
     import quadgym.optim.solve as solve
 
     m, c, settings, guess = _small_problem()
-    settings = replace(settings, stages=solve.PAPER_STAGES_V1).with_mesh((8, 8, 8, 12))
+    settings = replace(settings, stages=solve.COARSE_REDISTRIBUTED_STAGES).with_mesh((8, 8, 8, 12))
     carried = solve.solve_stride(m, c, guess, settings)
     starts = []  # per IPOPT call: (multipliers used, the IPOPT options of that start)
     real = solve._solve_on_mesh

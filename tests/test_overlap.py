@@ -13,7 +13,7 @@ from quadgym.optim.equations import N_TRUNK, PAIRS
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.solution_file import load_stride, load_trajectory, read_metadata
 from quadgym.optim.solve import (
-    PAPER_STAGES,
+    FINE_STAGES,
     StageReport,
     StrideSolution,
     parameter_vector,
@@ -35,7 +35,7 @@ DATA = Path(__file__).parent / "data"
 
 def _solution(stride, morphology, condition) -> StrideSolution:
     structure = NLPStructure(len(stride.widths), stride.degree)
-    parameters = parameter_vector(morphology, condition, PAPER_STAGES[-1], stride.widths)
+    parameters = parameter_vector(morphology, condition, FINE_STAGES[-1], stride.widths)
     report = StageReport(4, len(stride.widths), "Solve_Succeeded", True, 1, 0.0, 0.0)
     return StrideSolution(stride, structure, parameters, [report])
 

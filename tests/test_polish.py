@@ -99,7 +99,7 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
 
     from quadgym.optim.discretisation_error import discretisation_errors
     from quadgym.optim.solution_file import load_stride
-    from quadgym.optim.solve import PAPER_STAGES, parameter_vector, refine
+    from quadgym.optim.solve import FINE_STAGES, parameter_vector, refine
     from quadgym.optim.transcription import NLPStructure
     from quadgym.optim.validate import validate
 
@@ -110,7 +110,7 @@ def test_an_error_driven_re_solve_puts_intervals_where_the_error_is():
     errors = discretisation_errors(
         stride,
         NLPStructure(len(stride.widths)),
-        parameter_vector(m, c, PAPER_STAGES[-1], stride.widths),
+        parameter_vector(m, c, FINE_STAGES[-1], stride.widths),
     )
     solution = refine(stride, m, c, 24, mesh="error")
     widths = solution.stride.widths

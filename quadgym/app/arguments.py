@@ -155,18 +155,18 @@ def solver_arguments(p) -> None:
     )
     p.add_argument(
         "--continuation",
-        choices=("v2", "v1"),
-        default="v2",
-        help="the continuation stages: v2 (the default) or v1, whose third stage solves again "
-        "on a mesh redistributed by its estimated error (the figures measured before v2; a "
-        "results folder resumes only with the continuation it was made with)",
+        default="fine",
+        help="the continuation stages: fine (every stage on the final mesh), coarse (8, 8, 16 "
+        "and 24 intervals, as the paper's growing meshes) or coarse-redistributed (coarse, "
+        "the third stage solved again on a mesh redistributed by its estimated error); a "
+        "results folder resumes only with the continuation it was made with",
     )
     p.add_argument(
         "--mesh",
-        default="8,8,16,24",
+        default=None,
         help="mesh intervals of the four continuation stages (no complementarity "
         "penalties; c_3 = [100, 10, 10]; twice c_3 = [1000, 100, 100]), each with 3 Radau "
-        "points",
+        "points (default: the continuation's, 24,24,24,24 for fine)",
     )
     p.add_argument(
         "--mesh-tolerance",
@@ -205,17 +205,18 @@ def morphology_overrides(args) -> dict[str, float]:
 
 def solver_options(args) -> dict:
     """Solver settings, tolerances and contact threshold from the multistart flags."""
-    from quadgym.optim.solve import CONTINUATIONS, SolverSettings
+    from quadgym.optim.solve import SolverSettings, continuation
     from quadgym.optim.validate import Tolerances
 
-    try:
-        mesh = tuple(int(n) for n in args.mesh.split(","))
-    except ValueError:
-        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+    settings = SolverSettings(stages=continuation(args.continuation))
+    if args.mesh is not None:
+        try:
+            mesh = tuple(int(n) for n in args.mesh.split(","))
+        except ValueError:
+            raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+        settings = settings.with_mesh(mesh)
     return {
-        "settings": SolverSettings(stages=CONTINUATIONS[args.continuation])
-        .with_mesh(mesh)
-        .with_linear_solver(args.linear_solver),
+        "settings": settings.with_linear_solver(args.linear_solver),
         "contact_threshold": args.threshold,
         "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
     }
