@@ -269,9 +269,15 @@ def write(rows: list[dict], out: Path) -> str:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--conditions", default=",".join(HELD_OUT), help="held-out conditions")
+    parser.add_argument(
+        "--conditions",
+        default="walk-a,run-a,walk-b,run-b",
+        help=f"held-out conditions, among {', '.join(HELD_OUT)}",
+    )
     parser.add_argument("--continuations", default="coarse,fine", help="continuations to run")
-    parser.add_argument("--reference-guesses", type=int, default=100)
+    parser.add_argument(
+        "--reference-guesses", type=int, default=100, help="random guesses of the fine one"
+    )
     parser.add_argument("--guesses", type=int, default=40, help="random guesses per other one")
     parser.add_argument("--polish", type=int, default=2, help="polished solves per store")
     parser.add_argument("--jobs", type=int, default=2)

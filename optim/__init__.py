@@ -28,5 +28,8 @@ To change ..., open:
 - a multistart's summary (pseudo-global optimum, spread of optima): ``summary.py``
 - sweeps over grids of conditions: ``sweep.py``
 - where solves run (local worker processes or Ray): ``backends.py``
-- the library call ``find_optimal_gait`` and its result: ``gait_search.py``
+- warm starts from a neighbouring speed's optima (continuation over speeds):
+  ``neighbour_starts.py``
+- the search at one condition (random guesses beside other methods' warm starts, the
+  agreement between them) and its result: ``gait_search.py``
 """

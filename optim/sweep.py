@@ -11,7 +11,8 @@ from the same seeded random guesses, then its best valid solves polished on a fi
       sweep_summary.csv       one row per condition (columns: CSV_COLUMNS, below)
       conditions/<key>/       an ordinary results store (quadgym.optim.store), exactly what
                               ``quadgym solve --out`` writes: run.json, summary.json,
-                              solves/, refined/
+                              solves/, refined/, and a store per warm-start method
+                              (quadgym.optim.gait_search)
 
 The key of a condition is ``<preset>/U<U'_H>_c1D<c'_1D>``, e.g. ``malinois/U0.300_c1D3.0e-03``
 (numbers with more digits where needed to read back exactly); a custom morphology appends its
@@ -19,8 +20,16 @@ parameters to the preset's name (``malinois_mF0.600_lH1.010_lF0.920/...``), a st
 other than the preset's D'(U'_H) adds ``_D<D'>``.
 
 All (condition, seed) solves of the sweep go into one task pool, seed by seed across the
-conditions (so a partial sweep covers every condition evenly), then all polishing re-solves
-into another: the cores stay busy to the end. Each result is written by the worker that solved
+conditions (so a partial sweep covers every condition evenly), beside the warm starts that
+other methods propose at each condition (``warm_starts``: e.g. the gait templates and the
+proposer of :mod:`quadgym.train.portfolio`), then all polishing re-solves into another: the
+cores stay busy to the end. With ``SweepSpec.neighbours``, each condition is then also solved
+from the optima of its neighbouring speeds (the same body and force-rate coefficient; method
+``neighbours``, :mod:`quadgym.optim.neighbour_starts`: seed 0 from the speed below, 1 from the
+speed above), and a speed whose optimum lies more than :data:`KINK` above the line through its
+neighbours' optima while all three share a gait class is flagged a **kink** and solved once
+more from its neighbours' optima (seeds 2 and 3). Each condition's summary names the methods
+within 1 % of its optimum (``agreement``). Each result is written by the worker that solved
 it (:mod:`quadgym.optim.backends`), atomically. Resuming: rerunning the same sweep skips every
 stored solve and re-solve, so a kill loses nothing finished and repeats nothing. A sweep of other
 conditions, settings, tolerances or polishing mesh in the same ROOT is refused; a larger
@@ -34,7 +43,8 @@ force_rate_coefficient_dalmatian c'_1D), guesses and valid_guesses (solves store
 then the pseudo-global optimum's :data:`quadgym.optim.record.ENTRY_COLUMNS` (its seed, folder,
 mesh, cost_of_transport J_tot of Eq 19 and its parts, gait class and mechanics, lags, duty
 factors, GRF humps, stiffness and contact threshold), empty where a condition has no valid
-solution.
+solution, then the method that found it, the agreement (methods joined by "+") and whether the
+speed is a kink.
 """
 
 from __future__ import annotations
@@ -43,7 +53,7 @@ import csv
 import io
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -52,8 +62,11 @@ from tqdm import tqdm
 from quadgym.checks import check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 from quadgym.optim.backends import Backend
+from quadgym.optim.gait_search import WARM_POLISH, portfolio_summary
+from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import run_description, write_summary
+from quadgym.optim.neighbour_starts import continuation_guess
 from quadgym.optim.polish import POLISH_INTERVALS, PolishJob, polish_jobs, run_polish
 from quadgym.optim.record import ENTRY_COLUMNS, flatten
 from quadgym.optim.solve import SolverSettings
@@ -62,6 +75,9 @@ from quadgym.optim.validate import Tolerances
 
 __all__ = [
     "CSV_COLUMNS",
+    "KINK",
+    "NEIGHBOURS",
+    "kinks",
     "SweepPoint",
     "SweepSpec",
     "grid",
@@ -85,10 +101,20 @@ CSV_COLUMNS = (
     "guesses",
     "valid_guesses",
     *ENTRY_COLUMNS,
+    "method",
+    "agreement",
+    "kink",
 )
 
 #: sweep.json entries that may change between runs of one sweep: they extend it.
-_EXTENDABLE = ("guesses", "first_seed", "polish")
+_EXTENDABLE = ("guesses", "first_seed", "polish", "neighbours", "methods")
+#: The method name of the warm starts from neighbouring speeds' optima.
+NEIGHBOURS = "neighbours"
+#: A speed whose optimum lies more than this fraction above the line through its neighbours'
+#: optima, in the same gait class as both, is a kink.
+KINK = 0.01
+#: Warm starts proposed by other methods at a condition: method -> guesses, method -> note.
+WarmStarts = Callable[["SweepPoint"], tuple[Mapping[str, Sequence[Guess]], Mapping[str, str]]]
 
 
 def _number(value: float, digits: int, kind: str) -> str:
@@ -202,6 +228,8 @@ class SweepSpec:
         tolerances: validity thresholds.
         contact_threshold: force above which a limb is in contact, for the gait readout
             [m g], in (0, 10).
+        neighbours: whether each condition is also solved from its neighbouring speeds'
+            optima, and kinks solved again (module docstring).
     """
 
     points: tuple[SweepPoint, ...]
@@ -212,6 +240,7 @@ class SweepSpec:
     polish_intervals: int = POLISH_INTERVALS
     tolerances: Tolerances = field(default_factory=Tolerances)
     contact_threshold: float = 0.01
+    neighbours: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "points", tuple(self.points))
@@ -254,6 +283,7 @@ class SweepSpec:
             "settings": repr(self.settings),
             "tolerances": asdict(self.tolerances),
             "contact_threshold": self.contact_threshold,
+            "neighbours": self.neighbours,
             "conditions": [p.as_dict() for p in self.points],
         }
         return json.loads(json.dumps(spec))
@@ -303,9 +333,10 @@ def _polish(task: PolishJob) -> dict:
     return {"store": task.job.store, "record": run_polish(task)}
 
 
-def _check_spec(spec: SweepSpec, root: Path) -> None:
-    """Write sweep.json on first use; refuse another sweep in the same folder."""
-    path, new = root / "sweep.json", spec.as_dict()
+def _check_spec(spec: SweepSpec, root: Path, methods: Sequence[str] = ()) -> None:
+    """Write sweep.json on first use (with the warm-start ``methods``); refuse another sweep
+    in the same folder."""
+    path, new = root / "sweep.json", {**spec.as_dict(), "methods": list(methods)}
     if path.exists():
         stored = json.loads(path.read_text())
         fixed = {k: v for k, v in stored.items() if k not in _EXTENDABLE}
@@ -326,6 +357,7 @@ def run_sweep(
     jobs: int = 1,
     progress: bool = True,
     address: str | None = None,
+    warm_starts: WarmStarts | None = None,
 ) -> list[dict]:
     """Solve, polish and summarise every condition of ``spec`` into ``root``, resumably.
 
@@ -337,19 +369,34 @@ def run_sweep(
         jobs: local worker processes, or CPUs of a local Ray instance, >= 1.
         progress: show progress bars.
         address: Ray cluster address (``"HOST:6379"``); ``None``: a local Ray instance.
+        warm_starts: point -> (method -> guesses, method -> note): other methods' warm starts
+            at each condition, solved from the continuation's second stage into
+            ``conditions/<key>/<method>/`` (e.g.
+            :func:`quadgym.train.portfolio.portfolio_warm_starts`); None: random guesses only.
 
     Returns:
         The rows of sweep_summary.csv (dicts keyed by :data:`CSV_COLUMNS`), one per condition.
     """
     pool = Backend(backend, jobs, address)
     root = Path(root)
-    _check_spec(spec, root)
     templates = [spec.job(point, root) for point in spec.points]
+    proposed = [warm_starts(point) if warm_starts else ({}, {}) for point in spec.points]
+    methods = sorted({m for guesses, _ in proposed for m in guesses})
+    _check_spec(spec, root, methods)
     for template in templates:
         ResultStore(template.store).check_run(run_description(template))
     done = {t.store: ResultStore(t.store).completed() for t in templates}
     tasks = [replace(t, seed=s) for s in spec.seeds for t in templates if s not in done[t.store]]
-    total = len(templates) * spec.guesses
+    warm_templates = []
+    for template, (guesses, _) in zip(templates, proposed, strict=True):
+        for method, starts in guesses.items():
+            warm = _warm_template(template, method, len(starts))
+            warm_templates.append(warm)
+            finished = ResultStore(warm.store).completed()
+            tasks += [
+                replace(warm, seed=i, guess=g) for i, g in enumerate(starts) if i not in finished
+            ]
+    total = len(templates) * spec.guesses + sum(len(g) for p in proposed for g in p[0].values())
     with pool.open() as run:
         with tqdm(
             total=total,
@@ -364,18 +411,153 @@ def run_sweep(
                 bar.update()
 
             run(_solve, tasks, solved)
-        todo = [p for t in templates for p in polish_jobs(t, spec.polish, spec.polish_intervals)]
-        with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
-            run(_polish, todo, lambda result: bar.update())
+        _polish_all(run, spec, templates, warm_templates, progress)
+        notes = [dict(p[1]) for p in proposed]
+        summaries = _summaries(spec, templates, proposed, notes)
+        if spec.neighbours:
+            for seeds, wanted in (((0, 1), None), ((2, 3), _kinked(spec, summaries))):
+                starts = _neighbour_tasks(spec, templates, summaries, seeds, wanted)
+                with tqdm(
+                    total=len(starts), desc="neighbours", unit="solve", disable=not progress
+                ) as bar:
+                    run(_solve, starts, lambda result: bar.update())
+                stores = {t.store for t in starts}
+                finished = [w for w in _neighbour_templates(templates) if w.store in stores]
+                _polish_all(run, spec, [], finished, progress)
+                summaries = _summaries(spec, templates, proposed, notes)
+    flagged = _kinked(spec, summaries)
     rows = [
-        _row(point, write_summary(ResultStore(t.store)))
-        for point, t in zip(spec.points, templates, strict=True)
+        _row(point, summary, point.key in flagged)
+        for point, summary in zip(spec.points, summaries, strict=True)
     ]
     _write_csv(root / "sweep_summary.csv", rows)
     return rows
 
 
-def _row(point: SweepPoint, summary: dict) -> dict:
+def _warm_template(template: Job, method: str, count: int) -> Job:
+    """The job template of one warm-start method's store at a condition (its run.json
+    written: the run, the method and its number of guesses)."""
+    warm = replace(
+        template, store=str(Path(template.store) / method), settings=template.settings.warm()
+    )
+    ResultStore(warm.store).check_run(
+        {**run_description(warm), "method": method, "warm_starts": count}
+    )
+    return warm
+
+
+def _neighbour_templates(templates: list[Job]) -> list[Job]:
+    return [
+        replace(t, store=str(Path(t.store) / NEIGHBOURS), settings=t.settings.warm())
+        for t in templates
+    ]
+
+
+def _polish_all(run, spec: SweepSpec, templates: list[Job], warm: list[Job], progress) -> None:
+    """Polish the best ``spec.polish`` valid solves of each random store and up to
+    :data:`~quadgym.optim.gait_search.WARM_POLISH` of each warm-start store."""
+    todo = [p for t in templates for p in polish_jobs(t, spec.polish, spec.polish_intervals)]
+    todo += [
+        p
+        for t in warm
+        for p in polish_jobs(t, min(spec.polish, WARM_POLISH), spec.polish_intervals)
+    ]
+    with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
+        run(_polish, todo, lambda result: bar.update())
+
+
+def _summaries(spec: SweepSpec, templates, proposed, notes) -> list[dict]:
+    """Each condition's search summary (:func:`~quadgym.optim.gait_search.portfolio_summary`)."""
+    out = []
+    for template, (guesses, _), note in zip(templates, proposed, notes, strict=True):
+        root = Path(template.store)
+        methods = list(guesses)
+        if spec.neighbours and (root / NEIGHBOURS).is_dir():
+            methods.append(NEIGHBOURS)
+        out.append(portfolio_summary(root, methods, note))
+    return out
+
+
+def _series(spec: SweepSpec) -> list[list[int]]:
+    """Indices of the points that differ in speed alone, each list by increasing speed."""
+    groups: dict[tuple, list[int]] = {}
+    for i, point in enumerate(spec.points):
+        c = point.condition
+        key = (
+            point.preset,
+            point.morphology,
+            c.force_rate_coefficient_dalmatian,
+            c.force_rate_coefficient_override,
+            c.stride_length / _preset_stride(point),
+        )
+        groups.setdefault(key, []).append(i)
+    return [sorted(g, key=lambda i: spec.points[i].condition.speed) for g in groups.values()]
+
+
+def _preset_stride(point: SweepPoint) -> float:
+    """The preset's stride length D'(U'_H) at the point's speed."""
+    return preset(point.preset).stride(point.condition.speed)
+
+
+def _neighbour_tasks(spec, templates, summaries, seeds, wanted) -> list[Job]:
+    """Warm starts of each point (of ``wanted`` keys; None: all) from the optima of the speeds
+    below (seed ``seeds[0]``) and above (``seeds[1]``) it, those not yet solved."""
+    tasks = []
+    warm = _neighbour_templates(templates)
+    for series in _series(spec):
+        for position, i in enumerate(series):
+            point = spec.points[i]
+            if wanted is not None and point.key not in wanted:
+                continue
+            store = ResultStore(warm[i].store)
+            store.check_run({**run_description(warm[i]), "method": NEIGHBOURS})
+            done = store.completed()
+            sides = (series[position - 1] if position else None,) + (
+                series[position + 1] if position + 1 < len(series) else None,
+            )
+            for seed, j in zip(seeds, sides, strict=True):
+                best = None if j is None else summaries[j]["best"]
+                if best is None or seed in done:
+                    continue
+                source = ResultStore(templates[j].store, best["folder"]).solution_path(best["seed"])
+                guess = continuation_guess(
+                    source, point.condition, spec.settings.bounds, spec.contact_threshold
+                )
+                tasks.append(replace(warm[i], seed=seed, guess=guess))
+    return tasks
+
+
+def kinks(speeds: Sequence[float], costs: Sequence[float], gaits: Sequence[str]) -> list[bool]:
+    """Which speeds of a series (increasing speeds) are kinks: J_tot more than :data:`KINK`
+    above the line through the neighbouring speeds' J_tot, all three of one gait class (a gait
+    change explains a kink). The end speeds, and speeds beside one without an optimum, are
+    never kinks."""
+    flags = [False] * len(speeds)
+    for i in range(1, len(speeds) - 1):
+        a, b, c = costs[i - 1], costs[i], costs[i + 1]
+        if not all(math.isfinite(v) for v in (a, b, c)):
+            continue
+        w = (speeds[i] - speeds[i - 1]) / (speeds[i + 1] - speeds[i - 1])
+        line = (1 - w) * a + w * c
+        flags[i] = b > line * (1 + KINK) and gaits[i - 1] == gaits[i] == gaits[i + 1]
+    return flags
+
+
+def _kinked(spec: SweepSpec, summaries: list[dict]) -> set[str]:
+    """Keys of the points that are kinks (:func:`kinks`) in their series."""
+    flagged = set()
+    for series in _series(spec):
+        best = [summaries[i]["best"] for i in series]
+        flags = kinks(
+            [spec.points[i].condition.speed for i in series],
+            [b["cost_of_transport"] if b else math.nan for b in best],
+            [b["gait"] if b else "" for b in best],
+        )
+        flagged |= {spec.points[i].key for i, f in zip(series, flags, strict=True) if f}
+    return flagged
+
+
+def _row(point: SweepPoint, summary: dict, kink: bool = False) -> dict:
     """The sweep_summary.csv row of one condition (its optimum: ``summary["best"]``)."""
     m, c = point.morphology, point.condition
     best = flatten(summary["best"]) if summary["best"] else dict.fromkeys(ENTRY_COLUMNS)
@@ -391,7 +573,10 @@ def _row(point: SweepPoint, summary: dict) -> dict:
         "force_rate_coefficient_dalmatian": c.force_rate_coefficient_dalmatian,
         "guesses": summary["guesses"],
         "valid_guesses": summary["valid_guesses"],
-        **best,
+        **{k: v for k, v in best.items() if k in ENTRY_COLUMNS},
+        "method": (summary["best"] or {}).get("method"),
+        "agreement": "+".join(summary.get("agreement", [])),
+        "kink": kink,
     }
 
 

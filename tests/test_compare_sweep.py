@@ -22,7 +22,7 @@ from quadgym.optim.solve import SolverSettings
 from quadgym.optim.sweep import SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train import sweep_comparison
-from quadgym.train.continuation import continuation_seeds, stretched
+from quadgym.optim.neighbour_starts import continuation_seeds, stretched
 from quadgym.train.sweep_comparison import compare_sweep
 from quadgym.train.sweep_table import (
     METHOD_COLUMNS,

@@ -22,8 +22,8 @@ To change ..., open:
   ``templates.py``
 - warm starts against random multistart (lowest J_tot, solves and time to it): ``compare.py``
 - the same over a speed sweep, with continuation and the gait templates as baselines:
-  ``sweep_comparison.py``; its table and figure: ``sweep_table.py``; continuation's guesses
-  from a neighbouring speed's optima: ``continuation.py``; a stored random study read as
-  its random side: ``reference_study.py``
+  ``sweep_comparison.py``; its table and figure: ``sweep_table.py``; a stored random study
+  read as its random side: ``reference_study.py``
+- the default search, a portfolio of every method at one condition: ``portfolio.py``
 - the shipped policies, one folder per preset: ``policies/``
 """

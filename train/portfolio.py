@@ -155,6 +155,8 @@ def find_optimal_gait(
     Raises:
         ValueError: for an unknown method or a count out of range.
     """
+    if RANDOM in methods:
+        check_count("guesses", guesses, 1)
     check_count("templates", templates, 0)
     check_count("proposals", proposals, 0)
     if isinstance(morphology, str):

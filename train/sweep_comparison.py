@@ -11,7 +11,7 @@ solves per speed (:data:`~quadgym.train.sweep_table.METHODS`):
   a preset without a shipped policy or a policy that completes no stride there is reported as
   not available;
 - ``continuation``: each speed warm-started from the best polished optima of its neighbours
-  (:mod:`quadgym.train.continuation`): the even guesses sweep up from the speed below, the odd
+  (:mod:`quadgym.optim.neighbour_starts`): the even guesses sweep up from the speed below, the odd
   ones down from the speed above, so the method runs speed by speed; where a sweep starts (the
   lowest speed upwards, the highest downwards) or a neighbour has no valid solve, a guess is
   the seeded random guess of its index;
@@ -59,7 +59,7 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train.compare import check_policy_slots, policy_folders
-from quadgym.train.continuation import (
+from quadgym.optim.neighbour_starts import (
     continuation_guess,
     continuation_seeds,
     continuation_sources,

@@ -1,4 +1,4 @@
-"""Continuation over speeds: warm starts from the polished optima of a neighbouring speed.
+"""Continuation over speeds: warm starts from the optima of a neighbouring speed.
 
 A sweep over speeds can start each speed from the optimum of the speed beside it. Its stride
 is carried over by :func:`stretched`: every fore-aft length (COM position and velocity, feet)
