@@ -13,7 +13,11 @@ The other main jobs are ``quadgym.run_sweep(quadgym.SweepSpec(quadgym.grid(...))
 (:mod:`quadgym.optim.sweep`), ``quadgym.compare_warm_starts(...)``
 (:mod:`quadgym.train.compare`) and ``quadgym.compare_sweep(...)``
 (:mod:`quadgym.train.sweep_comparison`). They are imported on first use, so that
-``import quadgym`` stays light.
+``import quadgym`` stays light. With the ``env`` extra, ``import quadgym`` registers the
+Gymnasium envs, and ``quadgym.ENV_IDS`` lists their ids (:mod:`quadgym.envs`)::
+
+    import gymnasium as gym
+    env = gym.make("quadgym/Quadruped-Labrador-v0")
 """
 
 import importlib
@@ -23,6 +27,7 @@ from quadgym.morphology import PRESETS, Condition, Morphology, Preset, StrideRel
 from quadgym.trajectory import LIMBS, Trajectory
 
 __all__ = [
+    "ENV_IDS",
     "LIMBS",
     "PRESETS",
     "Condition",
@@ -41,8 +46,10 @@ __all__ = [
     "SweepSpec",
 ]
 
-#: Library calls of the layers above the core, imported on first access.
+#: Names imported on first access: the env ids (they need the ``env`` extra) and the library
+#: calls of the layers above the core.
 _LAZY = {
+    "ENV_IDS": "quadgym.envs",
     "find_optimal_gait": "quadgym.optim.gait_search",
     "GaitSearch": "quadgym.optim.gait_search",
     "run_sweep": "quadgym.optim.sweep",

@@ -16,7 +16,7 @@ from quadgym.train.policies import POLICIES  # noqa: E402
 
 def _row(seed, holds, cot=0.5, ret=100.0, gait="trot", algo="sac"):
     return {
-        "env_id": "quadgym/Quadruped-Labrador-v1",
+        "env_id": "quadgym/QuadrupedTracking-Labrador-v0",
         "algo": algo,
         "seed": seed,
         "timesteps": 1000,
@@ -47,7 +47,7 @@ def test_a_seed_holds_only_if_every_episode_holds_and_figures_come_from_holding_
 
 
 def test_the_shipped_agent_holds_the_speed_at_the_gap_of_its_reference():
-    agent = Agent.read(POLICIES / "labrador-v1")
+    agent = Agent.read(POLICIES / "labrador-tracking")
     assert (agent.algo, agent.seed, agent.timesteps) == ("ppo", 1, 1_500_000)
     assert math.isnan(agent.wall_seconds)
     (row,) = evaluate_agent(agent, episodes=1)
@@ -61,7 +61,7 @@ def test_the_shipped_agent_holds_the_speed_at_the_gap_of_its_reference():
 
 
 def test_bad_arguments_and_folders_are_named(tmp_path):
-    agent = Agent.read(POLICIES / "labrador-v1")
+    agent = Agent.read(POLICIES / "labrador-tracking")
     with pytest.raises(ValueError, match="episodes"):
         evaluate_agent(agent, episodes=0)
     with pytest.raises(ValueError, match="tolerance"):
@@ -75,21 +75,24 @@ def test_bad_arguments_and_folders_are_named(tmp_path):
 def test_a_log_folder_is_searched_for_its_agents(tmp_path):
     import shutil
 
-    for name in ("labrador-v1", "dalmatian-v1"):
+    for name in ("labrador-tracking", "dalmatian-tracking"):
         shutil.copytree(POLICIES / name, tmp_path / "ppo" / name)
     agents = find_agents([tmp_path])
-    assert [Path(a.folder).name for a in agents] == ["dalmatian-v1", "labrador-v1"]
+    assert [Path(a.folder).name for a in agents] == ["dalmatian-tracking", "labrador-tracking"]
 
 
 def test_the_command_writes_the_tables(tmp_path, capsys):
     from quadgym.app.cli import main
 
     out = tmp_path / "table"
-    args = ["baselines", str(POLICIES / "labrador-v1"), "--episodes", "1", "--no-progress"]
+    args = ["baselines", str(POLICIES / "labrador-tracking"), "--episodes", "1", "--no-progress"]
     assert main([*args, "--out", str(out)]) == 0
     for name in ("baselines.csv", "baselines.md", "episodes.csv", "episodes.md"):
         assert (out / name).is_file()
-    assert "| quadgym/Quadruped-Labrador-v1 | ppo | 1 | 1 |" in (out / "baselines.md").read_text()
+    assert (
+        "| quadgym/QuadrupedTracking-Labrador-v0 | ppo | 1 | 1 |"
+        in (out / "baselines.md").read_text()
+    )
     with pytest.raises(SystemExit) as exc:
         main([*args[:2], "--episodes", "0", "--out", str(out)])
     assert exc.value.code == 2 and "--episodes" in capsys.readouterr().err

@@ -1,6 +1,5 @@
 """Tests of the MuJoCo Gymnasium environment (quadgym.envs)."""
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -162,8 +161,9 @@ def test_optimum_through_the_env_rules_for_one_stride():
 
 
 def test_a_stride_that_does_not_advance_has_no_cost_of_transport():
-    """A cost per distance is undefined over a stride the trunk did not advance: NaN, never a
-    negative or unbounded figure (the stride's start is moved ahead of the trunk by hand)."""
+    """A cost per distance is undefined over a stride the trunk did not advance: its keys are
+    absent from info, never NaN, negative or unbounded; the stride's distance is there (the
+    stride's start is moved ahead of the trunk by hand)."""
     from quadgym.envs.open_loop import OpenLoop
     from quadgym.optim.solution_file import load_trajectory
 
@@ -176,7 +176,7 @@ def test_a_stride_that_does_not_advance_has_no_cost_of_transport():
     *_, info = env.step(loop.action(49))
     assert info["stride_distance"] < 0.0
     for name in ("stride_cost_of_transport", "stride_work", "stride_force_rate"):
-        assert math.isnan(info[name]), name
+        assert name not in info, name
 
 
 def test_stride_cost_is_the_shared_cost_function_of_the_rollout():

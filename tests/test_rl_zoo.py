@@ -80,7 +80,7 @@ def test_rl_zoo_trains_from_the_file_and_enjoys_the_result(tmp_path):
 
 
 def test_the_zoo_replays_a_shipped_agent_after_zoo_export(tmp_path):
-    """train/policies/labrador-v1, exported, replayed by rl_zoo3.enjoy with its own env
+    """train/policies/labrador-tracking, exported, replayed by rl_zoo3.enjoy with its own env
     arguments and observation statistics: 20 strides (1000 steps) at the return it was
     evaluated at (350.1 +- 0.1 over 10 episodes)."""
     import re
@@ -88,9 +88,10 @@ def test_the_zoo_replays_a_shipped_agent_after_zoo_export(tmp_path):
     from quadgym.train.policies import POLICIES
     from quadgym.train.zoo_export import export_for_zoo
 
-    export_for_zoo(POLICIES / "labrador-v1", tmp_path / "logs")
+    export_for_zoo(POLICIES / "labrador-tracking", tmp_path / "logs")
     env = {**os.environ, "OMP_NUM_THREADS": "1"}
-    args = ["--algo", "ppo", "--env", "quadgym/Quadruped-Labrador-v1", "--gym-packages", "quadgym"]
+    env_id = "quadgym/QuadrupedTracking-Labrador-v0"
+    args = ["--algo", "ppo", "--env", env_id, "--gym-packages", "quadgym"]
     args += ["--num-threads", "1", "-f", str(tmp_path / "logs"), "--exp-id", "1", "-n", "1000"]
     run = subprocess.run(
         [sys.executable, "-m", "rl_zoo3.enjoy", *args, "--no-render", "--deterministic"],

@@ -13,7 +13,7 @@ stride of the episode without falling and each stride after the first (which sta
 reset state) covers D' within ``tolerance``. The optimality gap is the episode's cost of
 transport (mean J_tot, Eq 19, over the strides after the first) over the optimiser's J_tot at
 the same condition: the ``optimum`` given, else the optimum the env replays
-(``quadgym/Quadruped-<Preset>-v1``'s reference stride).
+(``quadgym/QuadrupedTracking-<Preset>-v0``'s reference stride).
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
+from quadgym.envs import current_env_id
 from quadgym.train.compare import write_table
 from quadgym.train.config import POLICY_FILES, TrainConfig, parse_zoo_dict
 from quadgym.train.evaluate import rollout
@@ -92,7 +93,8 @@ class Agent:
 
     @classmethod
     def read(cls, folder: str | Path) -> Agent:
-        """The agent of a policy folder or zoo run folder (module docstring).
+        """The agent of a policy folder or zoo run folder (module docstring). An env id of
+        :data:`quadgym.envs.RENAMED_IDS` is read as the id of its task, with a notice.
 
         Raises:
             ValueError: if ``folder`` is neither, naming what it lacks.
@@ -127,7 +129,7 @@ class Agent:
         return cls(
             folder,
             args["algo"],
-            args["env"],
+            current_env_id(args["env"], str(stats / "args.yml")),
             parse_zoo_dict(kwargs) if isinstance(kwargs, str) else dict(kwargs),
             int(args["seed"]),
             _trained_steps(args, hyper),

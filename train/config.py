@@ -127,10 +127,16 @@ class TrainConfig:
 
     @classmethod
     def read(cls, path: Path) -> TrainConfig:
-        """Read a configuration written by :meth:`write` (extra keys are ignored)."""
+        """Read a configuration written by :meth:`write` (extra keys are ignored); an env id
+        of :data:`quadgym.envs.RENAMED_IDS` is read as the id of its task, with a notice."""
+        from quadgym.envs import current_env_id
+
         data = yaml.safe_load(Path(path).read_text())
         names = cls.__dataclass_fields__
-        return cls(**{k: v for k, v in data.items() if k in names})
+        config = {k: v for k, v in data.items() if k in names}
+        if "env_id" in config:
+            config["env_id"] = current_env_id(config["env_id"], str(path))
+        return cls(**config)
 
 
 def load_config(

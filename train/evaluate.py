@@ -29,7 +29,8 @@ class PolicyRollout:
         steps: env steps taken; terminated: whether the trunk fell (or left its bounds).
         strides: strides completed.
         cost_of_transport: mean ``stride_cost_of_transport`` over the completed strides after
-            the first (the first starts from the standing reset state); NaN if there are none.
+            the first (the first starts from the standing reset state); NaN if there are none
+            or one of them did not advance (and so has no cost per distance).
         speed_ratio: mean fore-aft speed over those strides / the target D' [1].
         gait: class of the last completed stride by :func:`quadgym.gait.analyse_gait`, or
             ``"none"`` if no stride completed.
@@ -201,7 +202,7 @@ def rollout(
         obs, reward, terminated, truncated, info = env.step(action)
         steps += 1
         total += float(reward)
-        if "stride_cost_of_transport" in info:
+        if "stride_distance" in info:  # a completed stride
             strides.append(info)
         if terminated or truncated:
             break
@@ -209,7 +210,8 @@ def rollout(
     steady = strides[1:]
     d = env.unwrapped.condition.stride_length
     if steady:
-        cot = float(np.mean([s["stride_cost_of_transport"] for s in steady]))
+        # NaN if a stride did not advance (its info has no cost per distance)
+        cot = float(np.mean([s.get("stride_cost_of_transport", math.nan) for s in steady]))
         ratios = np.array([s["stride_distance"] for s in steady]) / d
         speed, error = float(np.mean(ratios)), float(np.max(np.abs(ratios - 1.0)))
     else:

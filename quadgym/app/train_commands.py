@@ -665,7 +665,7 @@ def _zoo_export_parser(sub) -> None:
             "--exp-id <exp-id>` replays it."
         ),
     )
-    p.add_argument("policy", type=Path, help="policy folder, e.g. train/policies/labrador-v1")
+    p.add_argument("policy", type=Path, help="policy folder, e.g. train/policies/labrador-tracking")
     p.add_argument("--exp-id", type=int, default=1, help="the zoo's experiment id")
     p.add_argument("--out", type=Path, default=Path("logs"), help="the zoo's log folder (-f)")
     p.set_defaults(func=_zoo_export)

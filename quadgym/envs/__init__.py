@@ -2,18 +2,25 @@
 
 Importing this package registers ``quadgym/Quadruped-v0`` (Labrador defaults; any
 ``preset=``, ``morphology=``, ``speed=`` ... keyword) and one id per Table 2 preset,
-``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), its
-stabilisation variant around an optimum, ``quadgym/Quadruped-Dalmatian-v1`` and
-``quadgym/Quadruped-Labrador-v1``, and the same ids of the symmetrical-gait variant,
+``quadgym/Quadruped-<Preset>-v0`` (e.g. ``quadgym/Quadruped-Labrador-v0``), the task of
+keeping a preset's optimal stride running (feedforward + residual action),
+``quadgym/QuadrupedTracking-Dalmatian-v0`` and ``quadgym/QuadrupedTracking-Labrador-v0``, and
+the same ids of the symmetrical-gait variant,
 ``quadgym/QuadrupedSymmetric-v0`` and ``quadgym/QuadrupedSymmetric-<Preset>-v0``, and of
 the footfall-pattern env (one step per stride), ``quadgym/Footfall-v0`` and
 ``quadgym/Footfall-<Preset>-v0``, and of its variant for any gait (per-limb phases and duty
 factors), ``quadgym/FootfallAsymmetric-v0`` and ``quadgym/FootfallAsymmetric-<Preset>-v0``,
 and its variant on a body drawn per episode, ``quadgym/FootfallMorphology-v0`` (one id: each
-reset draws the morphology). Entry points are strings, so MuJoCo is imported only when an env
-is made. In fresh processes (e.g. stable-baselines3's ``SubprocVecEnv``) use
-``"quadgym:quadgym/Quadruped-Labrador-v0"``: Gymnasium imports ``quadgym`` first, which
-registers the ids.
+reset draws the morphology). :data:`ENV_IDS` lists them all (``quadgym.ENV_IDS`` too). Entry
+points are strings, so MuJoCo is imported only when an env is made. In fresh processes (e.g.
+stable-baselines3's ``SubprocVecEnv``) use ``"quadgym:quadgym/Quadruped-Labrador-v0"``:
+Gymnasium imports ``quadgym`` first, which registers the ids.
+
+The figures of one env step: ``env.unwrapped.dt_normalised`` is its duration in stride
+periods T in every family (1 / 50 by default in the per-step families, 1 in the
+footfall-pattern families, whose step is one stride); ``env.unwrapped.dt`` is its duration in
+seconds. Every ``info`` value is finite: a figure that is undefined at a step (e.g. a cost per
+distance over a stride that did not advance) is absent from that step's ``info``, never NaN.
 
 Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set it to ``glfw`` for a window, or
 ``osmesa`` where EGL is missing).
@@ -23,9 +30,9 @@ To change ..., open:
 - the MuJoCo model (MJCF: trunk, tendon legs, actuators, integrator; tracking camera, sky,
   ground): ``mjcf.py``
 - the per-step env (spaces, rewards, episode end; the manual): ``quadruped_v0.py``
-- the per-step env as a stabilisation task around the preset's optimum (feedforward +
-  residual action, reference phase and speed error observed, resets along the optimum's
-  stride): ``quadruped_v1.py``
+- the per-step env as the task of tracking the preset's optimum (feedforward + residual
+  action, reference phase and speed error observed, resets along the optimum's stride):
+  ``quadruped_tracking_v0.py``
 - the optimum's reference strides it uses (open-loop actions and states per step, shipped as
   ``reference_strides.yml``) and how they are built: ``reference_stride.py``
 - the leg rules (touchdown, force ramp, Eq 7, liftoff) and action sanitising: ``legs.py``
@@ -54,16 +61,18 @@ To change ..., open:
 - the env's periodic orbits of such replays and their Floquet multipliers: ``periodic.py``
 - a trajectory's forces imposed on the bare MuJoCo model (a check of Eq 6): ``force_replay.py``
 - videos of rollouts (MP4, GIF): ``video.py``
-- the env ids and their registration: ``__init__.py``
+- the env ids, their registration, and the ids that name another now
+  (:data:`RENAMED_IDS`, :func:`current_env_id`): ``__init__.py``
 """
 
 import os
+import sys
 
 from gymnasium.envs.registration import register, registry
 
 from quadgym.morphology import PRESETS
 
-__all__ = ["ENV_IDS", "register_envs"]
+__all__ = ["ENV_IDS", "RENAMED_IDS", "TRACKING_PRESETS", "current_env_id", "register_envs"]
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is first imported
 
@@ -104,19 +113,47 @@ _SPECS += [
     (_env_id(family, None), entry, steps, {})
     for family, (entry, steps) in _DRAWN_BODY_FAMILIES.items()
 ]
-#: The per-step env as a stabilisation task around an optimum (feedforward + residual action):
-#: one id per preset with a shipped reference stride (reference_strides.yml).
-V1_PRESETS = ("dalmatian", "labrador")
+#: The per-step env as the task of tracking an optimum (feedforward + residual action): one id
+#: per preset with a shipped reference stride (reference_strides.yml).
+TRACKING_PRESETS = ("dalmatian", "labrador")
 _SPECS += [
     (
-        _env_id("Quadruped", name)[:-1] + "1",
-        "quadgym.envs.quadruped_v1:QuadrupedV1Env",
+        _env_id("QuadrupedTracking", name),
+        "quadgym.envs.quadruped_tracking_v0:QuadrupedTrackingEnv",
         50 * STRIDES_PER_EPISODE,
         {"preset": name},
     )
-    for name in V1_PRESETS
+    for name in TRACKING_PRESETS
 ]
+#: Every id this package registers.
 ENV_IDS = tuple(spec[0] for spec in _SPECS)
+#: Ids that policies and RL Zoo runs may name, of tasks registered under another id: each
+#: -> the id of the same task. Gymnasium reads ``-vN`` as a revision of one task, so the
+#: tracking task has a family of its own.
+RENAMED_IDS = {
+    "quadgym/Quadruped-Dalmatian-v1": "quadgym/QuadrupedTracking-Dalmatian-v0",
+    "quadgym/Quadruped-Labrador-v1": "quadgym/QuadrupedTracking-Labrador-v0",
+}
+#: (id, source) pairs whose notice :func:`current_env_id` has printed.
+_NOTICED: set[tuple[str, str]] = set()
+
+
+def current_env_id(env_id: str, source: str) -> str:
+    """The registered id of the task that ``env_id``, read from ``source`` (e.g. a policy's
+    config.yml), names: ``env_id`` itself, or for an id of :data:`RENAMED_IDS` its
+    registered id, with a one-line notice on stderr (once per id and source) that names both
+    ids and the file to edit."""
+    registered = RENAMED_IDS.get(env_id)
+    if registered is None:
+        return env_id
+    if (env_id, source) not in _NOTICED:
+        _NOTICED.add((env_id, source))
+        print(
+            f"quadgym: {source} names {env_id}, registered as {registered}: read as "
+            f"{registered} (write {registered} there to keep this quiet)",
+            file=sys.stderr,
+        )
+    return registered
 
 
 def register_envs() -> None:

@@ -70,9 +70,11 @@ class FootfallAsymmetricEnv(FootfallEnv):
     | 47    | speed           | target speed U'_H (Eq 28; speed_range only)   | 1    | [0, 10] |
 
     ## Rewards, starting state, rendering, episode end, arguments
-    As :class:`~quadgym.envs.footfall_v0.FootfallEnv`'s; ``info["pattern"]`` holds the 13
-    entries above, and the reset state starts a stride of ``reset_pattern``, the pattern of
-    action 0 (the singlefoot walk above).
+    As :class:`~quadgym.envs.footfall_v0.FootfallEnv`'s (its ``info`` keys: every value
+    finite, the costs per distance absent where undefined; one step is one stride,
+    ``dt_normalised`` 1 [T]); ``info["pattern"]`` holds the 13 entries above in their units,
+    and the reset state starts a stride of ``reset_pattern``, the pattern of action 0 (the
+    singlefoot walk above).
 
     ## Version history
     - v0: first version.

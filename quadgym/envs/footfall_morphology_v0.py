@@ -92,9 +92,11 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
 
     ## Rewards
     As FootfallEnv's, per stride, in the drawn body's normalised units (J per D', distance
-    per D'). ``info`` holds FootfallAsymmetricEnv's entries and, at reset and every step,
-    ``morphology`` (``fore_mass``, ``hind_leg_length``, ``fore_leg_length``: the drawn
-    body) and ``condition`` (``speed`` U'_H, ``stride_length`` D').
+    per D'). ``info`` holds FootfallAsymmetricEnv's entries (every value finite; the costs per
+    distance absent where undefined, as there) and, at reset and every step, ``morphology``
+    (``fore_mass`` m'_F [1], ``hind_leg_length`` l'_Hmax and ``fore_leg_length`` l'_Fmax
+    [l_B]: the drawn body) and ``condition`` (``speed`` U'_H [1], ``stride_length`` D'
+    [l_B]).
 
     ## Starting state
     FootfallAsymmetricEnv's: the start of a stride of ``reset_pattern`` (action 0) with
@@ -125,8 +127,7 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     - ``fore_leg_range``: (low, high) of l'_Fmax [l_B], in (0.05, 5]; default (0.70, 1.05).
     - ``speed_range``: (low, high) of U'_H, in (0, 10]; default (0.3, 2.8).
     - ``stride_scale_range``: (low, high) of the stride scale s, in (0, 5]; default (1, 1),
-      the relation itself. A pinned range draws nothing, so the default's draws are those
-      of the env before this argument existed.
+      the relation itself. A pinned range draws nothing from the env's random generator.
     - ``body_length``: l_B [m] of every drawn body, in (0, 10]; default 1. It sets physical
       units only (MuJoCo's scale, T in seconds, ``render_fps``).
 
@@ -137,7 +138,7 @@ class FootfallMorphologyEnv(FootfallAsymmetricEnv):
     ``morphology``, ``speed`` and ``stride_length`` are drawn, not given.
 
     ## Version history
-    - v0: first version; ``stride_scale_range`` added later (its default changes nothing).
+    - v0: first version.
     """
 
     def __init__(

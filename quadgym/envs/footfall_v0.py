@@ -110,10 +110,20 @@ class FootfallEnv(gym.Env):
     - ``reward_alive = healthy_reward`` if the stride completed without falling, else 0.
 
     ``reward = reward_cost + reward_speed + reward_alive``. A stride that ends in a fall
-    counts its cost and distance up to the fall. ``info`` holds each term, the
-    pattern (``pattern``, a dict), and QuadrupedEnv's per-stride figures
-    (``stride_cost_of_transport``, ``stride_work``, ``stride_force_rate``,
-    ``stride_distance``) when the stride completed.
+    counts its cost and distance up to the fall.
+
+    ``info`` holds, every value finite (at reset: QuadrupedEnv's reset info, ``force``,
+    ``contact``, ``x_position``, ``time``):
+
+    - each ``reward_<term>`` above [1];
+    - ``pattern``: the stride's footfall pattern, a dict of the action table's entries in
+      their units;
+    - ``x_position`` [l_B] and ``time`` [T] at the stride's end (at the fall, if it fell);
+    - when the stride completed: QuadrupedEnv's per-stride figures, ``stride_distance``
+      [l_B] and, if the trunk advanced over it (``stride_distance`` > 0; else the keys are
+      absent, a cost per distance being undefined), ``stride_work``, ``stride_force_rate``
+      and ``stride_cost_of_transport`` (J_tot of the stride, Eq 19) [1]. A stride that ends
+      in a fall has none of them.
 
     ## Starting state
     The start of a stride of ``reset_pattern`` (action 0, the middle of each range), by
@@ -143,7 +153,8 @@ class FootfallEnv(gym.Env):
     ## Episode end
     ``terminated`` when QuadrupedEnv terminates within the stride (the trunk reaches the
     ground or exceeds ``max_pitch``). Truncation: ``max_episode_steps`` strides at
-    registration (20).
+    registration (20). One step lasts one stride: ``dt_normalised`` is 1 [T], ``dt`` the
+    stride period T [s].
 
     ## Arguments
     ``preset``, ``morphology``, ``speed``, ``stride_length``, ``force_rate_coefficient``,
@@ -155,8 +166,7 @@ class FootfallEnv(gym.Env):
     (or a dict of them).
 
     ## Version history
-    - v0: first version; ``speed_range`` added (off by default, so v0 observations are
-      unchanged).
+    - v0: first version.
     """
 
     #: ``render_fps`` is each env's own, 1 / T (see Rendering).
@@ -169,6 +179,9 @@ class FootfallEnv(gym.Env):
     #: generator's ``command`` and QuadrupedEnv's ``step``, several times slower and the same
     #: to the bit (the path the compiled one is tested and benchmarked against).
     compiled_stride = True
+    #: The duration of one env step in stride periods [T]: one stride (the attribute every
+    #: quadgym family has; QuadrupedEnv's is frame_skip / substeps_per_stride).
+    dt_normalised = 1.0
 
     def __init__(
         self,
@@ -223,8 +236,12 @@ class FootfallEnv(gym.Env):
         self.generator = ForceProfileGenerator(self.base, self.gains)
         self.morphology, self.condition = self.base.morphology, self.base.condition
         self.steps_per_stride = self.base.substeps_per_stride
-        stride_period = self.base.dt * self.steps_per_stride  # [s]
-        self.metadata = {**type(self).metadata, "render_fps": 1.0 / stride_period}
+        self.metadata = {**type(self).metadata, "render_fps": 1.0 / self.dt}
+
+    @property
+    def dt(self) -> float:
+        """Duration of one env step, the stride period T [s]."""
+        return self.base.dt * self.steps_per_stride
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -79,7 +79,7 @@ class OpenLoop:
         completed = []
         for k in range(steps):
             _, _, terminated, _, info = env.step(self.action(k))
-            if "stride_cost_of_transport" in info:
+            if "stride_distance" in info:
                 completed.append(info)
             if terminated:
                 break

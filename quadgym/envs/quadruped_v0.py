@@ -115,13 +115,27 @@ class QuadrupedEnv(gym.Env):
     scale with dt', so their sums over a stride are per-stride figures independent of the step
     length.
 
-    ``info`` holds each ``reward_<term>``, ``force`` (4, m g), ``contact`` (4, bool),
-    ``x_position`` [l_B], ``x_velocity`` [l_B/T], ``time`` [T], ``work`` and ``force_rate``
-    (the step's cost parts, per D') and, on the step that completes a stride (t' reaches an
-    integer), ``stride_cost_of_transport`` (that stride's work + force-rate cost divided by the
-    distance actually travelled, as :func:`quadgym.cost.cost_of_transport` does; NaN, as the
-    work and force-rate figures, for a stride over which the trunk did not advance),
-    ``stride_work``, ``stride_force_rate`` and ``stride_distance``.
+    ``info`` holds, every value finite (at reset: ``force``, ``contact``, ``x_position``,
+    ``time`` only):
+
+    | Key                          | Value                                            | Unit    |
+    |------------------------------|--------------------------------------------------|---------|
+    | ``reward_<term>``            | each reward term above                           | 1       |
+    | ``force``                    | (4,) axial leg forces at the step's end          | m g     |
+    | ``contact``                  | (4,) planted flags at the step's end             | bool    |
+    | ``x_position``               | fore-aft position x' at the step's end           | l_B     |
+    | ``x_velocity``               | the step's mean fore-aft speed                   | l_B / T |
+    | ``time``                     | time since reset t'                              | T       |
+    | ``work``, ``force_rate``     | the step's work and c'_1 force-rate cost, per D' | 1       |
+    | ``stride_distance``          | the stride's fore-aft distance (a)               | l_B     |
+    | ``stride_work``              | the stride's work / its distance (a, b)          | 1       |
+    | ``stride_force_rate``        | its c'_1 force-rate cost / its distance (a, b)   | 1       |
+    | ``stride_cost_of_transport`` | their sum: the stride's J_tot (Eq 19; a, b)      | 1       |
+
+    (a) only on the step that completes a stride (t' reaches an integer). (b) divided by the
+    distance actually travelled, as :func:`quadgym.cost.cost_of_transport` does; a cost per
+    distance is undefined over a stride in which the trunk did not advance
+    (``stride_distance`` <= 0), and these three keys are then absent.
 
     ## Starting state
     All four feet planted below their shoulder/hip, hip at 0.95 l'_Hmax and shoulder at
@@ -137,7 +151,10 @@ class QuadrupedEnv(gym.Env):
 
     ## Episode end
     ``terminated`` when the shoulder or hip reaches the ground (Eq 9), |theta| exceeds
-    ``max_pitch``, or the state is not finite. Truncation: ``max_episode_steps`` at registration.
+    ``max_pitch``, or the state is not finite. Truncation: ``max_episode_steps`` at registration
+    (1000 steps: 20 strides at the default 50 per stride). ``dt_normalised`` = dt' =
+    ``frame_skip`` / ``substeps_per_stride`` is the duration of one env step in stride periods
+    [T] (the attribute every quadgym family has), ``dt`` the same in seconds.
 
     ## Arguments
     ``preset`` (Table 2 name, supplies defaults), ``morphology``, ``speed`` (U'_H),
@@ -226,7 +243,8 @@ class QuadrupedEnv(gym.Env):
         self._lb = self.morphology.body_length
         self._weight = self.mass * GRAVITY
         self._c1 = self.condition.force_rate_coefficient(self.morphology)
-        self.dt_normalised = self.frame_skip / self.substeps_per_stride  # [T]
+        #: Duration of one env step [T] (dt'; the manual's Episode end).
+        self.dt_normalised = self.frame_skip / self.substeps_per_stride
         self._offset, self._max_length, self._standing_force = limb_constants(self.morphology)
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
@@ -372,18 +390,18 @@ class QuadrupedEnv(gym.Env):
 
     def _close_stride(self) -> dict:
         """Per-stride figures if the latest step completed a stride (t' reached the stride's
-        end, to 1e-9), which starts the next stride; else none."""
+        end, to 1e-9), which starts the next stride; else none. The costs per distance only
+        where the stride advanced (the manual's info table)."""
         x = self._legs.x_position
         if self._legs.time + 1e-9 < self._stride_index + 1:
             return {}
         distance = x - self._stride_start_x
-        per = 1.0 / distance if distance > 0.0 else math.nan  # undefined unless it advanced
-        figures = {
-            "stride_distance": distance,
-            "stride_work": self._stride_work * per,
-            "stride_force_rate": self._stride_rate * per,
-            "stride_cost_of_transport": (self._stride_work + self._stride_rate) * per,
-        }
+        figures = {"stride_distance": distance}
+        if distance > 0.0:  # a cost per distance is undefined unless the trunk advanced
+            per = 1.0 / distance
+            figures["stride_work"] = self._stride_work * per
+            figures["stride_force_rate"] = self._stride_rate * per
+            figures["stride_cost_of_transport"] = (self._stride_work + self._stride_rate) * per
         self._stride_index += 1
         self._stride_work = self._stride_rate = 0.0
         self._stride_start_x = x

@@ -1,10 +1,11 @@
-"""The reference strides of :class:`~quadgym.envs.quadruped_v1.QuadrupedV1Env`: an optimiser
-optimum per preset, as the env's per-step actions that replay it open loop and the states along
-the stride that the env's reset draws from, shipped small as ``reference_strides.yml``.
+"""The reference strides of
+:class:`~quadgym.envs.quadruped_tracking_v0.QuadrupedTrackingEnv`: an optimiser optimum per
+preset, as the env's per-step actions that replay it open loop and the states along the stride
+that the env's reset draws from, shipped small as ``reference_strides.yml``.
 
 Per preset and env step k = 0 .. 49 of one stride (``substeps_per_stride`` 50, ``frame_skip``
-1): ``actions[k]`` is the v0 action of :class:`TouchdownReplay` (forces and touchdown offsets
-that ask the leg rules for the optimum's), and ``trunk[k]``, ``foot[k]``, ``force[k]``,
+1): ``actions[k]`` is the QuadrupedEnv action of :class:`TouchdownReplay` (forces and touchdown
+offsets that ask the leg rules for the optimum's), and ``trunk[k]``, ``foot[k]``, ``force[k]``,
 ``contact[k]`` the state at the step's start, x' = 0 (feet relative to it). ``start`` says
 where the states come from:
 
@@ -16,7 +17,7 @@ where the states come from:
 - ``"optimum"``: the optimum's own samples at t' = k / 50 (for an optimum without an orbit).
 
 :func:`build_reference` makes an entry from a trajectory, :func:`write_references` the file
-(``tests/test_quadruped_v1.py`` rebuilds the shipped one from ``tests/data``), and
+(``tests/test_quadruped_tracking.py`` rebuilds the shipped one from ``tests/data``), and
 :func:`reference_stride` reads it.
 """
 
@@ -83,7 +84,8 @@ class ReferenceStride:
     Attributes:
         preset: Table 2 name; source: the optimum's file; start: ``"orbit"`` or ``"optimum"``.
         cost_of_transport: the optimum's J_tot (Eq 19).
-        actions: (50, 8) v0 actions; trunk (50, 6); foot, force (50, 4); contact (50, 4) bool.
+        actions: (50, 8) QuadrupedEnv actions; trunk (50, 6); foot, force (50, 4); contact
+            (50, 4) bool.
     """
 
     preset: str
@@ -120,7 +122,7 @@ class ReferenceStride:
 
 def build_reference(env, trajectory: Trajectory, preset: str, source: str, start: str):
     """The :class:`ReferenceStride` of ``trajectory`` (one stride of an optimum) in ``env``
-    (an unwrapped v0 env at the trajectory's condition, 50 steps per stride)."""
+    (an unwrapped QuadrupedEnv at the trajectory's condition, 50 steps per stride)."""
     from quadgym.cost import cost_of_transport
     from quadgym.envs.periodic import periodic_orbit
 
@@ -163,7 +165,7 @@ def build_reference(env, trajectory: Trajectory, preset: str, source: str, start
 
 def write_references(references: list[ReferenceStride], path: Path = REFERENCE_FILE) -> None:
     """Write ``references`` as the YAML file :func:`reference_stride` reads."""
-    header = "# Reference strides of quadgym/Quadruped-<Preset>-v1 (reference_stride.py)\n"
+    header = "# Reference strides of quadgym/QuadrupedTracking-<Preset>-v0 (reference_stride.py)\n"
     body = yaml.safe_dump({r.preset: r.as_dict() for r in references}, sort_keys=False)
     Path(path).write_text(header + body)
 

@@ -1,4 +1,4 @@
-# Reference strides of quadgym/Quadruped-<Preset>-v1 (quadgym/envs/reference_stride.py)
+# Reference strides of quadgym/QuadrupedTracking-<Preset>-v0 (quadgym/envs/reference_stride.py)
 dalmatian:
   source: tests/data/dalmatian_singlefoot.npz
   start: orbit

@@ -38,10 +38,10 @@ quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped
 
 quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped
 
-# The per-step env as a stabilisation task around the preset's optimum (v1: feedforward +
-# residual action, reference phase and speed error observed, resets along the stride). The
-# reward terms are v0's; weights measured on 0.4-0.6 M-step runs at the Labrador: with v0's
-# (healthy_reward 50, speed_weight 10) PPO learned to survive 20 strides at 0.66 of the target
+# The per-step env as the task of tracking the preset's optimum (feedforward + residual
+# action, reference phase and speed error observed, resets along the stride). The reward
+# terms are Quadruped-v0's; weights measured on 0.4-0.6 M-step runs at the Labrador: with its
+# entry's (healthy_reward 50, speed_weight 10) PPO learned to survive 20 strides at 0.66 of the target
 # speed and CoT 1.6 (survival outweighed speed and cost); with healthy_reward 20 per stride,
 # speed_weight 200 (a 5 % speed error costs 0.5 per stride) and cost_weight 5 it holds the
 # speed and the cost falls towards the optimum's. Measured with these settings (seeds 0, 1, 2;
@@ -50,8 +50,9 @@ quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped
 # a cost of transport of 0.460-0.471 (optimality gap 1.05-1.07 to J_tot 0.4405), trots
 # (seed 0: diagonal-sequence diagonal couplets); at the Dalmatian seeds 1 and 2 in 10 of 10
 # and seed 0 in 9 of 10 (one fall in the first stride), 0.254-0.287 (gap 1.34-1.51 to
-# 0.1904), singlefoot walks. Shipped: train/policies/labrador-v1 and dalmatian-v1 (seed 1).
-quadgym/Quadruped-Labrador-v1: &quadruped_v1
+# 0.1904), singlefoot walks. Shipped: train/policies/labrador-tracking and dalmatian-tracking
+# (seed 1).
+quadgym/QuadrupedTracking-Labrador-v0: &quadruped_tracking
   n_timesteps: 1500000
   policy: MlpPolicy
   n_envs: 8
@@ -70,7 +71,7 @@ quadgym/Quadruped-Labrador-v1: &quadruped_v1
   ent_coef: 0.0
   policy_kwargs: "dict(net_arch=[64, 64], activation_fn=nn.Tanh, log_std_init=-1.0)"
 
-quadgym/Quadruped-Dalmatian-v1: *quadruped_v1
+quadgym/QuadrupedTracking-Dalmatian-v0: *quadruped_tracking
 
 # The footfall-pattern env: one step per stride, a 7-entry pattern per step. Rewards are per
 # stride: J_tot ~ 0.3-0.5 for a steady gait, speed penalty 30 (s - 1)^2 and healthy_reward 3
@@ -147,11 +148,11 @@ quadgym_train:
   quadgym/Quadruped-Malinois-v0: *quadruped_only
   quadgym/QuadrupedSymmetric-Labrador-v0: *quadruped_only
   quadgym/QuadrupedSymmetric-Dalmatian-v0: *quadruped_only
-  quadgym/Quadruped-Labrador-v1: &quadruped_v1_only
+  quadgym/QuadrupedTracking-Labrador-v0: &quadruped_tracking_only
     eval_freq: 50000
     n_eval_episodes: 2
     checkpoint_freq: 100000
-  quadgym/Quadruped-Dalmatian-v1: *quadruped_v1_only
+  quadgym/QuadrupedTracking-Dalmatian-v0: *quadruped_tracking_only
   quadgym/Footfall-Labrador-v0: &footfall_only
     eval_freq: 4000
     n_eval_episodes: 1

@@ -40,10 +40,11 @@ or Ridgeback mix optimum and no held-out body of the loop is among them.
 condition, e.g. ``quadgym compare --fore-mass ... --hind-leg ... --fore-leg ... --speed ...
 --stride ...``.
 
-``labrador-v1/`` and ``dalmatian-v1/`` are no proposers: PPO agents (seed 1, 1.5 M steps) of
-the per-step env ``quadgym/Quadruped-<Preset>-v1``, which adds the agent's action to the
-open-loop action of the preset's optimum (:mod:`quadgym.envs.quadruped_v1`); they keep that
-stride running for 20 strides. ``quadgym compare`` does not take them.
+``labrador-tracking/`` and ``dalmatian-tracking/`` are no proposers: PPO agents (seed 1,
+1.5 M steps) of the per-step env ``quadgym/QuadrupedTracking-<Preset>-v0``, which adds the
+agent's action to the open-loop action of the preset's optimum
+(:mod:`quadgym.envs.quadruped_tracking_v0`); they keep that stride running for 20 strides.
+``quadgym compare`` does not take them.
 """
 
 from __future__ import annotations

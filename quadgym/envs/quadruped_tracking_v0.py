@@ -1,5 +1,5 @@
-"""``quadgym/Quadruped-<Preset>-v1``: the per-step env as a stabilisation task around the
-preset's optimiser optimum (feedforward + residual action, stride phase and speed error
+"""``quadgym/QuadrupedTracking-<Preset>-v0``: the per-step env as the task of keeping the
+preset's optimiser optimum running (feedforward + residual action, stride phase and speed error
 observed, resets along the optimum's stride)."""
 
 from __future__ import annotations
@@ -14,68 +14,76 @@ from quadgym.envs.quadruped_v0 import QuadrupedEnv
 from quadgym.envs.reference_stride import STEPS, reference_stride
 from quadgym.morphology import preset as _lookup_preset
 
-__all__ = ["QuadrupedV1Env"]
+__all__ = ["QuadrupedTrackingEnv"]
 
-#: Observation entries of the stride phase clock (v0's phase_clock block, see observation.py).
+#: Observation entries of the stride phase clock (QuadrupedEnv's phase_clock block, see
+#: observation.py).
 PHASE_CLOCK = slice(25, 27)
 #: Bound of the speed error observation [1].
 MAX_SPEED_ERROR = 2.0
 
 
-class QuadrupedV1Env(QuadrupedEnv):
+class QuadrupedTrackingEnv(QuadrupedEnv):
     """:class:`~quadgym.envs.quadruped_v0.QuadrupedEnv` (same physics, leg rules and reward)
     with an action relative to the preset's optimum, the optimum's stride phase and the speed
     error observed, and resets along the optimum's stride.
 
     ## Description
-    As v0 (read its manual). The preset's optimiser optimum, replayed open loop, is an
-    unstable gait (its periodic orbit in the env has Floquet moduli 3.3, 3.3, 1.9 for the
-    Labrador trot, 11.2, 11.2, 6.8 for the Dalmatian walk: a perturbation grows 3.3-fold,
-    11-fold per stride). v1 gives a
-    policy that optimum's per-step actions as a feedforward, so that what it learns is the
-    feedback that keeps the gait (and may trade cost for stability); the reward is v0's, so
-    the footfalls are in the action, never in the reward. The reference strides are shipped
-    data (:mod:`quadgym.envs.reference_stride`); only presets that have one (Dalmatian,
-    Labrador) are registered.
+    The physics, leg rules and reward are ``quadgym/Quadruped-<Preset>-v0``'s (read its
+    manual). The preset's optimiser optimum, replayed open loop, is an unstable gait: its
+    periodic orbit in the env has Floquet multipliers of modulus > 1
+    (:mod:`quadgym.envs.periodic`), so a perturbation grows stride by stride. This task gives
+    a policy that optimum's per-step actions as a feedforward, so that what it learns is the
+    feedback that keeps the gait (and may trade cost for stability); the reward is
+    QuadrupedEnv's, so the footfalls are in the action, never in the reward. The reference
+    strides are shipped data (:mod:`quadgym.envs.reference_stride`); only presets that have
+    one (Dalmatian, Labrador; :data:`quadgym.envs.TRACKING_PRESETS`) are registered.
 
     ## Action space
-    ``Box(-1, 1, (8,), float32)``, a residual: with ``feedforward`` (default) the v0 action of
-    the step is clip(a_ff[k] + s * a, -1, 1), a_ff[k] the optimum's open-loop v0 action at the
+    ``Box(-1, 1, (8,), float32)``, a residual: with ``feedforward`` (default) the
+    QuadrupedEnv action of the step (:meth:`quadruped_action`) is
+    clip(a_ff[k] + s * a, -1, 1), a_ff[k] the optimum's open-loop QuadrupedEnv action at the
     stride step k (its forces and touchdown offsets), s = ``force_residual`` for entries 0-3
-    (so +-``force_residual`` F'_max on the force command) and ``offset_residual`` for 4-7 (of
-    ``max_touchdown_offset``). A leg touches down when its command exceeds the contact
-    threshold (v0's rule 1), so the residual also shifts touchdowns and liftoffs. Without
-    ``feedforward`` the action is v0's. NaN entries count as 0 (no residual) with feedforward,
-    as v0's neutral values without; a shape other than (8,) raises ``ValueError``.
+    (so +-``force_residual`` F'_max on the force command) and ``offset_residual`` for 4-7
+    (of ``max_touchdown_offset``). A leg touches down when its command exceeds the contact
+    threshold (QuadrupedEnv's rule 1), so the residual also shifts touchdowns and liftoffs.
+    Without ``feedforward`` the action is QuadrupedEnv's. NaN entries count as 0 (no
+    residual) with feedforward, as QuadrupedEnv's neutral values without; a shape other than
+    (8,) raises ``ValueError``.
 
     ## Observation space
-    ``Box(low, high, (33,), float64)``: v0's 32 entries, with ``phase_clock`` (25-26) the
-    phase of the reference stride, sin, cos(2 pi (k0 / 50 + t')), k0 the step of the reset
-    state, then ``speed_error`` (32): the mean fore-aft speed over the last stride (since the
-    reset during the first; the instantaneous speed at the reset) / D' - 1, clipped to +-2.
+    ``Box(low, high, (33,), float64)``: QuadrupedEnv's 32 entries, with ``phase_clock``
+    (25-26) the phase of the reference stride, sin, cos(2 pi (k0 / 50 + t')), k0 the step of
+    the reset state, then ``speed_error`` (32): the mean fore-aft speed over the last stride
+    (since the reset during the first; the instantaneous speed at the reset) / D' - 1,
+    clipped to +-2 [1].
 
     ## Rewards
-    v0's, unchanged (cost of transport, speed, alive, touchdown terms): the episode's
-    ``reward_cost`` sums to -J_tot of :meth:`trajectory`.
+    QuadrupedEnv's (cost of transport, speed, alive, touchdown terms): with ``cost_weight`` 1
+    the episode's ``reward_cost`` sums to minus the work + force-rate cost of
+    :meth:`trajectory` per D' (:func:`quadgym.cost.cost_of_transport` with distance D').
+    ``info`` holds QuadrupedEnv's entries in its units, the per-stride figures included
+    (absent, as there, where undefined).
 
     ## Starting state
     The reference state (on the orbit) at a stride step k0 drawn uniformly from 0 .. 49
     (``reset_phase`` ``"uniform"``; ``"zero"``: k0 = 0), x' = 0, with uniform noise of
     +-``reset_noise_scale`` added to y', theta, x'dot, y'dot, theta dot (normalised units),
-    feet and forces the reference's. ``reset(options=...)`` takes v0's state options, plus
-    ``"phase_step"`` (k0, default 0).
+    feet and forces the reference's. ``reset(options=...)`` takes QuadrupedEnv's state
+    options, plus ``"phase_step"`` (k0, default 0).
 
     ## Episode end
-    As v0. Registered with 20 strides (1000 steps).
+    As QuadrupedEnv's. Registered with 20 strides (1000 steps); ``dt_normalised`` (the
+    duration of one env step in strides [T]) is 1 / 50.
 
     ## Arguments
-    v0's, and ``feedforward`` (bool), ``force_residual``, ``offset_residual`` (fractions of
-    the action range), ``reset_phase``. The morphology, speed, stride length, ``frame_skip`` 1
-    and ``substeps_per_stride`` 50 are the reference's; other values raise ``ValueError``.
+    QuadrupedEnv's, and ``feedforward`` (bool), ``force_residual``, ``offset_residual``
+    (fractions of the action range, in (0, 2]), ``reset_phase`` (``"uniform"`` or
+    ``"zero"``). The morphology, speed, stride length, ``frame_skip`` 1 and
+    ``substeps_per_stride`` 50 are the reference's; other values raise ``ValueError``.
 
     ## Version history
-    - v1: feedforward + residual action, reference phase and speed error observed, resets
-      along the optimum's stride (v0 kept unchanged).
+    - v0: first version.
     """
 
     def __init__(
@@ -90,9 +98,13 @@ class QuadrupedV1Env(QuadrupedEnv):
     ):
         for name in ("morphology", "speed", "stride_length"):
             if kwargs.get(name) is not None:
-                raise ValueError(f"v1 runs at its reference's condition; {name} is fixed")
+                raise ValueError(
+                    f"QuadrupedTrackingEnv runs at its reference's condition; {name} is fixed"
+                )
         if kwargs.get("frame_skip", 1) != 1 or kwargs.get("substeps_per_stride", STEPS) != STEPS:
-            raise ValueError(f"v1 needs frame_skip 1 and substeps_per_stride {STEPS}")
+            raise ValueError(
+                f"QuadrupedTrackingEnv needs frame_skip 1 and substeps_per_stride {STEPS}"
+            )
         if reset_phase not in ("uniform", "zero"):
             raise ValueError(f"reset_phase must be 'uniform' or 'zero', got {reset_phase!r}")
         for name, value in (
@@ -135,11 +147,11 @@ class QuadrupedV1Env(QuadrupedEnv):
         return self._get_obs(), self._get_info()
 
     def feedforward_action(self) -> np.ndarray:
-        """(8,) the reference's v0 action at the current stride step."""
+        """(8,) the reference's QuadrupedEnv action at the current stride step."""
         return self.reference.actions[(self._k0 + self._steps) % STEPS]
 
-    def v0_action(self, action) -> np.ndarray:
-        """The v0 action that the v1 ``action`` asks for at the current step."""
+    def quadruped_action(self, action) -> np.ndarray:
+        """The QuadrupedEnv action that ``action`` (this env's) asks for at the current step."""
         a = action_array(action, 8)
         if not self.feedforward:
             return a
@@ -147,7 +159,7 @@ class QuadrupedV1Env(QuadrupedEnv):
         return np.clip(self.feedforward_action() + self._scale * np.clip(a, -1.0, 1.0), -1.0, 1.0)
 
     def step(self, action):
-        _, reward, terminated, truncated, info = super().step(self.v0_action(action))
+        _, reward, terminated, truncated, info = super().step(self.quadruped_action(action))
         self._steps += 1
         self._x.append(self._legs.x_position)
         if len(self._x) > STEPS + 1:

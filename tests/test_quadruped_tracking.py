@@ -1,6 +1,7 @@
-"""The per-step env as a stabilisation task around an optimum (quadgym/Quadruped-<Preset>-v1):
-Gymnasium's checks, physics and reward equal to v0's, the residual action, the observation's
-added entries, the reset distribution, determinism, and the shipped reference strides."""
+"""The per-step env as the task of tracking an optimum (quadgym/QuadrupedTracking-<Preset>-v0):
+Gymnasium's checks, physics and reward equal to QuadrupedEnv's, the residual action, the
+observation's added entries, the reset distribution, determinism, and the shipped reference
+strides."""
 
 from pathlib import Path
 
@@ -12,8 +13,8 @@ pytest.importorskip("mujoco")
 
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
+from quadgym.envs.quadruped_tracking_v0 import PHASE_CLOCK, QuadrupedTrackingEnv  # noqa: E402
 from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
-from quadgym.envs.quadruped_v1 import PHASE_CLOCK, QuadrupedV1Env  # noqa: E402
 from quadgym.envs.reference_stride import (  # noqa: E402
     REFERENCE_SOURCES,
     STEPS,
@@ -23,7 +24,7 @@ from quadgym.envs.reference_stride import (  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = sorted(REFERENCE_SOURCES)
-IDS = [f"quadgym/Quadruped-{p.capitalize()}-v1" for p in PRESETS]
+IDS = [f"quadgym/QuadrupedTracking-{p.capitalize()}-v0" for p in PRESETS]
 
 
 def _state(env) -> np.ndarray:
@@ -42,27 +43,28 @@ def test_check_env_and_spaces(env_id):
 
 
 @pytest.mark.parametrize("preset", PRESETS)
-def test_physics_and_reward_equal_v0_for_the_same_state_and_v0_action(preset):
-    """From the same state, v1's action steps exactly as v0 does with the v0 action it asks
-    for (bit for bit), and without feedforward v1's action is v0's."""
+def test_physics_and_reward_equal_quadruped_env_for_the_same_state_and_its_action(preset):
+    """From the same state, the tracking env's action steps exactly as QuadrupedEnv does with
+    the QuadrupedEnv action it asks for (bit for bit), and without feedforward its action is
+    QuadrupedEnv's."""
     rng = np.random.default_rng(1)
     for feedforward in (True, False):
-        v1 = QuadrupedV1Env(preset=preset, feedforward=feedforward)
-        v0 = QuadrupedEnv(preset=preset)
+        tracking = QuadrupedTrackingEnv(preset=preset, feedforward=feedforward)
+        quadruped = QuadrupedEnv(preset=preset)
         noise = np.concatenate([[0.0], rng.uniform(-0.01, 0.01, 5)])
-        options = {**v1.reference.options(7, noise), "phase_step": 7}
-        v1.reset(options=options)
-        v0.reset(options=options)
+        options = {**tracking.reference.options(7, noise), "phase_step": 7}
+        tracking.reset(options=options)
+        quadruped.reset(options=options)
         for _ in range(60):
             a = rng.uniform(-1, 1, 8).astype(np.float32)
-            expected = v1.v0_action(a)
+            expected = tracking.quadruped_action(a)
             if not feedforward:
                 np.testing.assert_array_equal(expected, a)
-            o1, r1, t1, _, i1 = v1.step(a)
-            o0, r0, t0, _, i0 = v0.step(expected)
-            np.testing.assert_array_equal(_state(v1), _state(v0))
+            o1, r1, t1, _, i1 = tracking.step(a)
+            o0, r0, t0, _, i0 = quadruped.step(expected)
+            np.testing.assert_array_equal(_state(tracking), _state(quadruped))
             assert (r1, t1) == (r0, t0)
-            # the observation is v0's but for the phase clock, plus the speed error
+            # the observation is QuadrupedEnv's but for the phase clock, plus the speed error
             keep = np.ones(32, bool)
             keep[PHASE_CLOCK] = False
             np.testing.assert_array_equal(o1[:32][keep], o0[keep])
@@ -72,15 +74,15 @@ def test_physics_and_reward_equal_v0_for_the_same_state_and_v0_action(preset):
 
 @pytest.mark.parametrize("preset", PRESETS)
 def test_zero_residual_is_the_optimums_open_loop_action(preset):
-    env = QuadrupedV1Env(preset=preset)
+    env = QuadrupedTrackingEnv(preset=preset)
     env.reset(seed=0)
     k0 = env._k0
     for n in range(3):
-        a = env.v0_action(np.zeros(8))
+        a = env.quadruped_action(np.zeros(8))
         np.testing.assert_array_equal(a, env.reference.actions[(k0 + n) % STEPS])
         env.step(np.zeros(8, np.float32))
     # NaN counts as no residual; out-of-range values as +-1
-    a = env.v0_action(np.array([np.nan] * 4 + [5.0] * 4))
+    a = env.quadruped_action(np.array([np.nan] * 4 + [5.0] * 4))
     ff = env.feedforward_action()
     np.testing.assert_array_equal(a[:4], ff[:4])
     np.testing.assert_array_equal(a[4:], np.clip(ff[4:] + env.offset_residual, -1, 1))
@@ -89,10 +91,11 @@ def test_zero_residual_is_the_optimums_open_loop_action(preset):
 
 
 def test_reward_cost_sums_to_the_shared_cost_of_transport():
-    """As v0: the episode's cost terms are the shared cost function of the recorded rollout."""
+    """As QuadrupedEnv's: the episode's cost terms are the shared cost function of the
+    recorded rollout."""
     from quadgym.cost import cost_of_transport
 
-    env = QuadrupedV1Env(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
+    env = QuadrupedTrackingEnv(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
     env.reset(seed=0)
     rewards = []
     for _ in range(STEPS):
@@ -113,7 +116,7 @@ def test_reward_cost_sums_to_the_shared_cost_of_transport():
 
 @pytest.mark.parametrize("preset", PRESETS)
 def test_reset_draws_reference_states_within_the_noise(preset):
-    env = QuadrupedV1Env(preset=preset, reset_noise_scale=0.02)
+    env = QuadrupedTrackingEnv(preset=preset, reset_noise_scale=0.02)
     ref = env.reference
     phases = set()
     for seed in range(40):
@@ -131,13 +134,13 @@ def test_reset_draws_reference_states_within_the_noise(preset):
         np.testing.assert_allclose(obs[PHASE_CLOCK], [np.sin(phase), np.cos(phase)])
         assert obs in env.observation_space
     assert len(phases) > 20  # uniform over the stride's 50 steps
-    env = QuadrupedV1Env(preset=preset, reset_phase="zero", reset_noise_scale=0.0)
+    env = QuadrupedTrackingEnv(preset=preset, reset_phase="zero", reset_noise_scale=0.0)
     env.reset(seed=5)
     np.testing.assert_allclose(env.trunk_state(), ref.trunk[0], rtol=0, atol=1e-12)
 
 
 def test_speed_error_is_the_last_strides_mean_speed():
-    env = QuadrupedV1Env(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
+    env = QuadrupedTrackingEnv(preset="labrador", reset_phase="zero", reset_noise_scale=0.0)
     obs, _ = env.reset(seed=0)
     d = env.condition.stride_length
     assert obs[-1] == pytest.approx(env.trunk_state()[3] / d - 1)
@@ -168,13 +171,13 @@ def test_deterministic_under_a_seed(env_id):
 
 def test_bad_arguments_raise():
     with pytest.raises(ValueError, match="fixed"):
-        QuadrupedV1Env(preset="labrador", speed=1.0)
+        QuadrupedTrackingEnv(preset="labrador", speed=1.0)
     with pytest.raises(ValueError, match="frame_skip"):
-        QuadrupedV1Env(preset="labrador", frame_skip=2)
+        QuadrupedTrackingEnv(preset="labrador", frame_skip=2)
     with pytest.raises(ValueError, match="reset_phase"):
-        QuadrupedV1Env(reset_phase="random")
+        QuadrupedTrackingEnv(reset_phase="random")
     with pytest.raises(ValueError, match="no reference stride"):
-        QuadrupedV1Env(preset="malinois")
+        QuadrupedTrackingEnv(preset="malinois")
 
 
 @pytest.mark.parametrize("preset", PRESETS)
@@ -200,7 +203,7 @@ OPTIMUM = {"dalmatian": 0.1904, "labrador": 0.4405}
 
 @pytest.mark.parametrize("preset", PRESETS)
 def test_the_shipped_agent_holds_the_speed_and_reproduces_its_rollout(preset):
-    """train/policies/<preset>-v1 (PPO): reloaded, its mean-action episode under a seed is
+    """train/policies/<preset>-tracking (PPO): reloaded, its mean-action episode under a seed is
     the same twice, runs all 20 strides within 5 % of the target speed, at a policy cost of
     transport within 1.5 times the optimum's J_tot (the optimality gap)."""
     pytest.importorskip("stable_baselines3")
@@ -208,7 +211,7 @@ def test_the_shipped_agent_holds_the_speed_and_reproduces_its_rollout(preset):
     from quadgym.train.policies import POLICIES
     from quadgym.train.ppo import load_policy
 
-    model, normalize, config = load_policy(POLICIES / f"{preset}-v1")
+    model, normalize, config = load_policy(POLICIES / f"{preset}-tracking")
     env = gym.make(config.env_id, **config.env_kwargs)
     first, trajectory = rollout(model, env, seed=3, normalize=normalize)
     again, repeated = rollout(model, env, seed=3, normalize=normalize)
@@ -222,13 +225,13 @@ def test_the_shipped_agent_holds_the_speed_and_reproduces_its_rollout(preset):
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_path):
     """A tiny ``python -m rl_zoo3.train`` run per algorithm from train/hyperparams/<algo>.yml
-    on the v1 env (skipped without rl_zoo3), read back and run as `quadgym baselines` does."""
+    on the tracking env (skipped without rl_zoo3), read back and run as `quadgym baselines` does."""
     import os
     import subprocess
     import sys
 
     pytest.importorskip("rl_zoo3")
-    env_id = "quadgym/Quadruped-Labrador-v1"
+    env_id = "quadgym/QuadrupedTracking-Labrador-v0"
     tiny = {
         "ppo": ["n_envs:1", "n_steps:64", "batch_size:32", "n_epochs:1"],
         "sac": ["learning_starts:32", "batch_size:32", "gradient_steps:1"],

@@ -1,4 +1,4 @@
-env_id: quadgym/Quadruped-Dalmatian-v1
+env_id: quadgym/QuadrupedTracking-Labrador-v0
 seed: 1
 total_timesteps: 1500000
 n_envs: 8
@@ -28,7 +28,7 @@ normalize:
 eval_freq: 50000
 n_eval_episodes: 2
 checkpoint_freq: 100000
-git_revision: 6f9c3556541532ed82cf8e570c72700db7311988+dirty
+git_revision: b2c2aa8debad74bc257187c1b78618a833561651+dirty
 versions:
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
