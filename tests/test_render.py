@@ -12,6 +12,8 @@ from quadgym.app.cli import main  # noqa: E402
 from quadgym.envs.quadruped_v0 import QuadrupedEnv  # noqa: E402
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
+#: A walk whose open-loop replay falls in its first stride and has no periodic orbit.
+WALK = Path(__file__).parent / "data" / "dalmatian_singlefoot.npz"
 
 
 def test_rgb_array_frames_show_the_moving_body():
@@ -61,6 +63,29 @@ def test_render_command_starts_on_the_periodic_orbit(tmp_path, capsys):
     assert main([*argv, "--periodic", "--out", str(out), "--no-progress"]) == 0
     printed = capsys.readouterr().out
     assert "periodic orbit: 1.950 l_B per stride; multiplier moduli 3.30, 3.30, 1.89" in printed
+
+
+def test_render_command_says_in_one_line_that_the_trunk_fell_and_keeps_the_frames(tmp_path, capsys):
+    out = tmp_path / "walk.gif"
+    argv = ["render", str(WALK), "--strides", "3", "--every", "10", "--width", "32"]
+    assert main([*argv, "--height", "32", "--out", str(out), "--no-progress"]) == 1
+    printed = capsys.readouterr()
+    # 44 steps: the start, every 10th step and the fall
+    expected = f"quadgym render: the trunk fell after 0.88 of 3 strides; {out} holds the 6 "
+    assert printed.err.splitlines() == [expected + "frames up to the fall"]
+    assert printed.out == ""
+    assert iio.imread(out).shape[0] == 6
+
+
+def test_render_command_without_a_periodic_orbit_says_so_in_one_line_and_writes_nothing(
+    tmp_path, capsys
+):
+    out = tmp_path / "walk.gif"
+    assert main(["render", str(WALK), "--periodic", "--out", str(out), "--no-progress"]) == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("quadgym render: --periodic: no periodic orbit found: max |residual|")
+    assert line.endswith("; nothing written")
+    assert not out.exists()
 
 
 @pytest.mark.parametrize(

@@ -4,6 +4,7 @@ plots a results store against the paper, ``quadgym render`` films a stored strid
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from quadgym.app import arguments
@@ -196,7 +197,10 @@ def _render_parser(sub) -> None:
             "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
             "after a few strides: the video shows that too; --periodic starts on the env's "
             "own periodic orbit of the replay instead (quadgym.envs.periodic), where it holds "
-            "until its instability has grown from round-off."
+            "until its instability has grown from round-off. A rollout that falls ends there: "
+            "the video holds what was rendered up to the fall, and the command says so on "
+            "stderr and exits with status 1; so does --periodic when it finds no periodic "
+            "orbit (nothing is written then)."
         ),
     )
     p.add_argument("solution", type=Path, help="a solution .npz from a results store")
@@ -242,17 +246,29 @@ def _render(args) -> int:
     loop = OpenLoop(env, stride)
     start = loop.reset_options()
     if args.periodic:
-        from quadgym.envs.periodic import periodic_orbit
+        from quadgym.envs.periodic import NoPeriodicOrbit, periodic_orbit
 
-        orbit = periodic_orbit(loop)
+        try:
+            orbit = periodic_orbit(loop)
+        except NoPeriodicOrbit as err:
+            print(f"quadgym render: --periodic: {err}; nothing written", file=sys.stderr)
+            return 1
         moduli = ", ".join(f"{m:.2f}" for m in orbit.moduli)
         print(f"periodic orbit: {orbit.distance:.3f} l_B per stride; multiplier moduli {moduli}")
         start = orbit.options
     steps = round(args.strides / env.dt_normalised)
-    frames = record_rollout(
+    recorded = record_rollout(
         env, loop.action, steps, args.out, args.every, start, not args.no_progress
     )
-    print(f"{args.out}: {frames} frames, {env.trajectory().time[-1]:.2f} strides simulated")
+    simulated = env.trajectory().time[-1]  # [T]
+    if recorded.terminated:
+        print(
+            f"quadgym render: the trunk fell after {simulated:.2f} of {args.strides:g} strides; "
+            f"{args.out} holds the {recorded.frames} frames up to the fall",
+            file=sys.stderr,
+        )
+        return 1
+    print(f"{args.out}: {recorded.frames} frames, {simulated:.2f} strides simulated")
     return 0
 
 

@@ -26,7 +26,7 @@ from scipy.optimize import least_squares
 
 from quadgym.envs.open_loop import OpenLoop
 
-__all__ = ["PeriodicOrbit", "periodic_orbit"]
+__all__ = ["NoPeriodicOrbit", "PeriodicOrbit", "periodic_orbit"]
 
 
 @dataclass(frozen=True)
@@ -70,8 +70,8 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
         The :class:`PeriodicOrbit`.
 
     Raises:
-        RuntimeError: if the solver ends with a residual above ``tolerance`` (e.g. the stride
-            falls from every start state it tries).
+        NoPeriodicOrbit: (a ``RuntimeError``) if the solver ends with a residual above
+            ``tolerance`` (e.g. the stride falls from every start state it tries).
     """
     env, initial = replay.env, replay.reset_options()
     planted = initial["contact"]
@@ -98,7 +98,7 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
     found = least_squares(residual, z0, diff_step=step, xtol=1e-15, ftol=1e-15, gtol=1e-15)
     worst = float(np.abs(found.fun).max())
     if not worst <= tolerance:
-        raise RuntimeError(
+        raise NoPeriodicOrbit(
             f"no periodic orbit found: max |residual| {worst:.2e} > tolerance {tolerance:.0e}"
         )
     z = found.x
@@ -111,6 +111,10 @@ def periodic_orbit(replay: OpenLoop, tolerance: float = 1e-10, step: float = 1e-
     multipliers = np.linalg.eigvals(jacobian)
     multipliers = multipliers[np.argsort(-np.abs(multipliers))]
     return PeriodicOrbit(options(z), worst, stride_map(z)[1], multipliers)
+
+
+class NoPeriodicOrbit(RuntimeError):
+    """:func:`periodic_orbit` found no start state that one stride maps onto itself."""
 
 
 class _Fell(Exception):

@@ -3,15 +3,32 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-__all__ = ["record_rollout"]
+__all__ = ["RecordedRollout", "record_rollout"]
 
 #: File suffixes :func:`record_rollout` writes.
 FORMATS = (".gif", ".mp4")
+
+
+@dataclass(frozen=True)
+class RecordedRollout:
+    """What :func:`record_rollout` ran and wrote.
+
+    Attributes:
+        frames: frames written.
+        steps: env steps run.
+        terminated: whether the episode terminated (the trunk fell), which ends the rollout;
+            the video then ends at the terminal state.
+    """
+
+    frames: int
+    steps: int
+    terminated: bool
 
 
 def record_rollout(
@@ -36,7 +53,8 @@ def record_rollout(
         progress: show a progress bar.
 
     Returns:
-        The number of frames written.
+        The frames written, the steps run and whether the episode terminated
+        (:class:`RecordedRollout`); a rollout that terminates is written up to its end.
     """
     import imageio.v3 as iio
 
@@ -49,16 +67,18 @@ def record_rollout(
         raise ValueError(f"steps and every must be >= 1, got steps={steps}, every={every}")
     env.reset(options=reset_options)
     frames = [env.render()]
-    for k in tqdm(range(steps), desc="render", unit="step", disable=not progress):
-        _, _, terminated, _, _ = env.step(action(k))
-        if (k + 1) % every == 0 or terminated:
-            frames.append(env.render())
-        if terminated:
-            break
+    run, terminated = 0, False
+    with tqdm(total=steps, desc="render", unit="step", disable=not progress) as bar:
+        while run < steps and not terminated:
+            _, _, terminated, _, _ = env.step(action(run))
+            run += 1
+            bar.update()
+            if run % every == 0 or terminated:
+                frames.append(env.render())
     fps = 1.0 / (every * env.dt)
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.suffix == ".gif":
         iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
     else:
         iio.imwrite(path, np.stack(frames), fps=fps)  # ffmpeg via imageio-ffmpeg
-    return len(frames)
+    return RecordedRollout(len(frames), run, bool(terminated))
