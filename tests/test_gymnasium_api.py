@@ -1,7 +1,10 @@
-"""Gymnasium's conventions on every registered quadgym id: ``check_env`` with its render check,
-actions of the wrong shape, env specs that re-create the env, and the declared render fps."""
+"""Gymnasium's conventions on every registered quadgym id: each id the only version of its
+name (made without a DeprecationWarning), ``check_env`` with its render check, actions of the
+wrong shape, env specs that re-create the env, and the declared render fps."""
 
 import re
+import subprocess
+import sys
 import warnings
 
 import numpy as np
@@ -10,10 +13,11 @@ import pytest
 gym = pytest.importorskip("gymnasium")
 pytest.importorskip("mujoco")
 
+from gymnasium.envs.registration import parse_env_id  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker, TimeLimit  # noqa: E402
 
-from quadgym.envs import ENV_IDS  # noqa: E402
+from quadgym import ENV_IDS  # noqa: E402
 from quadgym.envs.mjcf import GRAVITY  # noqa: E402
 from quadgym.envs.symmetric import SymmetricGait  # noqa: E402
 
@@ -40,6 +44,30 @@ def _first_steps(env: gym.Env, steps: int = 3) -> list[np.ndarray]:
     for _ in range(steps):
         out.append(env.step(np.full(env.action_space.shape, 0.1, np.float32))[0])
     return out
+
+
+def test_every_id_is_made_without_a_deprecation_warning():
+    """Gymnasium warns (a DeprecationWarning) when it makes an id of which a higher version is
+    registered; in a fresh process, so that no other test's import or filter intervenes."""
+    code = "import gymnasium as gym, quadgym; [gym.make(i).close() for i in quadgym.ENV_IDS]"
+    run = subprocess.run(
+        [sys.executable, "-W", "error::DeprecationWarning", "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_each_id_is_the_only_version_of_its_name(env_id):
+    namespace, name, version = parse_env_id(env_id)
+    versions = [
+        spec.version
+        for spec in gym.registry.values()
+        if (spec.namespace, spec.name) == (namespace, name)
+    ]
+    assert versions == [version]
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -267,3 +267,37 @@ def test_the_zoo_trains_each_algorithm_from_its_hyperparameter_file(algo, tmp_pa
     from quadgym.train.curves import learning_curves
 
     assert len(learning_curves([agent.folder]).axes) == 1  # strides only: no empty axes
+
+
+def test_a_policy_folder_of_a_renamed_id_loads_as_its_task_with_a_one_line_notice(tmp_path, capsys):
+    """A policy trained when the task was registered as quadgym/Quadruped-Labrador-v1 still
+    loads: its config's id is read as the task's, with a notice, not a DeprecationWarning."""
+    import shutil
+    import warnings
+
+    pytest.importorskip("stable_baselines3")
+    from quadgym.envs import RENAMED_IDS
+    from quadgym.train.baselines import Agent
+    from quadgym.train.policies import POLICIES
+
+    assert RENAMED_IDS == {
+        f"quadgym/Quadruped-{p.capitalize()}-v1": f"quadgym/QuadrupedTracking-{p.capitalize()}-v0"
+        for p in PRESETS
+    }
+    folder = tmp_path / "labrador"
+    shutil.copytree(POLICIES / "labrador-tracking", folder)
+    config = folder / "config.yml"
+    config.write_text(config.read_text().replace(IDS[-1], "quadgym/Quadruped-Labrador-v1"))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        agent = Agent.read(folder)
+        model, normalize = agent.load()
+        assert Agent.read(folder) == agent
+    assert agent.env_id == IDS[-1] == "quadgym/QuadrupedTracking-Labrador-v0"
+    assert normalize is not None and model.observation_space.shape == (33,)
+    assert not [w for w in caught if "quadgym" in str(w.message)]
+    (notice,) = capsys.readouterr().err.splitlines()  # once, though read twice
+    assert notice == (
+        f"quadgym: {config} names quadgym/Quadruped-Labrador-v1, registered as {IDS[-1]}: "
+        f"read as {IDS[-1]} (write {IDS[-1]} there to keep this quiet)"
+    )

@@ -221,7 +221,8 @@ def evaluate_agent(
     if optimum is None:
         reference = getattr(env.unwrapped, "reference", None)
         optimum = reference.cost_of_transport if reference is not None else math.nan
-    full = round(env.spec.max_episode_steps * env.unwrapped.dt_normalised)  # strides
+    # strides of a full episode (dt_normalised: the strides one step lasts, in every family)
+    full = round(env.spec.max_episode_steps * env.unwrapped.dt_normalised)
     rows = []
     for seed in range(episodes):
         r, _ = rollout(model, env, seed, normalize=normalize)

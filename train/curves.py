@@ -23,8 +23,9 @@ CURVES = (
 
 def read_evaluations(folder: str | Path) -> dict[str, list[float]]:
     """``timesteps`` and the :data:`CURVES` columns of ``folder/evaluations.csv`` as floats;
-    for an RL Zoo run folder, from its ``evaluations.npz``: strides survived (the mean
-    evaluation episode length in strides), the other columns NaN.
+    for an RL Zoo run folder of any quadgym env, from its ``evaluations.npz``: strides survived
+    (the mean evaluation episode length in env steps times the env's ``dt_normalised``, the
+    strides one step lasts), the other columns NaN.
 
     Raises:
         ValueError: if the folder has neither or they hold no evaluation.
@@ -56,6 +57,7 @@ def _read_zoo_evaluations(folder: Path) -> dict[str, list[float]]:
         raise ValueError(f"{folder / 'evaluations.npz'} holds no evaluation")
     agent = Agent.read(folder)
     env = gym.make(agent.env_id, **agent.env_kwargs)
+    # an env step's duration in strides, in every family (1 for the footfall-pattern envs)
     strides = data["ep_lengths"].mean(axis=1) * env.unwrapped.dt_normalised
     env.close()
     nan = [float("nan")] * len(strides)
