@@ -60,6 +60,15 @@ def test_the_shipped_agent_holds_the_speed_at_the_gap_of_its_reference():
     assert not strict["holds_speed"]
 
 
+def test_an_agent_of_a_footfall_env_is_evaluated_in_strides():
+    """The footfall envs step once per stride: a full episode is their 20 steps."""
+    agent = Agent.read(POLICIES / "dalmatian")
+    assert agent.env_id == "quadgym/Footfall-Dalmatian-v0"
+    (row,) = evaluate_agent(agent, episodes=1)
+    assert row["strides"] == 20 and not row["fell"] and row["holds_speed"]
+    assert math.isnan(row["optimum"])  # the env replays no reference stride
+
+
 def test_bad_arguments_and_folders_are_named(tmp_path):
     agent = Agent.read(POLICIES / "labrador-tracking")
     with pytest.raises(ValueError, match="episodes"):
