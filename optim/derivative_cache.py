@@ -6,9 +6,9 @@ the others are derived here (``_derive``) rather than by ``nlpsol`` itself, for 
 symmetry constraint (Eq 16, an integral over the stride) is a dense row of the constraint
 Jacobian, and with it in the same Jacobian CasADi's colouring needs about one directional
 derivative per variable, so ``nlpsol``'s derivation grows with the square of the mesh size
-(87 s for 96 intervals). Differentiating the dense rows (by reverse sweeps) apart from the sparse
-ones (by coloured forward sweeps) gives the same functions (the dense rows' Jacobian entries to
-rounding) in time linear in the mesh size.
+(over a minute for a polishing mesh; docs/benchmarks.md). Differentiating the dense rows (by
+reverse sweeps) apart from the sparse ones (by coloured forward sweeps) gives the same
+functions (the dense rows' Jacobian entries to rounding) in time linear in the mesh size.
 
 The derived expressions repeat themselves (a coloured sweep recomputes what another computed):
 CasADi's common subexpression elimination (``cse``) takes a quarter to a third of the
@@ -43,8 +43,8 @@ import numpy as np
 __all__ = ["DERIVATION", "cache_folder", "derivative_functions"]
 
 DERIVATION = 4
-"""Version of ``_derive``, part of every entry's key (1: ``nlpsol``'s own derivation; 2: without
-the choice of ``merge``; 3: with the Hessian of the Lagrangian)."""
+"""Version of ``_derive``, part of every entry's key: an entry written by another derivation is
+never read."""
 
 
 def cache_folder() -> Path | None:

@@ -29,7 +29,19 @@ def discretisation_errors(
     parameters: np.ndarray,
     test_points: int | None = None,
 ) -> np.ndarray:
-    """(N,) relative discretisation error estimate of each mesh interval."""
+    """Relative discretisation error e_k of each mesh interval (the module docstring's formula).
+
+    Args:
+        stride: the collocated stride to judge.
+        structure: the NLP structure it was solved in (its dynamics are Eq 6 of that NLP).
+        parameters: the NLP parameter vector of its condition (morphology, speed, stride, cost
+            coefficients, then the N mesh widths).
+        test_points: test points per interval (default: the degree + 1, Gauss-Legendre).
+
+    Returns:
+        (N,) the largest error of any state at any test point of each interval, each state
+        scaled by 1 + its largest magnitude over the stride (dimensionless).
+    """
     transcription = build_nlp(structure)
     d = stride.degree
     m_test = test_points or d + 1
@@ -70,6 +82,16 @@ def equidistribute(
     The error density of interval k is taken as (e_k)^(1/(order+1)) / h_k (the error of a
     method of this order scales as h^(order+1)); it is floored at ``floor`` times its mean so
     that smooth stretches keep some resolution, and its cumulative integral is split evenly.
+
+    Args:
+        widths: (N,) current mesh widths [T], summing to 1.
+        errors: (N,) discretisation error of each interval (:func:`discretisation_errors`).
+        order: order of the collocation method (its degree for Radau collocation).
+        n_new: number of intervals of the new mesh, >= 1.
+        floor: least error density, as a fraction of its mean, in [0, 1].
+
+    Returns:
+        (n_new,) new mesh widths [T], summing to 1.
     """
     widths = np.asarray(widths, dtype=float)
     density = np.maximum(np.asarray(errors, dtype=float), 1e-16) ** (1.0 / (order + 1)) / widths

@@ -103,9 +103,17 @@ def _cross(a, b):
 def dynamics(state, force_rate, footfalls, par: ModelParameters):
     """d/dt' of the 16 states: Eq 6, the force rates and the Eq 8 integrands.
 
-    Returns a (16, 1) expression: trunk velocities, accelerations
-    x'dd = T_hat^2 (-y_hat + sum F'_k), theta dd = T_hat^2 sum (r'_i x F'_k) / I', the force
-    rates, and the leading-contact forces (derivatives of their integrals).
+    Args:
+        state: (16, 1) trunk x', y' [l_B], theta [rad], their rates [l_B / T, rad / T], the
+            seven contact forces F' [m g] and the three leading-force integrals [m g T].
+        force_rate: (7, 1) F'dot of the seven contacts [m g / T].
+        footfalls: (4, 1) trailing footfall positions f_LH, f_RHT, f_LFT, f_RFT [l_B].
+        par: the model's inputs (m'_F, l'_Hmax, l'_Fmax, T_hat, D').
+
+    Returns:
+        A (16, 1) expression: trunk velocities, accelerations
+        x'dd = T_hat^2 (-y_hat + sum F'_k), theta dd = T_hat^2 sum (r'_i x F'_k) / I', the
+        force rates, and the leading-contact forces (derivatives of their integrals).
     """
     forces = state[N_TRUNK : N_TRUNK + N_FORCES]
     legs, lengths, _, r_list = _legs(state, footfalls, par)
@@ -125,7 +133,12 @@ def dynamics(state, force_rate, footfalls, par: ModelParameters):
 def path_terms(state, footfalls, par: ModelParameters) -> dict[str, ca.SX]:
     """Quantities the path constraints bound, each before relaxation.
 
-    Keys (arrays over the seven forces unless stated):
+    Args:
+        state, footfalls, par: as for :func:`dynamics`.
+
+    Returns a dict of expressions with these keys (arrays over the seven forces unless stated):
+
+    Keys:
         power: F' l'dot [m g l_B / T], the operand of Eq 20.
         reach: (l'_max - l') F' >= 0, Eq 7 (relaxed by s_a in Eq 22).
         order: F'_T int_0^t' F'_L <= 0 for the three limb pairs, Eq 8 (relaxed by s_b, Eq 23).

@@ -9,12 +9,13 @@
   ``qdldl`` package, with a static regularisation of 1e-9 and one step of iterative refinement
   per solve (``optim/_qdldl_pardiso.c``). IPOPT reaches it as a PARDISO library
   (``linear_solver pardiso``, ``pardisolib``): :func:`ipopt_options` makes that translation.
-  It takes half of MUMPS's time per iteration on the stride NLP; without pivoting it can meet
-  pivots too small for an accurate solve where MUMPS would pivot, so its iterates, and some
-  guesses' outcomes, differ from MUMPS's, and a continuation stage that fails with it is solved
-  again with MUMPS (:func:`quadgym.optim.solve.solve_stride`). Over 200 seeded guesses at each
-  of two presets the two end valid as often within 2.5 points and polish to the same optima
-  within 0.05 % (the README's "Linear solvers" gives them side by side).
+  Without pivoting it can meet pivots too small for an accurate solve where MUMPS would pivot,
+  so its iterates, and some guesses' outcomes, differ from MUMPS's, and a continuation stage
+  that fails with it is solved again with MUMPS (:func:`quadgym.optim.solve.solve_stride`).
+
+QDLDL is the default for its speed: about half of MUMPS's time per IPOPT iteration on the
+stride NLP, with valid fractions and polished optima as MUMPS's (the figures are in the
+documentation, docs/benchmarks.md, "Design choices and the figures behind them").
 """
 
 from __future__ import annotations
@@ -57,8 +58,9 @@ def check_linear_solver(name: str, parameter: str = "linear_solver") -> None:
 
 
 def naming_options(name: str) -> tuple[tuple[str, str], ...]:
-    """The IPOPT options that choose linear solver ``name``: none for MUMPS, IPOPT's own (so
-    that MUMPS's settings equal those of runs made before the choice existed)."""
+    """The IPOPT options that choose linear solver ``name``: none for MUMPS, IPOPT's own
+    default, so that the settings of a MUMPS solve equal those of a store whose settings name
+    no linear solver."""
     return () if name == "mumps" else (("linear_solver", name),)
 
 

@@ -81,7 +81,21 @@ def carry(
 ) -> Multipliers:
     """``multipliers`` of the optimum ``source`` carried onto ``target``'s mesh (see the module
     docstring). Both structures must impose the same constraints (:func:`same_form`); only the
-    mesh may differ."""
+    mesh may differ.
+
+    Args:
+        multipliers: IPOPT's multipliers at ``source``, in the layout of ``source_structure``.
+        source, source_structure: the optimum's collocated stride and its NLP structure.
+        target, target_structure: the stride on the new mesh (its times place the carried
+            densities) and the NLP structure of that mesh.
+
+    Returns:
+        The multipliers in the layout of ``target_structure``, to start IPOPT from.
+
+    Raises:
+        ValueError: if the two structures differ in anything but their mesh, or if
+            ``multipliers`` do not fit ``source_structure``.
+    """
     for name in _FORM:
         if getattr(source_structure, name) != getattr(target_structure, name):
             raise ValueError(

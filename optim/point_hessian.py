@@ -13,8 +13,8 @@ Hessian; only the footfall positions f, shared by every point, sum over points.
 One per-point function of about 3,300 operations (its common subexpressions merged) serves
 every mesh, compiled once per machine (:mod:`quadgym.optim.compiled`); the whole-stride
 expression that CasADi derives (77,000 operations at 8 intervals, 251,000 at 24) could only be
-interpreted. Measured at 8 intervals: 0.08 ms per Hessian against 0.55 ms (this module's figures
-are in the README, "How the optimiser works").
+interpreted, several times more slowly per evaluation (the figures are in the documentation,
+docs/benchmarks.md, "Design choices and the figures behind them").
 """
 
 from __future__ import annotations

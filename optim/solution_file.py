@@ -109,13 +109,21 @@ def save_solution(
 
 
 def read_metadata(path: Path) -> dict:
-    """The JSON metadata of a solution file."""
+    """The JSON metadata of the solution file at ``path`` (the ``metadata`` array, parsed):
+    morphology, condition, c'_1, cost parts, validity figures, gait summary, solver reports.
+
+    Raises:
+        FileNotFoundError: if there is no file at ``path``.
+        KeyError: if the file holds no ``metadata`` (not a solution file).
+    """
     with np.load(path) as data:
         return json.loads(str(data["metadata"]))
 
 
 def load_trajectory(path: Path) -> Trajectory:
-    """The dense trajectory stored in a solution file.
+    """The dense trajectory stored in the solution file at ``path``: one stride, time [T] from
+    0 to 1, trunk states, axial force [m g], its rate and the foot of each limb [l_B], with the
+    morphology and condition of its metadata.
 
     Raises:
         ValueError: if the file holds none (a stride that loads a limb through both its
@@ -140,7 +148,9 @@ def load_trajectory(path: Path) -> Trajectory:
 
 
 def load_stride(path: Path) -> CollocatedStride:
-    """The collocated stride stored in a solution file (to re-solve or refine it)."""
+    """The collocated stride stored in the solution file at ``path``: mesh widths [T],
+    degree, states, controls and footfalls, as the NLP holds them (to re-solve or refine it;
+    it exists also where :func:`load_trajectory` raises)."""
     with np.load(path) as data:
         return CollocatedStride(
             widths=data["mesh_widths"],
@@ -152,7 +162,9 @@ def load_stride(path: Path) -> CollocatedStride:
 
 
 def load_multipliers(path: Path) -> Multipliers | None:
-    """The optimum's multipliers stored in a solution file; ``None`` where it holds none."""
+    """IPOPT's multipliers at the optimum stored in the solution file at ``path`` (of the
+    bounds and of the constraints, in the layout of the NLP of its mesh); ``None`` where the
+    file holds none."""
     with np.load(path) as data:
         if "bound_multipliers" not in data:
             return None

@@ -72,6 +72,17 @@ def limb_forces(
     Each limb's force is the sum of its contacts' forces, which is the force of the one that
     is loaded; its foot is the foothold of the contact carrying the larger force.
 
+    Args:
+        contact_forces: (7, n) axial forces of the seven contacts [m g], in the NLP's order
+            (LH, RHT, RHL, LFT, LFL, RFT, RFL).
+        footfalls: (4,) trailing footfall positions f_LH, f_RHT, f_LFT, f_RFT [l_B].
+        stride_length: D' [l_B]; a leading foothold lies at f_T + D'.
+        tolerance: largest force carried by both contacts of a limb at once [m g].
+
+    Returns:
+        ``(force, foot)``: (n, 4) axial force [m g] and fore-aft foot position [l_B] of LH, RH,
+        LF, RF.
+
     Raises:
         ContactOverlapError: if a limb carries more than ``tolerance`` [m g] on both contacts
             at once (:func:`contact_overlap`); such a stride has no one-foot-per-limb form.
@@ -131,6 +142,16 @@ def to_trajectory(
 ) -> Trajectory:
     """Sample ``stride`` densely (``per_interval`` points per mesh interval) as a Trajectory.
 
+    Args:
+        stride: the collocated stride (states, controls, footfalls on its mesh).
+        morphology, condition: the problem it solves; D' places the leading footholds.
+        per_interval: samples per mesh interval, >= 1.
+        tolerance: largest force carried by both contacts of a limb at once [m g].
+
+    Returns:
+        One stride, time [T] from 0 to 1, each limb's force [m g] that of its loaded contact,
+        its rate [m g / T] and its foot that contact's foothold [l_B].
+
     Raises:
         ContactOverlapError: if a limb is loaded through both its contacts at once.
     """
@@ -149,7 +170,17 @@ def contact_trajectories(
 ) -> tuple[Trajectory, Trajectory]:
     """The stride as two trajectories with one contact per limb each: the trailing contacts
     (the reference limb's one contact included) at f_T, and the leading contacts at f_T + D'
-    (the reference limb unloaded). Together they carry all seven contact forces."""
+    (the reference limb unloaded). Together they carry all seven contact forces.
+
+    Args:
+        stride: the collocated stride.
+        morphology, condition: the problem it solves.
+        per_interval: samples per mesh interval, >= 1.
+
+    Returns:
+        ``(trailing, leading)``, two trajectories on the same dense times [T]; unlike
+        :func:`to_trajectory` this never raises, whether or not the contacts overlap.
+    """
     t, trunk, contact, rates = sample_contacts(stride, per_interval)
     feet = np.asarray(stride.footfalls, dtype=float)
     parts = []

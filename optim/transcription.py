@@ -107,10 +107,10 @@ N_PARAMETERS = len(StrideParameters._fields)
 FORMULATION = 2
 
 #: Meshes (intervals) up to which the derivative functions have their common subexpressions
-#: merged: the same iterates, 5-6 % less time per IPOPT iteration (Dalmatian and Labrador, 8
-#: seeded guesses each on the default stages), for a one-off cost per machine and structure
-#: that grows faster than the mesh (measured in ``derivative_cache``): paid where a structure
-#: is solved for every guess, not for a polishing mesh.
+#: merged: the same iterates in less time per IPOPT iteration, for a one-off cost per machine
+#: and structure that grows faster than the mesh (``derivative_cache``), so paid where a
+#: structure is solved for every guess, not for a polishing mesh (docs/benchmarks.md, "Design
+#: choices and the figures behind them").
 MERGED_UP_TO = 32
 
 
@@ -222,9 +222,9 @@ class Transcription:
         CasADi loads its OpenBLAS (MUMPS's BLAS) with the first IPOPT solver of a process; it
         is told to use one thread (``OPENBLAS_NUM_THREADS=1`` unless set), so that a solve
         repeats bit for bit in any process: a multistart's forked worker, a Ray worker or a
-        single solve (measured: with two BLAS threads a Malinois guess took 228 iterations in
-        its first stage against 209, and reached its optimum to other last digits). A process
-        that made an IPOPT solver before importing quadgym keeps the BLAS threads it had.
+        single solve (with two BLAS threads a guess takes other iterates: docs/benchmarks.md).
+        A process that made an IPOPT solver before importing quadgym keeps the BLAS threads it
+        had.
         """
         key = tuple(sorted(ipopt_options.items()))
         if key not in self._solvers:

@@ -80,7 +80,12 @@ def linear_force_rate(dt, force_start, force_end) -> float:
     """Integral of sum_limbs (dF'/dt')^2 for forces linear on each interval (Eq 18 without c'_1).
 
     Exact for the piecewise-linear interpolant of the samples: (F'_end - F'_start)^2 / dt per
-    interval and limb [(m g)^2 / T]. Arguments as :func:`trapezoid_abs`, with forces [m g].
+    interval and limb [(m g)^2 / T].
+
+    Args:
+        dt: interval durations [T], shape (k,) or a scalar for one interval.
+        force_start, force_end: (k, 4) or (4,) axial forces at each interval's start and end
+            [m g].
     """
     return float(np.sum((np.subtract(force_end, force_start) ** 2).T / dt))
 

@@ -45,6 +45,18 @@ def integrate_trunk(trajectory: Trajectory, rtol: float = 1e-9, atol: float = 1e
 
     Forces and foot positions are interpolated between samples (forces linearly, feet by the
     previous sample, as a foot moves only in swing, when its force is zero).
+
+    Args:
+        trajectory: the motion whose forces and feet drive the trunk; its first trunk state is
+            the start.
+        rtol, atol: SciPy's relative and absolute tolerances (normalised units).
+
+    Returns:
+        (n, 6) x', y', theta, x'dot, y'dot, theta dot at the trajectory's sample times
+        [l_B, rad, l_B / T, rad / T].
+
+    Raises:
+        RuntimeError: if the integration fails.
     """
     m, c = trajectory.morphology, trajectory.condition
     t = trajectory.time
