@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import TypeVar
 
-from quadgym.optim.multistart import pool_map
+from quadgym.optim.multistart import mapped_by, pool_map
 
 __all__ = ["BACKENDS", "Backend", "Mapper"]
 
@@ -87,6 +87,17 @@ class Backend:
             yield lambda function, tasks, on_result=None: _ray_map(
                 ray, remote, function, tasks, on_result
             )
+
+    @contextlib.contextmanager
+    def session(self) -> Iterator[None]:
+        """Run every :func:`~quadgym.optim.multistart.pool_map` inside this context on this
+        backend: for commands that solve in many batches (``quadgym compare --speeds``,
+        ``quadgym loop``). The local backend leaves each batch to its own worker processes."""
+        if self.name == "local":
+            yield
+            return
+        with self.open() as run, mapped_by(run):
+            yield
 
 
 def _call(function: Callable[[T], dict], task: T) -> dict:

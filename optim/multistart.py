@@ -12,6 +12,8 @@ store, so every guess is solved exactly once.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import ctypes
 import multiprocessing as mp
 import os
@@ -32,10 +34,33 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.summary import summarise
 from quadgym.optim.transcription import FORMULATION, prebuild
 
-__all__ = ["multistart", "pool_map", "run_description", "solve_guesses", "write_summary"]
+__all__ = [
+    "mapped_by",
+    "multistart",
+    "pool_map",
+    "run_description",
+    "solve_guesses",
+    "write_summary",
+]
 
 T = TypeVar("T")
 R = TypeVar("R")
+
+
+#: The mapper that :func:`pool_map` hands its tasks to while :func:`mapped_by` is in force.
+_MAPPER: contextvars.ContextVar[Callable | None] = contextvars.ContextVar("mapper", default=None)
+
+
+@contextlib.contextmanager
+def mapped_by(mapper: Callable):
+    """Within this context every :func:`pool_map` calls ``mapper(function, tasks, on_result)``
+    instead of running its own worker processes (e.g. the Ray backend's map:
+    :meth:`quadgym.optim.backends.Backend.session`)."""
+    token = _MAPPER.set(mapper)
+    try:
+        yield
+    finally:
+        _MAPPER.reset(token)
 
 
 def _die_with_parent() -> None:
@@ -60,9 +85,13 @@ def pool_map(
     2-4 s building the four stage NLPs before its first solve). Workers die with their parent
     and use one BLAS thread each (they already fill the cores; MUMPS inside IPOPT would
     otherwise start a thread per core in every worker). ``on_result`` sees each result as it
-    completes.
+    completes. Within :func:`mapped_by` the tasks go to its mapper instead.
     """
     handle = on_result or (lambda result: None)
+    mapper = _MAPPER.get()
+    if mapper is not None:
+        mapper(function, tasks, handle)
+        return
     if jobs == 1 or len(tasks) <= 1:
         for task in tasks:
             handle(function(task))

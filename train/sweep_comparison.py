@@ -93,8 +93,8 @@ class SweepComparisonSpec:
         warm: solves K of every method per speed, >= 1 (at most N).
         policy: trained policy folders proposing together
             (:func:`~quadgym.train.compare.proposer_warm_starts`), most often one; empty:
-            :func:`quadgym.train.policies.default_policy` of the sweep's morphology (the
-            preset's shipped policy, else the general proposer).
+            :func:`quadgym.train.policies.default_policy` at each speed (the preset's shipped
+            policy where it was trained at that speed, else the general proposer).
         reference: a ``quadgym sweep`` folder to read random solves from; None: none.
     """
 
@@ -192,18 +192,21 @@ def _random(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
     speed.seeds |= {"random": seeds, "random_k": range(spec.warm)}
 
 
-def _policy_folders(spec: SweepComparisonSpec) -> tuple[Path, ...]:
+def _policy_folders(spec: SweepComparisonSpec, point) -> tuple[Path, ...]:
+    """The policies given, else the shipped one that applies at ``point``: the preset's where
+    it was trained at the point's condition, otherwise the general proposer
+    (:func:`quadgym.train.policies.default_policy`)."""
     from quadgym.train.policies import default_policy
 
     if spec.policy:
         return tuple(p.resolve() for p in spec.policy)
-    return (default_policy(spec.points[0].morphology),)
+    return (default_policy(point.morphology, point.condition),)
 
 
 def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None:
     job = speed.jobs["policy"]
     try:
-        folders = _policy_folders(spec)
+        folders = _policy_folders(spec, speed.point)
     except ValueError as err:
         speed.unavailable["policy"] = str(err)
         return

@@ -134,6 +134,30 @@ def portfolio_arguments(p) -> None:
     p.add_argument("--proposals", type=int, default=PROPOSALS, help="proposer warm starts solved")
 
 
+def backend_arguments(p) -> None:
+    """Where the solves run: ``--backend`` and ``--address`` (sweep, compare --speeds, loop)."""
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
+        "--address, else a local Ray instance with --jobs CPUs)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
+        "filesystem shared by every node",
+    )
+
+
+def backend(args):
+    """The :class:`~quadgym.optim.backends.Backend` of ``--backend``, ``--jobs``, ``--address``."""
+    from quadgym.optim.backends import Backend
+
+    return Backend(args.backend, args.jobs, args.address)
+
+
 def methods(args) -> tuple[str, ...]:
     """The ``--methods`` list, checked against the portfolio's methods."""
     from quadgym.train.portfolio import METHODS

@@ -108,19 +108,14 @@ def _sweep_parser(sub) -> None:
     )
     arguments.morphology_arguments(p)
     arguments.multistart_arguments(p)
+    arguments.portfolio_arguments(p)
     p.add_argument(
-        "--backend",
-        choices=("local", "ray"),
-        default="local",
-        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
-        "--address, else a local Ray instance with --jobs CPUs)",
+        "--no-neighbours",
+        action="store_true",
+        help="do not solve each speed again from its neighbouring speeds' optima (nor re-search "
+        "kinks)",
     )
-    p.add_argument(
-        "--address",
-        default=None,
-        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
-        "filesystem shared by every node",
-    )
+    arguments.backend_arguments(p)
     arguments.output_arguments(
         p, "runs/sweep", "sweep folder: sweep.json, sweep_summary.csv, conditions/"
     )
@@ -130,6 +125,7 @@ def _sweep_parser(sub) -> None:
 def _sweep(args) -> int:
     arguments.check_solve_arguments(args)
     from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+    from quadgym.train.portfolio import portfolio_warm_starts
 
     if args.address is not None and args.backend != "ray":
         raise ValueError("--address needs --backend ray")
@@ -142,12 +138,26 @@ def _sweep(args) -> int:
         first_seed=args.seed,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
+        neighbours=not args.no_neighbours,
         **arguments.solver_options(args),
     )
+    methods = arguments.methods(args)
     print(
-        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses on the {args.backend} "
-        f"backend into {args.out}"
+        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses and the warm starts of "
+        f"{', '.join(m for m in methods if m != 'random') or 'no other method'} on the "
+        f"{args.backend} backend into {args.out}"
     )
+
+    def warm_starts(point):
+        return portfolio_warm_starts(
+            point.morphology,
+            point.condition,
+            methods,
+            args.templates,
+            args.proposals,
+            spec.contact_threshold,
+        )
+
     rows = run_sweep(
         spec,
         args.out,
@@ -155,12 +165,16 @@ def _sweep(args) -> int:
         jobs=args.jobs,
         progress=not args.no_progress,
         address=args.address,
+        warm_starts=warm_starts,
     )
     for row in rows:
         found = "no valid solution"
         if row["cost_of_transport"] is not None:
-            found = f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f}"
-        print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} valid)")
+            found = (
+                f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f} by {row['method']}; "
+                f"within 1 %: {row['agreement']}" + (" (kink)" if row["kink"] else "")
+            )
+        print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} random valid)")
     print(f"results: {args.out / 'sweep_summary.csv'}")
     return 0 if all(row["cost_of_transport"] is not None for row in rows) else 1
 

@@ -255,6 +255,7 @@ def _loop_parser(sub) -> None:
         help="clone: the policy's action standard deviation [action units]",
     )
     arguments.solver_arguments(p)
+    arguments.backend_arguments(p)
     arguments.output_arguments(p, "runs/loop/morphologies", "loop folder")
     p.set_defaults(func=_loop)
 
@@ -364,7 +365,10 @@ def _loop(args) -> int:
         teachers=args.teachers,
         **arguments.solver_options(args),
     )
-    result = run_loop(spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress)
+    with arguments.backend(args).session():
+        result = run_loop(
+            spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress
+        )
     print(result.table())
     print(f"table and figure: {args.out}/loop.csv, .md, .png; final policy: {result.policies[-1]}")
     return 0
@@ -430,6 +434,7 @@ def _compare_parser(sub) -> None:
         "0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
     )
     arguments.solver_arguments(p)
+    arguments.backend_arguments(p)
     arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
     p.set_defaults(func=_compare)
 
@@ -449,19 +454,20 @@ def _compare(args) -> int:
     from quadgym.train.compare import compare_warm_starts
 
     morph, cond = arguments.problem(args)
-    comparison = compare_warm_starts(
-        morph,
-        cond,
-        policy=args.policy,
-        random=args.random,
-        warm=args.warm,
-        polish=args.polish,
-        polish_intervals=args.polish_mesh,
-        out=args.out,
-        jobs=args.jobs,
-        progress=not args.no_progress,
-        **arguments.solver_options(args),
-    )
+    with arguments.backend(args).session():
+        comparison = compare_warm_starts(
+            morph,
+            cond,
+            policy=args.policy,
+            random=args.random,
+            warm=args.warm,
+            polish=args.polish,
+            polish_intervals=args.polish_mesh,
+            out=args.out,
+            jobs=args.jobs,
+            progress=not args.no_progress,
+            **arguments.solver_options(args),
+        )
     print(
         f"{len(comparison.proposal_gaits)} proposals from "
         f"{' and '.join(map(str, args.policy or [comparison.policy]))}; the first policy's mean "
@@ -484,22 +490,23 @@ def _compare_sweep(args) -> int:
     from quadgym.optim.sweep import parse_speeds
     from quadgym.train.sweep_comparison import compare_sweep
 
-    comparison = compare_sweep(
-        args.preset,
-        parse_speeds(args.speeds, "--speeds"),
-        random=args.random,
-        warm=args.warm,
-        polish=args.polish,
-        polish_intervals=args.polish_mesh,
-        policy=args.policy,
-        reference=args.reference,
-        out=args.out,
-        force_rate_coefficient_dalmatian=args.c1d,
-        morphology=arguments.morphology_overrides(args),
-        jobs=args.jobs,
-        progress=not args.no_progress,
-        **arguments.solver_options(args),
-    )
+    with arguments.backend(args).session():
+        comparison = compare_sweep(
+            args.preset,
+            parse_speeds(args.speeds, "--speeds"),
+            random=args.random,
+            warm=args.warm,
+            polish=args.polish,
+            polish_intervals=args.polish_mesh,
+            policy=args.policy,
+            reference=args.reference,
+            out=args.out,
+            force_rate_coefficient_dalmatian=args.c1d,
+            morphology=arguments.morphology_overrides(args),
+            jobs=args.jobs,
+            progress=not args.no_progress,
+            **arguments.solver_options(args),
+        )
     if args.reference is not None:
         print(f"random solves read from {args.reference}: {sum(comparison.reused)}")
     print(comparison.table())
