@@ -17,12 +17,12 @@ from solve_records import solve_record
 from quadgym.morphology import Condition, preset
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import run_job
+from quadgym.optim.neighbour_starts import continuation_seeds, stretched
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.sweep import SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train import sweep_comparison
-from quadgym.optim.neighbour_starts import continuation_seeds, stretched
 from quadgym.train.sweep_comparison import compare_sweep
 from quadgym.train.sweep_table import (
     METHOD_COLUMNS,

@@ -52,6 +52,11 @@ from quadgym.checks import check_count, check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import run_description, solve_guesses, write_summary
+from quadgym.optim.neighbour_starts import (
+    continuation_guess,
+    continuation_seeds,
+    continuation_sources,
+)
 from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
@@ -59,11 +64,6 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train.compare import check_policy_slots, policy_folders
-from quadgym.optim.neighbour_starts import (
-    continuation_guess,
-    continuation_seeds,
-    continuation_sources,
-)
 from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.reference_study import read_study, reuse_study
 from quadgym.train.sweep_table import (
