@@ -17,13 +17,16 @@ from dataclasses import dataclass, field
 from quadgym.checks import check_range
 
 __all__ = [
+    "CUSTOM",
     "DALMATIAN_FORCE_RATE_COEFFICIENT",
     "DALMATIAN_T_HAT",
+    "SPEED_STRIDE_RELATION",
     "Condition",
     "Morphology",
     "PRESETS",
     "Preset",
     "StrideRelation",
+    "body_name",
     "preset",
 ]
 
@@ -152,6 +155,20 @@ class StrideRelation:
     def __call__(self, speed: float) -> float:
         return self.intercept + self.slope * speed
 
+    def formula(self) -> str:
+        """The relation as text: ``"1.04 + 1.36 U'_H"``, or the constant ``"1.21"``."""
+        return f"{self.intercept:g} + {self.slope:g} U'_H" if self.slope else f"{self.intercept:g}"
+
+
+#: D'(U'_H) = 1.04 + 1.36 U'_H [l_B]: stride length against speed for Belgian Malinois (Table 2,
+#: from the kinematic dataset [40]), the one such relation the paper gives; it solves the
+#: Malinois with it over a large speed range, up to U'_H = 2.8 (Fig 8-10). The stride length
+#: of a body that is none of the presets, unless one is given.
+SPEED_STRIDE_RELATION = StrideRelation(1.04, 1.36)
+
+#: The name of a body that is none of the presets (:func:`body_name`).
+CUSTOM = "custom"
+
 
 @dataclass(frozen=True)
 class Preset:
@@ -199,7 +216,7 @@ PRESETS: dict[str, Preset] = {
             "malinois",
             Morphology(0.63, 1.01, 0.92, 0.48),
             1.0,
-            StrideRelation(1.04, 1.36),
+            SPEED_STRIDE_RELATION,
             "Table 2, [40]: Belgian Malinois, D' = 1.04 + 1.36 U'_H",
         ),
     )
@@ -212,3 +229,17 @@ def preset(name: str) -> Preset:
         return PRESETS[name]
     except KeyError:
         raise ValueError(f"preset must be one of {sorted(PRESETS)}, got {name!r}") from None
+
+
+def body_name(morphology: Morphology) -> str:
+    """The name of the Table 2 preset whose proportions (m'_F, l'_Hmax, l'_Fmax, to a relative
+    1e-9) ``morphology`` has, else :data:`CUSTOM`; ``body_length`` (physical units only) is
+    not compared."""
+    names = ("fore_mass", "hind_leg_length", "fore_leg_length")
+    for name, case in PRESETS.items():
+        if all(
+            math.isclose(getattr(morphology, n), getattr(case.morphology, n), rel_tol=1e-9)
+            for n in names
+        ):
+            return name
+    return CUSTOM

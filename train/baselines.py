@@ -208,14 +208,21 @@ def evaluate_agent(
         cost_of_transport, optimum, gap and the last stride's gait columns.
 
     Raises:
-        ValueError: if ``episodes`` < 1 or ``tolerance`` is not in (0, 1).
+        ValueError: if ``episodes`` < 1, ``tolerance`` is not in (0, 1), or the agent's env is
+            no per-step env (a footfall-pattern env steps a stride at a time).
     """
     if not (isinstance(episodes, int) and episodes >= 1):
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
     if not 0.0 < tolerance < 1.0:
         raise ValueError(f"tolerance must lie in (0, 1), got {tolerance}")
-    model, normalize = agent.load()
     env = gym.make(agent.env_id, **agent.env_kwargs)
+    if not hasattr(env.unwrapped, "dt_normalised"):
+        env.close()
+        raise ValueError(
+            f"{agent.folder}: {agent.env_id} is no per-step env (quadgym/Quadruped-*): its steps "
+            "are strides; `quadgym evaluate --policy` runs a footfall-pattern policy"
+        )
+    model, normalize = agent.load()
     if optimum is None:
         reference = getattr(env.unwrapped, "reference", None)
         optimum = reference.cost_of_transport if reference is not None else math.nan

@@ -2,16 +2,19 @@
 
 ``compare(...)`` solves N seeded random guesses (``DIR/random/``, the paper's method) and K
 proposals of a trained policy (``DIR/warm/``, solved without the first continuation stage:
-:meth:`quadgym.optim.solve.SolverSettings.warm`), each a resumable results store, then writes
-``DIR/comparison.csv``, ``DIR/comparison.md`` and ``DIR/anytime.png``: the best valid J_tot
-(Eq 19) of each method (on the multistart mesh), its gait and lags, the policy's own cost of
-transport in simulation, and the guesses and solver seconds each method needed to come within
-1 % of the best found by either (guesses counted in seed order, as a sequential run would meet
-them; seconds are summed per-solve times, so independent of how many workers ran them). Both
-files name their columns by :class:`MethodResult`'s fields (docs/names.md).
-Because J_tot on the multistart mesh is converged to about 2 % only (see
+:meth:`quadgym.optim.solve.SolverSettings.warm`), each a resumable results store with its
+``summary.json``, then writes ``DIR/comparison.csv``, ``DIR/comparison.md`` and
+``DIR/anytime.png``: the best valid J_tot (Eq 19) of each method (on the multistart mesh), its
+gait and lags, the policy's own cost of transport in simulation, and the guesses and solver
+seconds each method needed to come within 1 % of the best found by either (guesses counted in
+seed order, as a sequential run would meet them; seconds are summed per-solve times, so
+independent of how many workers ran them). Both files name their columns by
+:class:`MethodResult`'s fields (docs/names.md); comparison.md explains each beneath the table
+(:data:`COLUMNS`). Because J_tot on the multistart mesh is converged to about 2 % only (see
 :mod:`quadgym.optim.polish`), the best ``polish`` solves of each method are then re-solved on a
-finer mesh (``POLISH_INTERVALS``) and the best of those is reported too.
+finer mesh (``POLISH_INTERVALS``) and the best of those is reported too; counting the solves
+each method needed to come within 1 % of the best re-solve re-solves, beside those, each
+running best that the count needs (stored in the same ``refined/``).
 """
 
 from __future__ import annotations
@@ -27,11 +30,11 @@ import numpy as np
 
 from quadgym.checks import check_count, check_range
 from quadgym.gait import analyse_gait, footfall_distance
-from quadgym.morphology import Condition, Morphology
+from quadgym.morphology import Condition, Morphology, body_name
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
-from quadgym.optim.multistart import multistart, pool_map
+from quadgym.optim.multistart import multistart, pool_map, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_best
 from quadgym.optim.record import SolveRecord, best
@@ -40,6 +43,7 @@ from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
 
 __all__ = [
+    "COLUMNS",
     "Comparison",
     "MethodResult",
     "PolicyWarmStarts",
@@ -101,6 +105,40 @@ class MethodResult:
     seconds_to_reference: float = math.nan
 
 
+#: What each column of comparison.csv and comparison.md holds (a :class:`MethodResult` field);
+#: written beneath comparison.md's table. Lags are fractions of the stride, J_tot is Eq 19.
+COLUMNS = {
+    "method": "the method, with the guesses it was given",
+    "guesses": "solves stored",
+    "valid_guesses": "of them valid",
+    "cost_of_transport": "J_tot of the method's best valid solve, on the multistart mesh",
+    "gait": "that solve's gait class",
+    "hind_lag": "its Hind Lag HL",
+    "pair_lag": "its Pair Lag PL",
+    "fore_lag": "its Fore Lag FL",
+    "guesses_to_best": "solves (seed order) until the method's running best came within 1 % "
+    "of the best cost_of_transport of either method",
+    "seconds_to_best": "summed solver seconds of those solves",
+    "policy_cost_of_transport": "the policy's own mean-action J_tot in simulation (nan: not a "
+    "policy's method, or no stride completed)",
+    "polished_cost_of_transport": "J_tot of the method's best valid re-solve on the polishing "
+    "mesh (nan: none)",
+    "polished_gait": "that re-solve's gait class",
+    "polished_pair_lag": "its Pair Lag PL",
+    "polished_hind_lag": "its Hind Lag HL",
+    "polished_fore_lag": "its Fore Lag FL",
+    "guesses_to_reference": "solves (seed order) until the method's running best, re-solved on "
+    "the polishing mesh, came within 1 % of the reference, the lowest valid re-solve of "
+    "either method (nan: never, or no polishing)",
+    "seconds_to_reference": "summed solver seconds of those solves",
+}
+
+
+def _legend() -> str:
+    """comparison.md's notes: each column, explained."""
+    return "Columns:\n\n" + "\n".join(f"- `{name}`: {text}" for name, text in COLUMNS.items())
+
+
 def anytime(records: list[SolveRecord]) -> tuple[np.ndarray, np.ndarray]:
     """(best valid J_tot after each solve, cumulative solver seconds), records in seed order."""
     best_so_far, seconds = [], []
@@ -159,10 +197,12 @@ def compare(
     jobs: int = 1,
     progress: bool = True,
     policy_cot: float = math.nan,
-    polish: int = 3,
+    polish: int = 5,
     polish_intervals: int = POLISH_INTERVALS,
 ) -> list[MethodResult]:
-    """Run both methods into ``out`` (resumable) and write the comparison files.
+    """Run both methods into ``out`` (resumable) and write the comparison files: each method's
+    store with its ``summary.json`` (``out/random``, ``out/warm``), and comparison.csv, .md
+    (one row per method, columns :data:`COLUMNS`) and anytime.png.
 
     Args:
         template: the problem and solver settings (its ``store`` and ``seed`` are replaced).
@@ -173,7 +213,11 @@ def compare(
         progress: progress bar for the random multistart.
         policy_cot: the policy's own mean cost of transport in simulation.
         polish: re-solve this many of each method's best solves on ``polish_intervals`` mesh
-            intervals (0: none).
+            intervals (0: none); the count to the reference then re-solves, beside them, each
+            running best that it needs.
+
+    Returns:
+        the rows of comparison.csv, random multistart's first.
     """
     out = Path(out)
     random_job = replace(template, store=str(out / "random"))
@@ -204,7 +248,13 @@ def compare(
             polish_intervals,
             jobs,
         )
-    _write(out, results, random_records, warm_records)
+    for job in (random_job, warm_job):
+        write_summary(ResultStore(job.store))
+    title = (
+        f"{body_name(template.morphology)}, U'_H = {template.condition.speed}, "
+        f"D' = {template.condition.stride_length:.3f}"
+    )
+    _write(out, results, random_records, warm_records, title)
     return results
 
 
@@ -264,11 +314,13 @@ def write_table(out: Path, stem: str, rows: list[dict], notes: str = "") -> None
     (out / f"{stem}.md").write_text("\n".join(lines) + "\n" + (f"\n{notes}\n" if notes else ""))
 
 
-def _write(out: Path, results: list[MethodResult], random_records, warm_records) -> None:
+def _write(
+    out: Path, results: list[MethodResult], random_records, warm_records, title: str = ""
+) -> None:
     import matplotlib.pyplot as plt
     from matplotlib.ticker import NullFormatter
 
-    write_table(out, "comparison", [asdict(r) for r in results])
+    write_table(out, "comparison", [asdict(r) for r in results], _legend())
     fig, (by_solve, by_time) = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for records, r in zip((random_records, warm_records), results, strict=True):
         running, seconds = anytime(records)
@@ -288,7 +340,7 @@ def _write(out: Path, results: list[MethodResult], random_records, warm_records)
     by_solve.set(xlabel="guesses (seed order)", ylabel="best valid cost_of_transport (J_tot)")
     by_time.set(xlabel="summed solver time [s]")
     by_solve.legend()
-    fig.suptitle("Anytime best cost of transport")
+    fig.suptitle("Anytime best cost of transport" + (f": {title}" if title else ""))
     fig.tight_layout()
     fig.savefig(out / "anytime.png", dpi=120)
     plt.close(fig)
@@ -317,20 +369,28 @@ class Comparison:
     out: Path
 
     def table(self) -> str:
-        """comparison.md: one row per method, columns named as in docs/names.md."""
+        """comparison.md: one row per method, columns named as in docs/names.md, explained
+        beneath it."""
         return (self.out / "comparison.md").read_text()
+
+    def summaries(self) -> list[dict]:
+        """Each method's store summary (``out/random/summary.json``, ``out/warm/summary.json``:
+        solves, valid ones, re-solves on the polishing mesh, the best), as ``results``."""
+        import json
+
+        return [json.loads((self.out / s / "summary.json").read_text()) for s in ("random", "warm")]
 
 
 def compare_warm_starts(
-    morphology: Morphology | str = "labrador",
+    morphology: Morphology | str = "dalmatian",
     condition: Condition | None = None,
     *,
     policy: str | Path | Sequence[str | Path] | None = None,
-    random: int = 50,
+    random: int = 8,
     warm: int = 5,
-    polish: int = 3,
+    polish: int = 5,
     polish_intervals: int = POLISH_INTERVALS,
-    out: str | Path = "runs/compare/labrador",
+    out: str | Path = "runs/compare/dalmatian",
     jobs: int | None = None,
     settings: SolverSettings | None = None,
     tolerances: Tolerances | None = None,
@@ -353,7 +413,8 @@ def compare_warm_starts(
             was trained at the condition, else the shipped general proposer).
         random, warm: random guesses N >= 1 and warm starts K >= 1.
         polish: re-solve this many of each method's best solves on ``polish_intervals`` mesh
-            intervals (>= 2; 0 solves: none).
+            intervals (>= 2; 0 solves: none), and the running bests the count to the reference
+            needs (:func:`compare`).
         out, jobs, settings, tolerances, contact_threshold, progress: as for
             :func:`quadgym.optim.gait_search.find_optimal_gait`.
 

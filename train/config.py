@@ -142,10 +142,15 @@ def load_config(
     :data:`QUADGYM_SECTION` settings and ``overrides`` (TrainConfig fields) applied.
 
     Raises:
-        ValueError: if the file has no entry for ``env_id`` (the message lists those it has),
-            or the entry is not one ``quadgym train`` can run (the message names the key).
+        ValueError: if the file is missing or no YAML mapping, has no entry for ``env_id`` (the
+            message lists those it has), or the entry is not one ``quadgym train`` can run (the
+            message names the key).
     """
+    if not Path(hyperparams).is_file():
+        raise ValueError(f"hyperparameter file {hyperparams} does not exist")
     table = yaml.safe_load(Path(hyperparams).read_text())
+    if not isinstance(table, dict):
+        raise ValueError(f"hyperparameter file {hyperparams} is no YAML mapping of env ids")
     if env_id == QUADGYM_SECTION or env_id not in table:
         known = sorted(k for k in table if k != QUADGYM_SECTION)
         raise ValueError(f"no hyperparameters for env id {env_id!r} in {hyperparams}: {known}")

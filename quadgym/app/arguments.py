@@ -1,28 +1,62 @@
 """Argument groups shared by the ``quadgym`` subcommands: the problem (preset, speed, stride,
 custom morphology, force-rate coefficient), the multistart, the solver and the output folder, and
-their conversion into the library's types."""
+their conversion into the library's types; the defaults every command shares."""
 
 from __future__ import annotations
 
 import argparse
 import os
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from quadgym.morphology import (
+    CUSTOM,
+    PRESETS,
+    SPEED_STRIDE_RELATION,
+    Condition,
+    Morphology,
+    body_name,
+    preset,
+)
 from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, LINEAR_SOLVERS
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = [
+    "DEFAULT_GUESSES",
+    "DEFAULT_POLISH",
+    "DEFAULT_PRESET",
+    "SPEED_PRESET",
+    "NoResult",
+    "Problem",
+    "check_custom_sweep",
     "check_solve_arguments",
     "command",
     "morphology_arguments",
     "morphology_overrides",
     "multistart_arguments",
     "output_arguments",
+    "polish_arguments",
     "problem",
     "problem_arguments",
     "solver_arguments",
     "solver_options",
 ]
+
+#: The preset of the commands at one condition (solve, compare): the Dalmatian, the case the
+#: paper fits c'_1D on (Fig 3-4).
+DEFAULT_PRESET = "dalmatian"
+#: The preset of the commands over speeds (sweep, compare --speeds, evaluate): the Malinois, the
+#: one case with a stride length against speed (Table 2, Fig 8-10).
+SPEED_PRESET = "malinois"
+#: Seeded random guesses of a multistart (solve and sweep --guesses, compare --random).
+DEFAULT_GUESSES = 8
+#: Lowest-cost valid solves re-solved on the polishing mesh (solve, sweep, compare --polish).
+DEFAULT_POLISH = 5
+
+
+class NoResult(Exception):
+    """A command ran and wrote what it found, but found no answer to its question (e.g. no
+    valid solve): the command line prints the message and exits with status 1."""
 
 
 def command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
@@ -35,13 +69,15 @@ def command(sub, name: str, help: str, description: str) -> argparse.ArgumentPar
     )
 
 
-def problem_arguments(p, default_preset: str) -> None:
-    """The problem: preset, speed, stride, custom morphology, force-rate coefficient."""
+def problem_arguments(p, default_preset: str | None = DEFAULT_PRESET) -> None:
+    """The problem: preset, speed, stride, custom morphology, force-rate coefficient.
+    ``default_preset`` None leaves the preset to the command (say which in its help)."""
     p.add_argument(
         "--preset",
         default=default_preset,
         help="Table 2 case supplying the morphology, speed and stride length: "
-        "ridgeback_mix, dalmatian, labrador or malinois",
+        "ridgeback_mix, dalmatian, labrador or malinois"
+        + ("" if default_preset else f"; default: {DEFAULT_PRESET}, {SPEED_PRESET} with --speeds"),
     )
     p.add_argument(
         "--speed",
@@ -50,12 +86,16 @@ def problem_arguments(p, default_preset: str) -> None:
         help="U'_H = U / sqrt(g l_Hmax), speed as the square root of the hind-leg "
         "Froude number (Eq 28); default: the preset's measured speed",
     )
+    relation = SPEED_STRIDE_RELATION.formula()
     p.add_argument(
         "--stride",
         type=float,
         default=None,
-        help="stride length D' = D / l_B; default: the preset's D'(U'_H) (fixed for "
-        "the single-speed presets, 1.04 + 1.36 U'_H for malinois)",
+        help="stride length D' = D / l_B; default: the preset's D'(U'_H) (its measured D' at "
+        f"every speed for the single-speed presets, {relation} for malinois); for a custom "
+        f"body (--fore-mass, --hind-leg or --fore-leg other than the preset's) D' = "
+        f"{relation}, the Malinois's stride length against speed (Table 2, [40]), the one "
+        "such relation of the paper",
     )
     morphology_arguments(p)
     p.add_argument(
@@ -74,7 +114,7 @@ def problem_arguments(p, default_preset: str) -> None:
 
 
 def morphology_arguments(p) -> None:
-    """The custom-morphology flags (solve, sweep)."""
+    """The custom-morphology flags (solve, sweep, compare); a body they change is "custom"."""
     p.add_argument(
         "--fore-mass",
         type=float,
@@ -97,24 +137,31 @@ def morphology_arguments(p) -> None:
 
 def multistart_arguments(p) -> None:
     """Guesses, seeds, polishing, and the solver flags (solve, sweep)."""
-    p.add_argument("--guesses", type=int, default=8, help="number of random initial guesses")
+    p.add_argument(
+        "--guesses", type=int, default=DEFAULT_GUESSES, help="number of random initial guesses"
+    )
     p.add_argument(
         "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
     )
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=5,
-        help="re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
+    polish_arguments(
+        p,
+        DEFAULT_POLISH,
+        "re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
         "the optimum among them (0: report the multistart's own)",
     )
+    solver_arguments(p)
+
+
+def polish_arguments(p, default: int, help: str) -> None:
+    """``--polish`` (a count of re-solves, ``default``, described by ``help``) and
+    ``--polish-mesh`` (solve, sweep, compare, loop)."""
+    p.add_argument("--polish", type=int, default=default, help=help)
     p.add_argument(
         "--polish-mesh",
         type=int,
         default=POLISH_INTERVALS,
         help="mesh intervals of the polishing re-solves",
     )
-    solver_arguments(p)
 
 
 def solver_arguments(p) -> None:
@@ -159,9 +206,10 @@ def solver_arguments(p) -> None:
     )
 
 
-def output_arguments(p, out: str, what: str) -> None:
-    """The results folder ``--out`` (default ``out``, holding ``what``) and ``--no-progress``."""
-    p.add_argument("--out", type=Path, default=Path(out), help=what)
+def output_arguments(p, out: str | None, what: str) -> None:
+    """The results folder ``--out`` (default ``out``, holding ``what``; None: the command
+    chooses, as ``what`` says) and ``--no-progress``."""
+    p.add_argument("--out", type=Path, default=None if out is None else Path(out), help=what)
     p.add_argument("--no-progress", action="store_true", help="hide the progress bars")
 
 
@@ -183,32 +231,99 @@ def solver_options(args) -> dict:
     try:
         mesh = tuple(int(n) for n in args.mesh.split(","))
     except ValueError:
-        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+        raise ValueError(f"--mesh must be comma-separated integers, got {args.mesh!r}") from None
+    try:
+        settings = SolverSettings(stages=CONTINUATIONS[args.continuation]).with_mesh(mesh)
+    except ValueError as err:
+        raise ValueError(f"--mesh: {err}") from None
     return {
-        "settings": SolverSettings(stages=CONTINUATIONS[args.continuation])
-        .with_mesh(mesh)
-        .with_linear_solver(args.linear_solver),
+        "settings": settings.with_linear_solver(args.linear_solver),
         "contact_threshold": args.threshold,
         "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
     }
 
 
-def problem(args):
-    from dataclasses import replace
+@dataclass(frozen=True)
+class Problem:
+    """The problem the flags describe.
 
-    from quadgym.morphology import Condition, preset
+    Attributes:
+        name: the body's name: its preset's, or ``"custom"`` for a body the morphology flags
+            changed (:func:`quadgym.morphology.body_name`).
+        morphology, condition: the problem solved.
+        speed_source, stride_source: where U'_H and D' came from, as printed after them.
+    """
 
-    base = preset(args.preset)
+    name: str
+    morphology: Morphology
+    condition: Condition
+    speed_source: str
+    stride_source: str
+
+    def describe(self) -> str:
+        """One line: the name, body, condition (U'_H and D' with their sources), T_hat and the
+        c'_1 used."""
+        m, c = self.morphology, self.condition
+        return (
+            f"{self.name}: m'_F={m.fore_mass}, l'_Hmax={m.hind_leg_length}, "
+            f"l'_Fmax={m.fore_leg_length}; U'_H={c.speed} {self.speed_source}; "
+            f"D'={c.stride_length:.3f} {self.stride_source}; T_hat={c.t_hat(m):.3f}, "
+            f"c'_1={c.force_rate_coefficient(m):.3e}"
+        )
+
+
+def problem(args, preset_name: str | None = None) -> Problem:
+    """The :class:`Problem` of the problem flags on the preset ``preset_name`` (default
+    ``--preset``). U'_H is ``--speed`` if given, else the preset's measured speed. D' is
+    ``--stride`` if given; else, for a body that is a preset's, that preset's D'(U'_H), and
+    for a custom body :data:`~quadgym.morphology.SPEED_STRIDE_RELATION`."""
+    base = preset(preset_name or args.preset)
     morph = replace(base.morphology, **morphology_overrides(args))
-    speed = base.speed if args.speed is None else args.speed
-    stride = base.stride(speed) if args.stride is None else args.stride
-    cond = Condition(
+    name = body_name(morph)
+    speed, speed_source = args.speed, "given by --speed"
+    if speed is None:
+        speed, speed_source = base.speed, f"(the {base.name}'s measured speed, Table 2)"
+    if args.stride is not None:
+        stride, stride_source = args.stride, "given by --stride"
+    elif name == CUSTOM:
+        stride = SPEED_STRIDE_RELATION(speed)
+        stride_source = (
+            f"from the Malinois's D' = {SPEED_STRIDE_RELATION.formula()} (Table 2), the stride "
+            "of a custom body; --stride sets it"
+        )
+    else:
+        relation = PRESETS[name].stride
+        stride = relation(speed)
+        stride_source = (
+            f"from the {name}'s D' = {relation.formula()} (Table 2)"
+            if relation.slope
+            else f"(the {name}'s measured D' at U'_H = {PRESETS[name].speed}, Table 2, used "
+            "at every speed)"
+        )
+    condition = Condition(
         speed=speed,
         stride_length=stride,
         force_rate_coefficient_dalmatian=args.c1d,
         force_rate_coefficient_override=args.c1,
     )
-    return morph, cond
+    return Problem(name, morph, condition, speed_source, stride_source)
+
+
+def check_custom_sweep(names: list[str], overrides: dict[str, float]) -> None:
+    """Refuse a custom body over a preset whose D' is fixed (sweep, compare --speeds): a custom
+    body strides by :data:`~quadgym.morphology.SPEED_STRIDE_RELATION`, as in ``solve``, and
+    over speeds only the Malinois preset supplies it."""
+    for name in names:
+        case = preset(name)
+        if (
+            case.stride != SPEED_STRIDE_RELATION
+            and body_name(replace(case.morphology, **overrides)) == CUSTOM
+        ):
+            raise ValueError(
+                f"--preset {name} strides by D' = {case.stride.formula()} at every speed; a "
+                f"custom body (--fore-mass, --hind-leg, --fore-leg) strides by D' = "
+                f"{SPEED_STRIDE_RELATION.formula()}: give --preset malinois"
+            )
 
 
 def check_solve_arguments(args) -> None:
@@ -217,11 +332,11 @@ def check_solve_arguments(args) -> None:
 
     for flag, value, low in (
         ("--polish", args.polish, 0),
-        ("--polish-mesh", args.polish_mesh, 2),
         ("--guesses", args.guesses, 1),
         ("--jobs", args.jobs, 1),
         ("--seed", args.seed, 0),
     ):
         check_count(flag, value, low)
+    check_range("--polish-mesh", args.polish_mesh, 2, 1000, open_low=False, open_high=False)
     check_range("--threshold (contact force, m g)", args.threshold, 0.0, 10.0)
     check_range("--mesh-tolerance", args.mesh_tolerance, 0.0, 1.0)

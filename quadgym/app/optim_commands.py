@@ -24,10 +24,13 @@ def _solve_parser(sub) -> None:
             "--out as it completes; rerunning the same command resumes where it stopped."
         ),
     )
-    arguments.problem_arguments(p, "dalmatian")
+    arguments.problem_arguments(p)
     arguments.multistart_arguments(p)
     arguments.output_arguments(
-        p, "runs/dalmatian", "results folder: summary.json, solves/, figures/"
+        p,
+        None,
+        "results folder: summary.json, solves/, figures/; default: runs/<body>, the body "
+        "named by its preset or custom (runs/dalmatian, runs/custom)",
     )
     p.set_defaults(func=_solve)
 
@@ -36,20 +39,17 @@ def _solve(args) -> int:
     arguments.check_solve_arguments(args)
     from quadgym.optim.gait_search import find_optimal_gait
 
-    morph, cond = arguments.problem(args)
-    print(
-        f"{args.preset}: m'_F={morph.fore_mass}, l'_H={morph.hind_leg_length}, "
-        f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
-        f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}"
-    )
+    problem = arguments.problem(args)
+    out = args.out or Path("runs") / problem.name
+    print(problem.describe())
     search = find_optimal_gait(
-        morph,
-        cond,
+        problem.morphology,
+        problem.condition,
         guesses=args.guesses,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
         seed=args.seed,
-        out=args.out,
+        out=out,
         jobs=args.jobs,
         progress=not args.no_progress,
         **arguments.solver_options(args),
@@ -58,13 +58,26 @@ def _solve(args) -> int:
     best = search.best
     if best is not None:
         title = (
-            f"{args.preset}, U'_H = {cond.speed}: {best['gait']}, "
+            f"{problem.name}, U'_H = {problem.condition.speed}, "
+            f"D' = {problem.condition.stride_length:.3f}: {best['gait']}, "
             f"J_tot = {best['cost_of_transport']:.4f}"
         )
         paths = search.save_figures(title=title)
         print("figures:", ", ".join(str(p) for p in paths))
-    print(f"results: {args.out / 'summary.json'}")
-    return 0 if best is not None else 1
+    print(f"results: {out / 'summary.json'}")
+    if best is None:
+        raise arguments.NoResult(_no_valid_solve(search.summary))
+    return 0
+
+
+def _no_valid_solve(summary: dict) -> str:
+    """Why a store has no optimum: its solves' reasons of invalidity, and how to go on."""
+    reasons = ", ".join(f"{r} {n}" for r, n in summary["invalid_reasons"].items()) or "none"
+    return f"no valid solve among {summary['guesses']} guesses (invalid by: {reasons}); {_RESUMES}"
+
+
+#: How to go on after a shortfall, as its message says it.
+_RESUMES = "a rerun with a larger --guesses keeps the stored solves and solves only the new seeds"
 
 
 def _sweep_parser(sub) -> None:
@@ -85,7 +98,9 @@ def _sweep_parser(sub) -> None:
         "--preset",
         action="append",
         help="Table 2 case(s) supplying the morphology and D'(U'_H), repeatable or a comma "
-        "list: ridgeback_mix, dalmatian, labrador, malinois; default: malinois",
+        f"list: ridgeback_mix, dalmatian, labrador, malinois; default: {arguments.SPEED_PRESET}; "
+        "a custom body (--fore-mass, --hind-leg, --fore-leg) strides by the Malinois's D'(U'_H), "
+        "so takes --preset malinois",
     )
     p.add_argument(
         "--speeds",
@@ -125,7 +140,8 @@ def _sweep(args) -> int:
 
     if args.address is not None and args.backend != "ray":
         raise ValueError("--address needs --backend ray")
-    names = parse_list("--preset", ",".join(args.preset or ["malinois"]), str)
+    names = parse_list("--preset", ",".join(args.preset or [arguments.SPEED_PRESET]), str)
+    arguments.check_custom_sweep(names, arguments.morphology_overrides(args))
     speeds = None if args.speeds is None else parse_speeds(args.speeds, "--speeds")
     c1d = parse_list("--c1d", args.c1d)
     spec = SweepSpec(
@@ -154,7 +170,13 @@ def _sweep(args) -> int:
             found = f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f}"
         print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} valid)")
     print(f"results: {args.out / 'sweep_summary.csv'}")
-    return 0 if all(row["cost_of_transport"] is not None for row in rows) else 1
+    missing = [row["key"] for row in rows if row["cost_of_transport"] is None]
+    if missing:
+        raise arguments.NoResult(
+            f"no valid solve at {len(missing)} of {len(rows)} conditions ({', '.join(missing)}); "
+            f"{_RESUMES}"
+        )
+    return 0
 
 
 def _report_parser(sub) -> None:

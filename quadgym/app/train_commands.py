@@ -7,11 +7,11 @@ tables trained agents of the per-step env as the RL Zoo reports them."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from quadgym.app import arguments
 from quadgym.gait import GAIT_CLASSES
-from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = ["add_commands"]
 
@@ -62,9 +62,36 @@ def _train(args) -> int:
     )
     from quadgym.train.ppo import train
 
-    train(config, args.out, resume=args.resume, progress=not args.no_progress)
-    print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
+    model = train(config, args.out, resume=args.resume, progress=not args.no_progress)
+    for line in _run_files(args.out, model.num_timesteps, config.eval_freq):
+        print(line)
     return 0
+
+
+def _run_files(folder: Path, steps: int, eval_freq: int) -> list[str]:
+    """What a training run folder holds, one line each, only what exists; where no evaluation
+    ran, why there is no evaluations.csv."""
+    lines = [
+        f"{what}: {folder / name}"
+        for what, name in (
+            ("policy", "policy.zip"),
+            ("observation statistics", "vecnormalize.pkl"),
+            ("configuration", "config.yml"),
+            ("TensorBoard logs", "tb"),
+        )
+        if (folder / name).exists()
+    ]
+    checkpoints = sorted((folder / "checkpoints").glob("ppo_*_steps.zip"))
+    if checkpoints:
+        lines.append(f"checkpoints: {len(checkpoints)} in {folder / 'checkpoints'}")
+    if (folder / "evaluations.csv").is_file():
+        lines.append(f"evaluations: {folder / 'evaluations.csv'}")
+    else:
+        lines.append(
+            f"no evaluations.csv: the run's {steps} env steps ended before the first "
+            f"evaluation at eval_freq = {eval_freq} steps"
+        )
+    return lines
 
 
 def _clone_parser(sub) -> None:
@@ -194,18 +221,11 @@ def _loop_parser(sub) -> None:
         "(the first N of singlefoot walk, trot, transverse gallop, bound, pace, rotary gallop, "
         "the walk after the bound at a running duty factor; their optima teach too), 0-6",
     )
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=1,
-        help="re-solve this many of each condition's best solves per round (0: none; held-out "
+    arguments.polish_arguments(
+        p,
+        1,
+        "re-solve this many of each condition's best solves per round (0: none; held-out "
         "conditions also re-solve what their count to the reference needs)",
-    )
-    p.add_argument(
-        "--polish-mesh",
-        type=int,
-        default=POLISH_INTERVALS,
-        help="mesh intervals of the polishing re-solves",
     )
     p.add_argument(
         "--train-morphologies", type=int, default=8, help="training bodies N (Latin hypercube)"
@@ -388,7 +408,7 @@ def _compare_parser(sub) -> None:
             "polished J_tot, gait, lags, and solves and seconds to within 1 % of the reference."
         ),
     )
-    arguments.problem_arguments(p, "labrador")
+    arguments.problem_arguments(p, None)
     p.add_argument(
         "--speeds",
         default=None,
@@ -402,19 +422,15 @@ def _compare_parser(sub) -> None:
         help="with --speeds: a `quadgym sweep` folder of the same preset and settings whose "
         "random solves are read, not solved again (only the seeds it lacks are solved)",
     )
-    p.add_argument("--random", type=int, default=50, help="random guesses N")
+    p.add_argument("--random", type=int, default=arguments.DEFAULT_GUESSES, help="random guesses N")
     p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
-    p.add_argument(
-        "--polish",
-        type=int,
-        default=3,
-        help="re-solve this many of each method's best solves on the polishing mesh (0: none)",
-    )
-    p.add_argument(
-        "--polish-mesh",
-        type=int,
-        default=POLISH_INTERVALS,
-        help="mesh intervals of the polishing re-solves",
+    arguments.polish_arguments(
+        p,
+        arguments.DEFAULT_POLISH,
+        "re-solve this many of each method's best solves on the polishing mesh (0: none); "
+        "counting the solves to within 1 %% of the reference (guesses_to_reference) re-solves, "
+        "beside them, each earlier running best the count needs, so a method may have more "
+        "re-solves than this (the output says how many)",
     )
     p.add_argument(
         "--policy",
@@ -430,7 +446,12 @@ def _compare_parser(sub) -> None:
         "0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
     )
     arguments.solver_arguments(p)
-    arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
+    arguments.output_arguments(
+        p,
+        None,
+        "comparison folder; default: runs/compare/<body> (with --speeds runs/compare-sweep/"
+        "<body>), the body named by its preset or custom",
+    )
     p.set_defaults(func=_compare)
 
 
@@ -448,16 +469,18 @@ def _compare(args) -> int:
         raise ValueError("--reference needs --speeds (a stored sweep over speeds)")
     from quadgym.train.compare import compare_warm_starts
 
-    morph, cond = arguments.problem(args)
+    problem = arguments.problem(args, args.preset or arguments.DEFAULT_PRESET)
+    out = args.out or Path("runs/compare") / problem.name
+    print(problem.describe())
     comparison = compare_warm_starts(
-        morph,
-        cond,
+        problem.morphology,
+        problem.condition,
         policy=args.policy,
         random=args.random,
         warm=args.warm,
         polish=args.polish,
         polish_intervals=args.polish_mesh,
-        out=args.out,
+        out=out,
         jobs=args.jobs,
         progress=not args.no_progress,
         **arguments.solver_options(args),
@@ -470,7 +493,25 @@ def _compare(args) -> int:
         f"{sorted(set(comparison.proposal_gaits))}"
     )
     print(comparison.table())
-    return 0 if all(r.valid_guesses for r in comparison.results) else 1
+    summaries = comparison.summaries()
+    if args.polish:
+        resolves = ", ".join(
+            f"{r.method} {s['refined']}" for r, s in zip(comparison.results, summaries, strict=True)
+        )
+        print(
+            f"re-solved on the {args.polish_mesh}-interval mesh: {resolves} (--polish {args.polish} "
+            "best of each, and the running bests the count to the reference needs)"
+        )
+    for r in comparison.results:
+        if not r.valid_guesses:
+            print(f"{r.method}: no valid solve")
+    print(f"table and figure: {out}/comparison.csv, .md, anytime.png; stores: {out}/random/, warm/")
+    if not any(r.valid_guesses for r in comparison.results):
+        raise arguments.NoResult(
+            "no method found a valid solve, so nothing is compared; a rerun with a larger "
+            "--random keeps the stored solves and solves only the new seeds"
+        )
+    return 0
 
 
 def _compare_sweep(args) -> int:
@@ -481,11 +522,18 @@ def _compare_sweep(args) -> int:
                 f"{flag} applies to one condition; with --speeds each speed's stride length "
                 "is the preset's D'(U'_H) and c'_1 follows --c1d"
             )
+    from quadgym.morphology import body_name, preset
     from quadgym.optim.sweep import parse_speeds
     from quadgym.train.sweep_comparison import compare_sweep
 
+    name = args.preset or arguments.SPEED_PRESET
+    overrides = arguments.morphology_overrides(args)
+    arguments.check_custom_sweep([name], overrides)
+    out = args.out or Path("runs/compare-sweep") / body_name(
+        replace(preset(name).morphology, **overrides)
+    )
     comparison = compare_sweep(
-        args.preset,
+        name,
         parse_speeds(args.speeds, "--speeds"),
         random=args.random,
         warm=args.warm,
@@ -493,9 +541,9 @@ def _compare_sweep(args) -> int:
         polish_intervals=args.polish_mesh,
         policy=args.policy,
         reference=args.reference,
-        out=args.out,
+        out=out,
         force_rate_coefficient_dalmatian=args.c1d,
-        morphology=arguments.morphology_overrides(args),
+        morphology=overrides,
         jobs=args.jobs,
         progress=not args.no_progress,
         **arguments.solver_options(args),
@@ -503,8 +551,16 @@ def _compare_sweep(args) -> int:
     if args.reference is not None:
         print(f"random solves read from {args.reference}: {sum(comparison.reused)}")
     print(comparison.table())
-    print(f"table and figure: {args.out}/sweep_comparison.csv, .md, .png")
-    return 0 if all(row["reference_cost_of_transport"] > 0 for row in comparison.rows) else 1
+    print(f"table and figure: {out}/sweep_comparison.csv, .md, .png")
+    missing = [
+        f"{row['speed']:g}" for row in comparison.rows if not row["reference_cost_of_transport"] > 0
+    ]
+    if missing:
+        raise arguments.NoResult(
+            f"no method found a valid solve at U'_H = {', '.join(missing)}; a rerun with a "
+            "larger --random keeps the stored solves and solves only the new seeds"
+        )
+    return 0
 
 
 def _evaluate_parser(sub) -> None:
@@ -520,7 +576,9 @@ def _evaluate_parser(sub) -> None:
             "and DIR/evaluation.png (cost, mean duty factor and Pair Lag against U'_H)."
         ),
     )
-    p.add_argument("--preset", default="malinois", help="Table 2 case (morphology, D'(U'_H))")
+    p.add_argument(
+        "--preset", default=arguments.SPEED_PRESET, help="Table 2 case (morphology, D'(U'_H))"
+    )
     p.add_argument(
         "--speeds",
         default=None,
@@ -611,8 +669,10 @@ def _baselines_parser(sub) -> None:
             "row per env id and algorithm: seeds, seeds whose every episode holds the speed, "
             "return mean +- std per seed, steps, wall time, speed ratio, cost of transport, "
             "optimality gap, gait classes). An agent is a `quadgym train` policy folder or an "
-            "RL Zoo run (`python -m rl_zoo3.train ... -f LOGS`); a folder holding several "
-            "is searched for them."
+            "RL Zoo run (`python -m rl_zoo3.train ... -f LOGS`) of a per-step env "
+            "(quadgym/Quadruped-*); a folder holding several is searched for them. The tables "
+            "are the result: the command exits 0 when it wrote them, also where no seed held "
+            "the speed (a line names those agents)."
         ),
     )
     p.add_argument("agents", type=Path, nargs="+", help="policy folders, zoo runs or log folders")
@@ -650,7 +710,13 @@ def _baselines(args) -> int:
     table = write_baselines(rows, args.out)
     print(markdown_table(table))
     print(f"tables: {args.out}/baselines.csv, .md; {args.out}/episodes.csv, .md")
-    return 0 if all(row["seeds_holding"] for row in table) else 1
+    for row in table:
+        if not row["seeds_holding"]:
+            print(
+                f"{row['env_id']} {row['algo']}: no seed held the speed in every episode "
+                f"(episodes.md: fell, strides, speed_error)"
+            )
+    return 0
 
 
 def _zoo_export_parser(sub) -> None:
