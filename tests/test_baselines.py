@@ -93,3 +93,25 @@ def test_the_command_writes_the_tables(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main([*args[:2], "--episodes", "0", "--out", str(out)])
     assert exc.value.code == 2 and "--episodes" in capsys.readouterr().err
+
+
+def test_the_command_exits_0_naming_the_agents_that_held_no_speed(tmp_path, capsys):
+    """The tables are the result: an agent none of whose seeds held the speed (here, by a
+    tolerance no stride meets) is named in a line, and the command succeeds."""
+    from quadgym.app.cli import main
+
+    args = ["baselines", str(POLICIES / "labrador-v1"), "--episodes", "1", "--no-progress"]
+    assert main([*args, "--tolerance", "1e-12", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "| quadgym/Quadruped-Labrador-v1 | ppo | 1 | 0 |" in out
+    assert "quadgym/Quadruped-Labrador-v1 ppo: no seed held the speed in every episode" in out
+
+
+def test_a_footfall_pattern_policy_is_refused_naming_its_env(tmp_path, capsys):
+    from quadgym.app.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["baselines", str(POLICIES / "labrador"), "--out", str(tmp_path), "--no-progress"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "quadgym/Footfall-Labrador-v0 is no per-step env" in err and err.count("\n") == 1

@@ -1,6 +1,7 @@
 """Warm-start against random-multistart comparison: bookkeeping, files, a tiny real run."""
 
 import csv
+import json
 import math
 from dataclasses import fields
 from pathlib import Path
@@ -13,11 +14,12 @@ from test_gait import make_stride
 from quadgym.morphology import Condition, Morphology
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import Job
+from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import MethodResult, anytime, compare, give_way
+from quadgym.train.compare import COLUMNS, MethodResult, anytime, compare, give_way
 from quadgym.train.evaluate import PolicyRollout
 from quadgym.train.propose import Proposal, stride_windows
 
@@ -120,6 +122,15 @@ def test_compare_writes_the_table_and_the_anytime_plot(tmp_path):
     assert results[1].policy_cost_of_transport == 0.9
     # each method's best solve re-solved on a finer mesh, stored under refined/
     assert (tmp_path / "random" / "refined").is_dir() and (tmp_path / "warm" / "refined").is_dir()
+    # each store's summary counts every solve and re-solve it holds, the count's too
+    for name, guesses in (("random", 2), ("warm", 1)):
+        summary = json.loads((tmp_path / name / "summary.json").read_text())
+        assert summary["guesses"] == guesses
+        assert summary["refined"] == len(ResultStore(tmp_path / name, "refined").completed()) > 0
+    legend = (tmp_path / "comparison.md").read_text().split("Columns:")[1]
+    assert list(COLUMNS) == [f.name for f in fields(MethodResult)]
+    for field in fields(MethodResult):
+        assert f"- `{field.name}`: " in legend
     for r in results:
         if r.valid_guesses and math.isfinite(r.polished_cost_of_transport):
             assert r.polished_cost_of_transport == pytest.approx(r.cost_of_transport, rel=0.1)
@@ -293,3 +304,57 @@ def test_comparison_files_take_a_best_solve_without_lags(tmp_path):
     )
     with (tmp_path / "comparison.csv").open() as fh:
         assert [r["pair_lag"] for r in csv.DictReader(fh)] == ["nan", "0.25"]
+
+
+def _stand_in_comparison(out, valid, refined):
+    """A :class:`Comparison` in ``out`` whose methods have ``valid`` valid solves and
+    ``refined`` re-solves each, as the command reads it."""
+    from quadgym.train.compare import Comparison
+
+    results = []
+    for name, v, n in zip(("random", "warm"), valid, refined, strict=True):
+        (out / name).mkdir(parents=True)
+        (out / name / "summary.json").write_text(json.dumps({"refined": n}))
+        results.append(MethodResult(f"{name} (3)", 3, v, math.nan, "none", *[math.nan] * 5))
+    (out / "comparison.md").write_text("| method |\n")
+    return Comparison(results, Path("policy"), math.nan, "none", [], out)
+
+
+@pytest.mark.parametrize(
+    ("valid", "code"), [((2, 0), 0), ((0, 0), 1)], ids=["one-method-finds-none", "none-finds"]
+)
+def test_the_compare_command_says_what_it_re_solved_and_why_it_fails(
+    valid, code, monkeypatch, tmp_path, capsys
+):
+    """A method without a valid solve is a result (exit 0, named); no valid solve at all is
+    no comparison (exit 1, saying so); the re-solves are counted from the stores."""
+    import quadgym.train.compare
+    from quadgym.app.cli import main
+
+    calls = []
+
+    def stand_in(morphology, condition, **kwargs):
+        calls.append((morphology, condition, kwargs))
+        return _stand_in_comparison(kwargs["out"], valid, (3, 2))
+
+    monkeypatch.setattr(quadgym.train.compare, "compare_warm_starts", stand_in)
+    argv = ["compare", "--polish", "1", "--out", str(tmp_path / "c"), "--no-progress"]
+    if code:
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == code
+    else:
+        assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert out.startswith("dalmatian: ")  # the default preset, as solve's
+    assert calls[0][2]["random"] == 8 and calls[0][2]["polish"] == 1
+    mesh = f"{POLISH_INTERVALS}-interval mesh"
+    assert f"re-solved on the {mesh}: random (3) 3, warm (3) 2 (--polish 1 best of each" in out
+    assert "warm (3): no valid solve" in out
+    if code:
+        assert (
+            err.startswith("quadgym compare: no method found a valid solve")
+            and err.count("\n") == 1
+        )
+    else:
+        assert err == ""

@@ -10,9 +10,11 @@ from quadgym.morphology import (
     DALMATIAN_FORCE_RATE_COEFFICIENT,
     DALMATIAN_T_HAT,
     PRESETS,
+    SPEED_STRIDE_RELATION,
     Condition,
     Morphology,
     StrideRelation,
+    body_name,
     preset,
 )
 
@@ -76,6 +78,20 @@ def test_malinois_stride_length_is_linear_in_speed(speed):
 def test_stride_relation():
     assert StrideRelation(1.3)(0.7) == 1.3
     assert StrideRelation(1.04, 1.36)(0.5) == pytest.approx(1.72)
+    assert StrideRelation(1.04, 1.36).formula() == "1.04 + 1.36 U'_H"
+    assert StrideRelation(1.21).formula() == "1.21"
+
+
+def test_a_custom_body_strides_by_the_malinois_relation_of_table_2():
+    assert SPEED_STRIDE_RELATION == StrideRelation(1.04, 1.36) == PRESETS["malinois"].stride
+
+
+def test_a_body_is_named_by_its_preset_else_custom():
+    for name, case in PRESETS.items():
+        assert body_name(case.morphology) == name
+    assert body_name(Morphology(*MALINOIS[:3])) == "malinois"  # l_B aside
+    assert body_name(Morphology(0.58, 1.0, 0.9)) == "custom"
+    assert body_name(Morphology(0.61, 0.89, 0.80)) == "custom"  # one leg differs
 
 
 def test_condition_passes_keyword_arguments_through():

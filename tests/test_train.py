@@ -161,6 +161,11 @@ def test_config_errors_name_the_parameter(tmp_path):
         load_config(QUADGYM_SECTION)
     with pytest.raises(ValueError, match="total_timesteps must be an integer >= 1"):
         load_config("quadgym/Quadruped-Labrador-v0", total_timesteps=0)
+    with pytest.raises(ValueError, match="hyperparameter file .*none.yml does not exist"):
+        load_config("quadgym/Quadruped-Labrador-v0", tmp_path / "none.yml")
+    (tmp_path / "list.yml").write_text("- a\n")
+    with pytest.raises(ValueError, match="list.yml is no YAML mapping of env ids"):
+        load_config("quadgym/Quadruped-Labrador-v0", tmp_path / "list.yml")
     bad = tmp_path / "bad.yml"
     for entry, message in [
         ({**TINY_ZOO, "policy_kwargs": "dict(activation_fn=os.system)"}, "os.system"),
@@ -187,7 +192,20 @@ def test_train_command_runs_a_tiny_training(tmp_path, capsys):
     assert load_config(env_id, params) == TrainConfig(env_id=env_id, **TINY)
     argv = ["train", "--env", env_id, "--hyperparams", str(params)]
     assert main([*argv, "--out", str(tmp_path / "run"), "--no-progress"]) == 0
-    assert "policy:" in capsys.readouterr().out
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == f"policy: {tmp_path / 'run' / 'policy.zip'}"
+    assert f"evaluations: {tmp_path / 'run' / 'evaluations.csv'}" in lines
+    for line in lines:  # every path printed was written
+        assert Path(line.split(" ")[-1]).exists(), line
+    # a run shorter than eval_freq has no evaluations.csv, and says so
+    short = ["--timesteps", "256", "--n-envs", "1", "--out", str(tmp_path / "short")]
+    assert main([*argv, *short, "--no-progress"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert not (tmp_path / "short" / "evaluations.csv").exists()
+    assert lines[-1] == (
+        "no evaluations.csv: the run's 256 env steps ended before the first evaluation at "
+        "eval_freq = 512 steps"
+    )
 
 
 #: Hildebrand's walking classes (four-beat symmetrical gaits), either sequence.
