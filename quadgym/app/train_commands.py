@@ -499,8 +499,8 @@ def _compare(args) -> int:
             f"{r.method} {s['refined']}" for r, s in zip(comparison.results, summaries, strict=True)
         )
         print(
-            f"re-solved on the {args.polish_mesh}-interval mesh: {resolves} (--polish {args.polish} "
-            "best of each, and the running bests the count to the reference needs)"
+            f"re-solved on the {args.polish_mesh}-interval mesh: {resolves} (--polish "
+            f"{args.polish} best of each, and the running bests the count to the reference needs)"
         )
     for r in comparison.results:
         if not r.valid_guesses:
