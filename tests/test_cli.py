@@ -169,9 +169,7 @@ def test_a_custom_body_strides_by_the_stated_rule_and_is_named_custom(
 
 def test_solve_without_a_valid_solve_exits_1_saying_why(fake_search, tmp_path, capsys):
     fake_search.best = None
-    with pytest.raises(SystemExit) as exc:
-        main(["solve", "--guesses", "2", "--out", str(tmp_path), "--no-progress"])
-    assert exc.value.code == 1
+    assert main(["solve", "--guesses", "2", "--out", str(tmp_path), "--no-progress"]) == 1
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert err.startswith("quadgym solve: no valid solve among 2 guesses (invalid by: cost_gap 2)")
@@ -209,9 +207,12 @@ def test_every_failure_exits_non_zero_with_one_line_saying_why(
         raise error
 
     monkeypatch.setattr(optim_commands, "_solve", fail)
-    with pytest.raises(SystemExit) as exc:
-        main(["solve"])
-    assert exc.value.code == code
+    if code == 2:  # bad input exits at once, as argparse's own errors do
+        with pytest.raises(SystemExit) as exc:
+            main(["solve"])
+        assert exc.value.code == code
+    else:
+        assert main(["solve"]) == code
     assert capsys.readouterr().err == line + "\n"
 
 
@@ -273,6 +274,5 @@ def test_compare_over_speeds_defaults_to_the_malinois(monkeypatch, tmp_path):
 
     monkeypatch.setattr(quadgym.train.sweep_comparison, "compare_sweep", compare_sweep)
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(SystemExit):
-        main(["compare", "--speeds", "0.5,1.0", "--no-progress"])
+    assert main(["compare", "--speeds", "0.5,1.0", "--no-progress"]) == 130
     assert calls == [("malinois", Path("runs/compare-sweep/malinois"))]

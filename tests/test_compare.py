@@ -339,12 +339,7 @@ def test_the_compare_command_says_what_it_re_solved_and_why_it_fails(
 
     monkeypatch.setattr(quadgym.train.compare, "compare_warm_starts", stand_in)
     argv = ["compare", "--polish", "1", "--out", str(tmp_path / "c"), "--no-progress"]
-    if code:
-        with pytest.raises(SystemExit) as exc:
-            main(argv)
-        assert exc.value.code == code
-    else:
-        assert main(argv) == 0
+    assert main(argv) == code
     out, err = capsys.readouterr()
     assert out.startswith("dalmatian: ")  # the default preset, as solve's
     assert calls[0][2]["random"] == 8 and calls[0][2]["polish"] == 1

@@ -38,6 +38,7 @@ __all__ = [
     "polish_arguments",
     "problem",
     "problem_arguments",
+    "rerun_hint",
     "solver_arguments",
     "solver_options",
 ]
@@ -57,6 +58,11 @@ DEFAULT_POLISH = 5
 class NoResult(Exception):
     """A command ran and wrote what it found, but found no answer to its question (e.g. no
     valid solve): the command line prints the message and exits with status 1."""
+
+
+def rerun_hint(flag: str) -> str:
+    """How to go on after a :class:`NoResult` of too few guesses: a larger ``flag``."""
+    return f"a rerun with a larger {flag} keeps the stored solves and solves only the new seeds"
 
 
 def command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:

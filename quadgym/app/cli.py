@@ -54,7 +54,8 @@ def _missing_package(err: ImportError) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Parse ``argv`` (default: the command line), run the subcommand, return its exit status
-    (module docstring)."""
+    (module docstring) after printing why where it is not 0; bad input and malformed arguments
+    exit at once (``SystemExit`` with status 2), as argparse does."""
     parser = argparse.ArgumentParser(
         prog="quadgym",
         description="Energetically optimal gaits of the Polet & Bertram (2019) quadruped.",
@@ -69,13 +70,19 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as err:
         parser.exit(2, f"{name}: error: {_one_line(err)}\n")
     except NoResult as err:
-        parser.exit(1, f"{name}: {_one_line(err)}\n")
+        return _failed(1, f"{name}: {_one_line(err)}")
     except ImportError as err:
-        parser.exit(1, f"{name}: error: {_one_line(_missing_package(err))}\n")
+        return _failed(1, f"{name}: error: {_one_line(_missing_package(err))}")
     except OSError as err:
-        parser.exit(1, f"{name}: error: {_one_line(err)}\n")
+        return _failed(1, f"{name}: error: {_one_line(err)}")
     except KeyboardInterrupt:
-        parser.exit(130, f"{name}: interrupted\n")
+        return _failed(130, f"{name}: interrupted")
+
+
+def _failed(status: int, line: str) -> int:
+    """Print ``line`` to stderr; return ``status``."""
+    print(line, file=sys.stderr)
+    return status
 
 
 def _one_line(message) -> str:

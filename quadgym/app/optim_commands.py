@@ -73,11 +73,10 @@ def _solve(args) -> int:
 def _no_valid_solve(summary: dict) -> str:
     """Why a store has no optimum: its solves' reasons of invalidity, and how to go on."""
     reasons = ", ".join(f"{r} {n}" for r, n in summary["invalid_reasons"].items()) or "none"
-    return f"no valid solve among {summary['guesses']} guesses (invalid by: {reasons}); {_RESUMES}"
-
-
-#: How to go on after a shortfall, as its message says it.
-_RESUMES = "a rerun with a larger --guesses keeps the stored solves and solves only the new seeds"
+    return (
+        f"no valid solve among {summary['guesses']} guesses (invalid by: {reasons}); "
+        + arguments.rerun_hint("--guesses")
+    )
 
 
 def _sweep_parser(sub) -> None:
@@ -174,7 +173,7 @@ def _sweep(args) -> int:
     if missing:
         raise arguments.NoResult(
             f"no valid solve at {len(missing)} of {len(rows)} conditions ({', '.join(missing)}); "
-            f"{_RESUMES}"
+            + arguments.rerun_hint("--guesses")
         )
     return 0
 

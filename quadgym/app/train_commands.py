@@ -398,9 +398,11 @@ def _compare_parser(sub) -> None:
         description=(
             "Solve N seeded random guesses and K guesses proposed by a trained policy's "
             "rollouts (quadgym.train.propose) at one condition; write DIR/comparison.csv, "
-            "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
-            "lags, the policy's own cost of transport in simulation, and the solves and solver "
-            "time each needed to come within 1 % of the best found by either. With --speeds: "
+            "DIR/comparison.md (each column explained beneath the table), DIR/anytime.png and "
+            "each method's store with its summary.json (DIR/random/, DIR/warm/): the best J_tot "
+            "of each method, gait and lags, the policy's own cost of transport in simulation, "
+            "and the solves and solver time each needed to come within 1 % of the best found by "
+            "either. With --speeds: "
             "at each speed, N random guesses, and K solves each of the policy's proposals, "
             "continuation from the neighbouring speeds' optima (sweeping up and down) and the "
             "gait templates; DIR/sweep_comparison.csv, .md and .png give per speed the "
@@ -508,8 +510,8 @@ def _compare(args) -> int:
     print(f"table and figure: {out}/comparison.csv, .md, anytime.png; stores: {out}/random/, warm/")
     if not any(r.valid_guesses for r in comparison.results):
         raise arguments.NoResult(
-            "no method found a valid solve, so nothing is compared; a rerun with a larger "
-            "--random keeps the stored solves and solves only the new seeds"
+            "no method found a valid solve, so nothing is compared; "
+            + arguments.rerun_hint("--random")
         )
     return 0
 
@@ -557,8 +559,8 @@ def _compare_sweep(args) -> int:
     ]
     if missing:
         raise arguments.NoResult(
-            f"no method found a valid solve at U'_H = {', '.join(missing)}; a rerun with a "
-            "larger --random keeps the stored solves and solves only the new seeds"
+            f"no method found a valid solve at U'_H = {', '.join(missing)}; "
+            + arguments.rerun_hint("--random")
         )
     return 0
 
