@@ -8,12 +8,12 @@ Exit statuses; every non-zero one comes with one line on stderr, ``quadgym COMMA
 - 0: the command wrote its results. A shortfall that is itself a result (a method of
   ``compare`` or an agent of ``baselines`` that found nothing) is in its tables and named in a
   line of its output.
-- 1: the command ran but found no answer to its question (:class:`~quadgym.app.arguments.
-  NoResult`: ``solve``, ``sweep`` or ``compare`` left a condition without a valid solve; the
-  line says which and how to go on), or the system refused (a file it could not read or write,
-  a missing optional package).
-- 2: bad input, before anything is solved (a ``ValueError``: the line names the parameter and
-  its allowed range), or malformed arguments (argparse's usage message).
+- 1: the command ran but found no answer to its question
+  (:class:`~quadgym.app.arguments.NoResult`: ``solve``, ``sweep`` or ``compare`` left a
+  condition without a valid solve; the line says which and how to go on), or the system
+  refused (a file it could not read or write, a missing optional package).
+- 2: bad input (a ``ValueError``: the line names the parameter and its allowed range), or
+  malformed arguments (argparse's usage message).
 - 130: interrupted (Ctrl-C); the commands that store as they go resume on a rerun.
 
 Run ``quadgym solve --help`` (``sweep --help`` ...) for the options, stated in the paper's terms.
