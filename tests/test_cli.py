@@ -113,6 +113,9 @@ class _Search:
     def table(self):
         return "| quantity | value |"
 
+    def methods_table(self):
+        return "| method |"
+
     def save_figures(self, title=""):
         self.titles.append(title)
         return []
@@ -128,7 +131,7 @@ class _Calls(list):
 @pytest.fixture
 def fake_search(monkeypatch):
     """``quadgym solve`` against a stand-in search: the calls it made."""
-    import quadgym.optim.gait_search
+    import quadgym.train.portfolio
 
     calls = _Calls()
 
@@ -138,7 +141,7 @@ def fake_search(monkeypatch):
         calls.append((morphology, condition, kwargs, search))
         return search
 
-    monkeypatch.setattr(quadgym.optim.gait_search, "find_optimal_gait", find)
+    monkeypatch.setattr(quadgym.train.portfolio, "find_optimal_gait", find)
     return calls
 
 
@@ -242,9 +245,10 @@ def test_the_commands_share_one_set_of_defaults(monkeypatch):
     import inspect
 
     from quadgym.app import arguments, optim_commands, train_commands
-    from quadgym.optim.gait_search import find_optimal_gait
+    from quadgym.optim.gait_search import search_gait
     from quadgym.optim.sweep import SweepSpec
     from quadgym.train.compare import compare_warm_starts
+    from quadgym.train.portfolio import find_optimal_gait
 
     solve = _parsed(monkeypatch, optim_commands, "_solve", ["solve"])
     sweep = _parsed(monkeypatch, optim_commands, "_sweep", ["sweep"])
@@ -253,7 +257,10 @@ def test_the_commands_share_one_set_of_defaults(monkeypatch):
     assert solve.polish == sweep.polish == compare.polish == arguments.DEFAULT_POLISH
     assert solve.preset == arguments.DEFAULT_PRESET
     assert compare.preset is None  # the command's: the default at one speed, Malinois over speeds
-    for function, guesses in ((find_optimal_gait, "guesses"), (compare_warm_starts, "random")):
+    portfolio = inspect.signature(find_optimal_gait).parameters
+    assert portfolio["guesses"].default == arguments.DEFAULT_GUESSES
+    assert portfolio["morphology"].default == arguments.DEFAULT_PRESET
+    for function, guesses in ((search_gait, "guesses"), (compare_warm_starts, "random")):
         parameters = inspect.signature(function).parameters
         assert parameters[guesses].default == arguments.DEFAULT_GUESSES
         assert parameters["polish"].default == arguments.DEFAULT_POLISH
