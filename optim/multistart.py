@@ -12,28 +12,48 @@ store, so every guess is solved exactly once.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import ctypes
 import multiprocessing as mp
 import os
 import signal
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
+from pathlib import Path
 from typing import TypeVar
 
 from tqdm import tqdm
 
+from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.store import ResultStore, RunDescription
 from quadgym.optim.summary import Summary, summarise
 from quadgym.optim.transcription import prebuild
 
-__all__ = ["multistart", "pool_map", "write_summary"]
+__all__ = ["mapped_by", "multistart", "pool_map", "solve_guesses", "write_summary"]
 
 T = TypeVar("T")
 R = TypeVar("R")
+
+
+#: The mapper that :func:`pool_map` hands its tasks to while :func:`mapped_by` is in force.
+_MAPPER: contextvars.ContextVar[Callable | None] = contextvars.ContextVar("mapper", default=None)
+
+
+@contextlib.contextmanager
+def mapped_by(mapper: Callable):
+    """Within this context every :func:`pool_map` calls ``mapper(function, tasks, on_result)``
+    instead of running its own worker processes (e.g. the Ray backend's map:
+    :meth:`quadgym.optim.backends.Backend.session`)."""
+    token = _MAPPER.set(mapper)
+    try:
+        yield
+    finally:
+        _MAPPER.reset(token)
 
 
 def _die_with_parent() -> None:
@@ -58,9 +78,13 @@ def pool_map(
     2-4 s building the four stage NLPs before its first solve). Workers die with their parent
     and use one BLAS thread each (they already fill the cores; MUMPS inside IPOPT would
     otherwise start a thread per core in every worker). ``on_result`` sees each result as it
-    completes.
+    completes. Within :func:`mapped_by` the tasks go to its mapper instead.
     """
     handle = on_result or (lambda result: None)
+    mapper = _MAPPER.get()
+    if mapper is not None:
+        mapper(function, tasks, handle)
+        return
     if jobs == 1 or len(tasks) <= 1:
         for task in tasks:
             handle(function(task))
@@ -125,6 +149,24 @@ def multistart(
     pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
     bar.close()
     return write_summary(store)
+
+
+def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:
+    """Solve each ``seed: guess`` not yet in ``template.store``, resumably.
+
+    A given guess is a warm start: solved with ``template.settings.warm()`` (no first
+    continuation stage); ``None`` is the seeded random guess of that seed, solved with every
+    stage.
+    """
+    done = ResultStore(Path(template.store)).completed()
+    tasks = [
+        replace(template, seed=seed, guess=guess)
+        if guess is None
+        else replace(template, seed=seed, guess=guess, settings=template.settings.warm())
+        for seed, guess in guesses.items()
+        if seed not in done
+    ]
+    pool_map(run_job, tasks, jobs)
 
 
 def write_summary(store: ResultStore) -> Summary:

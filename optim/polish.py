@@ -38,6 +38,7 @@ from dataclasses import dataclass, replace
 
 from tqdm import tqdm
 
+from quadgym.checks import check_count
 from quadgym.optim.job import Job, store_solution
 from quadgym.optim.multistart import pool_map
 from quadgym.optim.record import PolishOrigin, SolveRecord
@@ -50,9 +51,11 @@ from quadgym.optim.validate import validate
 __all__ = [
     "COMPLEMENTARITY_TOLERANCE",
     "CURABLE_EXCESS",
+    "MAX_POLISH_INTERVALS",
     "POLISH_INTERVALS",
     "PolishJob",
     "TIGHTENING",
+    "check_polish_intervals",
     "curable",
     "needs_polishing",
     "polish",
@@ -69,6 +72,9 @@ __all__ = [
 #: 0.1911-0.1918 on 96 (7-16 s); Labrador trots 0.4400, 0.4398-0.4400, 0.4384-0.4391 (3, 7-11,
 #: 12-19 s). Each refinement still lowers J_tot by 0.2-0.5 %, so the finest of those.
 POLISH_INTERVALS = 96
+#: The finest polishing mesh: the finest mesh of any continuation stage
+#: (:meth:`quadgym.optim.solve.SolverSettings.with_mesh`).
+MAX_POLISH_INTERVALS = 1000
 
 #: Factors on the last stage's relaxation weights c_3 (Eq 25) of the re-solves that tighten a
 #: polished solve failing only the relaxed checks (and Eq 21), tried in turn until it passes.
@@ -124,6 +130,19 @@ class PolishJob:
     def structures(self) -> tuple[NLPStructure, ...]:
         """The NLP structure of the first re-solve (for :func:`pool_map` to build first)."""
         return (self.job.settings.refine_structure(self.intervals),)
+
+
+def check_polish_intervals(intervals: int) -> None:
+    """Refuse a polishing mesh outside 2 to :data:`MAX_POLISH_INTERVALS` intervals.
+
+    Raises:
+        ValueError: naming ``polish_intervals`` and its range.
+    """
+    check_count("polish_intervals", intervals, 2)
+    if intervals > MAX_POLISH_INTERVALS:
+        raise ValueError(
+            f"polish_intervals must be an integer in [2, {MAX_POLISH_INTERVALS}], got {intervals!r}"
+        )
 
 
 def run_polish(task: PolishJob) -> SolveRecord:

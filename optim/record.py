@@ -51,7 +51,7 @@ import json
 import math
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass, fields
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from quadgym.cost import CostOfTransport
 from quadgym.gait import GaitSummary
@@ -429,8 +429,12 @@ class Entry:
     Cost parts are per body weight and distance (Eq 17-19), ``overlength`` the largest
     l'/l'_max - 1 of a loaded leg (:class:`~quadgym.optim.validate.Validity`; None in a summary
     written before it was reported), lags and duty factors fractions of the stride, stiffness k'
-    and contact threshold in m g; ``folder`` is the record's :attr:`SolveRecord.folder`.
-    Non-finite values are None. :meth:`row` gives the flat table row (:data:`ENTRY_COLUMNS`).
+    and contact threshold in m g. ``folder`` is where the record lies relative to the store of
+    the summary: the record's :attr:`SolveRecord.folder`, below the folder of the method that
+    found it for the optimum of a search over several methods (``templates/polished``,
+    :mod:`quadgym.optim.gait_search`), whose name is then ``method`` (None in a single store's
+    summary). Non-finite values are None. :meth:`row` gives the flat table row
+    (:data:`ENTRY_COLUMNS`).
     """
 
     seed: int
@@ -452,29 +456,35 @@ class Entry:
     grf_humps: dict[str, int]
     stiffness: dict[str, float | None]
     contact_threshold: float
+    method: str | None = None
 
     @property
     def polished(self) -> bool:
         """Whether it is a polished re-solve's."""
-        return self.folder == POLISHED
+        return PurePosixPath(self.folder).name == POLISHED
 
     def as_dict(self) -> dict:
-        """The JSON form (nested, as summary.json holds it)."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        """The JSON form (nested, as summary.json holds it; ``method`` only where known)."""
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        return values if self.method is not None else _without_method(values)
 
     def row(self) -> dict:
         """The flat table row, keyed by :data:`ENTRY_COLUMNS`."""
-        return flatten(self.as_dict())
+        return flatten(_without_method(self.as_dict()))
 
     @classmethod
     def from_dict(cls, data: dict) -> Entry:
         """An entry from its JSON form, non-finite numbers as None; an entry written before
         ``overlength`` and ``relaxation_scale`` existed reads them as None and 1, one of a
-        polished re-solve stored in ``refined/`` reads its folder as :data:`POLISHED`."""
+        polished re-solve stored in ``refined/`` reads its folder as :data:`POLISHED` (below
+        its method's folder, if any)."""
         data = finite(data)
+        folder = PurePosixPath(str(data["folder"]))
+        name = POLISHED if folder.name in (POLISHED, "refined") else MULTISTART
+        method = data.get("method")
         return cls(
             seed=int(data["seed"]),
-            folder=POLISHED if data["folder"] in (POLISHED, "refined") else MULTISTART,
+            folder=str(folder.parent / name),
             mesh_intervals=int(data["mesh_intervals"]),
             **{k: _optional(data[k]) for k in _ENTRY_COSTS},
             overlength=_optional(data.get("overlength")),
@@ -487,7 +497,12 @@ class Entry:
             grf_humps={k: int(v) for k, v in data["grf_humps"].items()},
             stiffness={k: _optional(v) for k, v in data["stiffness"].items()},
             contact_threshold=float(data["contact_threshold"]),
+            method=None if method is None else str(method),
         )
+
+
+def _without_method(values: dict) -> dict:
+    return {k: v for k, v in values.items() if k != "method"}
 
 
 _ENTRY_COSTS = ("cost_of_transport", "work", "force_rate", "force_rate_share")

@@ -38,11 +38,11 @@ import os
 import tempfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields, replace
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import TYPE_CHECKING, Any
 
 from quadgym.morphology import PRESETS, Condition, Morphology, preset
-from quadgym.optim.record import MULTISTART, POLISHED, SolveRecord, best, finite
+from quadgym.optim.record import MULTISTART, POLISHED, Entry, SolveRecord, best, finite
 from quadgym.optim.summary import Summary
 from quadgym.optim.validate import Tolerances
 
@@ -334,9 +334,23 @@ class ResultStore:
         name = _EARLIER_POLISHED if earlier.is_dir() and not current.is_dir() else POLISHED
         return ResultStore(self.root, name)
 
-    def store_of(self, record: SolveRecord) -> ResultStore:
-        """The store (solves or polished) that holds ``record``."""
-        return self.polished if record.polished else ResultStore(self.root)
+    def store_of(self, found: SolveRecord | Entry) -> ResultStore:
+        """The store (solves or polished) that holds ``found``: a record of this store, or a
+        summary entry, whose ``folder`` may lie below the folder of the method that found it
+        (``templates/polished``: the polished store of ``root/templates``)."""
+        root = self.root
+        if isinstance(found, Entry):
+            root = root / PurePosixPath(found.folder).parent
+        return ResultStore(root).polished if found.polished else ResultStore(root)
+
+    def record_of(self, entry: Entry) -> SolveRecord:
+        """The record of a summary entry (:meth:`store_of`).
+
+        Raises:
+            FileNotFoundError: where the record is missing.
+            ValueError: naming the file, where it holds no solve record.
+        """
+        return SolveRecord.read(self.store_of(entry).record_path(entry.seed))
 
     def best(self) -> SolveRecord | None:
         """The pseudo-global optimum (:func:`quadgym.optim.record.best`: polished first)."""

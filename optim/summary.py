@@ -1,7 +1,10 @@
-"""Summaries of a multistart: the pseudo-global optimum and the spread of local optima."""
+"""Summaries of a multistart: the pseudo-global optimum and the spread of local optima; of a
+search over several methods also each method's line and the methods that agree
+(:mod:`quadgym.optim.gait_search`)."""
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -14,7 +17,7 @@ from quadgym.optim.record import Entry, SolveRecord, best
 from quadgym.tables import markdown_table
 from quadgym.trajectory import LIMBS
 
-__all__ = ["CostSpread", "Summary", "gait_table", "summarise"]
+__all__ = ["CostSpread", "MethodSummary", "Summary", "gait_table", "summarise"]
 
 
 @dataclass(frozen=True)
@@ -24,6 +27,57 @@ class CostSpread:
     min: float
     median: float
     max: float
+
+
+@dataclass(frozen=True)
+class MethodSummary:
+    """One method's line in the summary of a search over several methods (summary.json's
+    ``methods``, :func:`quadgym.optim.gait_search.portfolio_summary`).
+
+    Attributes:
+        solves, valid: the method's stored solves, and of them valid.
+        cost_of_transport: J_tot (Eq 19) of its best valid solve (polished first), None
+            without one; gait: that solve's gait class, None without one.
+        note: why the method proposed what it did (e.g. a body outside a policy's ranges),
+            "" where there is nothing to say.
+        agrees: whether its best lies within the agreement of the search's optimum
+            (:data:`quadgym.optim.gait_search.AGREEMENT`).
+        excess: its best J_tot over the optimum's, minus 1; NaN without either.
+    """
+
+    solves: int = 0
+    valid: int = 0
+    cost_of_transport: float | None = None
+    gait: str | None = None
+    note: str = ""
+    agrees: bool = False
+    excess: float = math.nan
+
+    def to_dict(self) -> dict[str, Any]:
+        """The method's entry in summary.json (NaN is stored as null)."""
+        return {
+            "solves": self.solves,
+            "valid": self.valid,
+            "cost_of_transport": self.cost_of_transport,
+            "gait": self.gait,
+            "note": self.note,
+            "agrees": self.agrees,
+            "excess": self.excess,
+        }
+
+    @classmethod
+    def from_dict(cls, data: Any) -> MethodSummary:
+        """A method's line from its summary.json entry (absent values as the defaults)."""
+        excess = data.get("excess")
+        return cls(
+            solves=int(data["solves"]),
+            valid=int(data["valid"]),
+            cost_of_transport=_optional(data.get("cost_of_transport")),
+            gait=None if data.get("gait") is None else str(data["gait"]),
+            note=str(data.get("note", "")),
+            agrees=bool(data.get("agrees", False)),
+            excess=math.nan if excess is None else float(excess),
+        )
 
 
 @dataclass(frozen=True)
@@ -41,6 +95,12 @@ class Summary:
         valid_gaits: valid guesses per gait class, most first; invalid_reasons: failed checks
             (the first word of each reason) over all guesses, most first.
         median_seconds_per_guess [s], median_iterations: of all guesses, None without any.
+        agreement: in the summary of a search over several methods, the methods whose best
+            lies within :data:`quadgym.optim.gait_search.AGREEMENT` of ``best`` (then the
+            optimum over every method, its ``method`` and ``folder`` saying where it lies);
+            the counts above are the random multistart's.
+        methods: in such a summary, each method's line, by name; empty otherwise (and
+            summary.json then holds neither key).
     """
 
     guesses: int = 0
@@ -54,10 +114,16 @@ class Summary:
     invalid_reasons: dict[str, int] = field(default_factory=dict)
     median_seconds_per_guess: float | None = None
     median_iterations: float | None = None
+    agreement: tuple[str, ...] = ()
+    methods: dict[str, MethodSummary] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """summary.json's content."""
         spread = self.valid_cost_of_transport
+        search = {
+            "agreement": list(self.agreement),
+            "methods": {name: line.to_dict() for name, line in self.methods.items()},
+        }
         return {
             "guesses": self.guesses,
             "valid_guesses": self.valid_guesses,
@@ -74,6 +140,7 @@ class Summary:
             "invalid_reasons": dict(self.invalid_reasons),
             "median_seconds_per_guess": self.median_seconds_per_guess,
             "median_iterations": self.median_iterations,
+            **(search if self.methods else {}),
         }
 
     @classmethod
@@ -109,13 +176,14 @@ class Summary:
                 },
                 median_seconds_per_guess=_optional(data.get("median_seconds_per_guess")),
                 median_iterations=_optional(data.get("median_iterations")),
+                agreement=tuple(str(m) for m in data.get("agreement", ())),
+                methods={
+                    str(name): MethodSummary.from_dict(line)
+                    for name, line in data.get("methods", {}).items()
+                },
             )
         except (AttributeError, KeyError, TypeError, ValueError) as err:
             raise ValueError(f"{source}: not a summary ({type(err).__name__}: {err})") from None
-
-
-def _entry_dict(entry: Entry | None) -> dict | None:
-    return None if entry is None else entry.as_dict()
 
 
 def _optional(value) -> float | None:

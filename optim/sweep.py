@@ -11,7 +11,8 @@ from the same seeded random guesses, then its best valid solves polished on a fi
       sweep_summary.csv       one row per condition (columns: CSV_COLUMNS, below)
       conditions/<key>/       an ordinary results store (quadgym.optim.store), exactly what
                               ``quadgym solve --out`` writes: run.json, summary.json,
-                              solves/, polished/
+                              solves/, polished/, and a store per warm-start method
+                              (quadgym.optim.gait_search)
 
 The key of a condition is :func:`quadgym.optim.store.condition_key` of its preset:
 ``<preset>/U<U'_H>_c1D<c'_1D>``, e.g. ``malinois/U0.300_c1D3.0e-03`` (numbers with more digits
@@ -20,8 +21,16 @@ name (``malinois_mF0.600_lH1.010_lF0.920/...``), a stride length other than the 
 D'(U'_H) adds ``_D<D'>``.
 
 All (condition, seed) solves of the sweep go into one task pool, seed by seed across the
-conditions (so a partial sweep covers every condition evenly), then all polishing re-solves
-into another: the cores stay busy to the end. Each result is written by the worker that solved
+conditions (so a partial sweep covers every condition evenly), beside the warm starts that
+other methods propose at each condition (``warm_starts``: e.g. the gait templates and the
+proposer of :mod:`quadgym.train.portfolio`), then all polishing re-solves into another: the
+cores stay busy to the end. With ``SweepSpec.neighbours``, each condition is then also solved
+from the optima of its neighbouring speeds (the same body and force-rate coefficient; method
+``neighbours``, :mod:`quadgym.optim.neighbour_starts`: seed 0 from the speed below, 1 from the
+speed above), and a speed whose optimum lies more than :data:`KINK` above the line through its
+neighbours' optima while all three share a gait class is flagged a **kink** and solved once
+more from its neighbours' optima (seeds 2 and 3). Each condition's summary names the methods
+within 1 % of its optimum (``agreement``). Each result is written by the worker that solved
 it (:mod:`quadgym.optim.backends`), atomically. Resuming: rerunning the same sweep skips every
 stored solve and re-solve, so a kill loses nothing finished and repeats nothing. A sweep of other
 conditions, settings, tolerances or polishing mesh in the same ROOT is refused; a larger
@@ -35,14 +44,15 @@ force_rate_coefficient_dalmatian c'_1D), guesses and valid_guesses (solves store
 then the pseudo-global optimum's :data:`quadgym.optim.record.ENTRY_COLUMNS` (its seed, folder,
 mesh, cost_of_transport J_tot of Eq 19 and its parts, gait class and mechanics, lags, duty
 factors, GRF humps, stiffness and contact threshold), empty where a condition has no valid
-solution.
+solution, then the method that found it, the agreement (methods joined by "+") and whether the
+speed is a kink.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -51,9 +61,18 @@ from tqdm import tqdm
 from quadgym.checks import check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology, preset
 from quadgym.optim.backends import Backend
+from quadgym.optim.gait_search import WARM_POLISH, portfolio_summary, warm_job
+from quadgym.optim.guess import Guess
 from quadgym.optim.job import Job, run_job
 from quadgym.optim.multistart import write_summary
-from quadgym.optim.polish import POLISH_INTERVALS, PolishJob, polish_jobs, run_polish
+from quadgym.optim.neighbour_starts import continuation_guess
+from quadgym.optim.polish import (
+    POLISH_INTERVALS,
+    PolishJob,
+    check_polish_intervals,
+    polish_jobs,
+    run_polish,
+)
 from quadgym.optim.record import ENTRY_COLUMNS
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import (
@@ -69,6 +88,9 @@ from quadgym.tables import csv_text
 
 __all__ = [
     "CSV_COLUMNS",
+    "KINK",
+    "NEIGHBOURS",
+    "kinks",
     "SweepPoint",
     "SweepSpec",
     "grid",
@@ -90,10 +112,20 @@ CSV_COLUMNS = (
     "guesses",
     "valid_guesses",
     *ENTRY_COLUMNS,
+    "method",
+    "agreement",
+    "kink",
 )
 
 #: sweep.json entries that may change between runs of one sweep: they extend it.
-_EXTENDABLE = ("guesses", "first_seed", "polish")
+_EXTENDABLE = ("guesses", "first_seed", "polish", "neighbours", "methods")
+#: The method name of the warm starts from neighbouring speeds' optima.
+NEIGHBOURS = "neighbours"
+#: A speed whose optimum lies more than this fraction above the line through its neighbours'
+#: optima, in the same gait class as both, is a kink.
+KINK = 0.01
+#: Warm starts proposed by other methods at a condition: method -> guesses, method -> note.
+WarmStarts = Callable[["SweepPoint"], tuple[Mapping[str, Sequence[Guess]], Mapping[str, str]]]
 
 
 @dataclass(frozen=True)
@@ -179,10 +211,12 @@ class SweepSpec:
             condition.
         settings: solver settings of the multistart (its mesh: ``SolverSettings.with_mesh``).
         polish: how many of each condition's lowest-cost valid solves are re-solved on
-            ``polish_intervals`` mesh intervals (>= 2), >= 0 (0: no polishing).
+            ``polish_intervals`` mesh intervals (2 to 1000), >= 0 (0: no polishing).
         tolerances: validity thresholds.
         contact_threshold: force above which a limb is in contact, for the gait readout
             [m g], in (0, 10).
+        neighbours: whether each condition is also solved from its neighbouring speeds'
+            optima, and kinks solved again (module docstring).
     """
 
     points: tuple[SweepPoint, ...]
@@ -193,6 +227,7 @@ class SweepSpec:
     polish_intervals: int = POLISH_INTERVALS
     tolerances: Tolerances = field(default_factory=Tolerances)
     contact_threshold: float = 0.01
+    neighbours: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "points", tuple(self.points))
@@ -205,7 +240,7 @@ class SweepSpec:
         _check_count("guesses", self.guesses, 1)
         _check_count("first_seed", self.first_seed, 0)
         _check_count("polish", self.polish, 0)
-        _check_count("polish_intervals", self.polish_intervals, 2)
+        check_polish_intervals(self.polish_intervals)
         check_range("contact_threshold (m g)", self.contact_threshold, 0.0, 10.0)
 
     @property
@@ -235,6 +270,7 @@ class SweepSpec:
             "settings": repr(self.settings),
             "tolerances": asdict(self.tolerances),
             "contact_threshold": self.contact_threshold,
+            "neighbours": self.neighbours,
             "conditions": [p.as_dict() for p in self.points],
         }
         return json.loads(json.dumps(spec))
@@ -284,9 +320,10 @@ def _polish(task: PolishJob) -> dict:
     return {"store": task.job.store, "record": run_polish(task)}
 
 
-def _check_spec(spec: SweepSpec, root: Path) -> None:
-    """Write sweep.json on first use; refuse another sweep in the same folder."""
-    path, new = root / "sweep.json", spec.as_dict()
+def _check_spec(spec: SweepSpec, root: Path, methods: Sequence[str] = ()) -> None:
+    """Write sweep.json on first use (with the warm-start ``methods``); refuse another sweep
+    in the same folder."""
+    path, new = root / "sweep.json", {**spec.as_dict(), "methods": list(methods)}
     if path.exists():
         stored = json.loads(path.read_text())
         fixed = {k: v for k, v in stored.items() if k not in _EXTENDABLE}
@@ -307,6 +344,7 @@ def run_sweep(
     jobs: int = 1,
     progress: bool = True,
     address: str | None = None,
+    warm_starts: WarmStarts | None = None,
 ) -> list[dict]:
     """Solve, polish and summarise every condition of ``spec`` into ``root``, resumably.
 
@@ -318,19 +356,34 @@ def run_sweep(
         jobs: local worker processes, or CPUs of a local Ray instance, >= 1.
         progress: show progress bars.
         address: Ray cluster address (``"HOST:6379"``); ``None``: a local Ray instance.
+        warm_starts: point -> (method -> guesses, method -> note): other methods' warm starts
+            at each condition, solved from the continuation's second stage into
+            ``conditions/<key>/<method>/`` (e.g.
+            :func:`quadgym.train.portfolio.portfolio_warm_starts`); None: random guesses only.
 
     Returns:
         The rows of sweep_summary.csv (dicts keyed by :data:`CSV_COLUMNS`), one per condition.
     """
     pool = Backend(backend, jobs, address)
     root = Path(root)
-    _check_spec(spec, root)
     templates = [spec.job(point, root) for point in spec.points]
+    proposed = [warm_starts(point) if warm_starts else ({}, {}) for point in spec.points]
+    methods = sorted({m for guesses, _ in proposed for m in guesses})
+    _check_spec(spec, root, methods)
     for template in templates:
         ResultStore(template.store).check_run(RunDescription.of(template))
     done = {t.store: ResultStore(t.store).completed() for t in templates}
     tasks = [replace(t, seed=s) for s in spec.seeds for t in templates if s not in done[t.store]]
-    total = len(templates) * spec.guesses
+    warm_templates = []
+    for template, (guesses, _) in zip(templates, proposed, strict=True):
+        for method, starts in guesses.items():
+            warm = warm_job(template, method, len(starts))
+            warm_templates.append(warm)
+            finished = ResultStore(warm.store).completed()
+            tasks += [
+                replace(warm, seed=i, guess=g) for i, g in enumerate(starts) if i not in finished
+            ]
+    total = len(templates) * spec.guesses + sum(len(g) for p in proposed for g in p[0].values())
     with pool.open() as run:
         with tqdm(
             total=total,
@@ -345,18 +398,144 @@ def run_sweep(
                 bar.update()
 
             run(_solve, tasks, solved)
-        todo = [p for t in templates for p in polish_jobs(t, spec.polish, spec.polish_intervals)]
-        with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
-            run(_polish, todo, lambda result: bar.update())
+        _polish_all(run, spec, templates, warm_templates, progress)
+        notes = [dict(p[1]) for p in proposed]
+        summaries = _summaries(spec, templates, proposed, notes)
+        if spec.neighbours:
+            for seeds, wanted in (((0, 1), None), ((2, 3), _kinked(spec, summaries))):
+                continued = _neighbour_tasks(spec, templates, summaries, seeds, wanted)
+                with tqdm(
+                    total=len(continued), desc="neighbours", unit="solve", disable=not progress
+                ) as bar:
+                    run(_solve, continued, lambda result: bar.update())
+                stores = {t.store for t in continued}
+                solved_stores = [w for w in _neighbour_templates(templates) if w.store in stores]
+                _polish_all(run, spec, [], solved_stores, progress)
+                summaries = _summaries(spec, templates, proposed, notes)
+    flagged = _kinked(spec, summaries)
     rows = [
-        _row(point, write_summary(ResultStore(t.store)))
-        for point, t in zip(spec.points, templates, strict=True)
+        _row(point, summary, point.key in flagged)
+        for point, summary in zip(spec.points, summaries, strict=True)
     ]
     _write_csv(root / "sweep_summary.csv", rows)
     return rows
 
 
-def _row(point: SweepPoint, summary: Summary) -> dict:
+def _neighbour_templates(templates: list[Job]) -> list[Job]:
+    return [
+        replace(t, store=str(Path(t.store) / NEIGHBOURS), settings=t.settings.warm())
+        for t in templates
+    ]
+
+
+def _polish_all(run, spec: SweepSpec, templates: list[Job], warm: list[Job], progress) -> None:
+    """Polish the best ``spec.polish`` valid solves of each random store and up to
+    :data:`~quadgym.optim.gait_search.WARM_POLISH` of each warm-start store."""
+    todo = [p for t in templates for p in polish_jobs(t, spec.polish, spec.polish_intervals)]
+    todo += [
+        p
+        for t in warm
+        for p in polish_jobs(t, min(spec.polish, WARM_POLISH), spec.polish_intervals)
+    ]
+    with tqdm(total=len(todo), desc="polishing", unit="solve", disable=not progress) as bar:
+        run(_polish, todo, lambda result: bar.update())
+
+
+def _summaries(spec: SweepSpec, templates, proposed, notes) -> list[Summary]:
+    """Each condition's search summary (:func:`~quadgym.optim.gait_search.portfolio_summary`)."""
+    out = []
+    for template, (guesses, _), note in zip(templates, proposed, notes, strict=True):
+        root = Path(template.store)
+        methods = list(guesses)
+        if spec.neighbours and (root / NEIGHBOURS).is_dir():
+            methods.append(NEIGHBOURS)
+        out.append(portfolio_summary(root, methods, note))
+    return out
+
+
+def _series(spec: SweepSpec) -> list[list[int]]:
+    """Indices of the points that differ in speed alone, each list by increasing speed."""
+    groups: dict[tuple, list[int]] = {}
+    for i, point in enumerate(spec.points):
+        c = point.condition
+        key = (
+            point.preset,
+            point.morphology,
+            c.force_rate_coefficient_dalmatian,
+            c.force_rate_coefficient_override,
+            c.stride_length / _preset_stride(point),
+        )
+        groups.setdefault(key, []).append(i)
+    return [sorted(g, key=lambda i: spec.points[i].condition.speed) for g in groups.values()]
+
+
+def _preset_stride(point: SweepPoint) -> float:
+    """The preset's stride length D'(U'_H) at the point's speed."""
+    return preset(point.preset).stride(point.condition.speed)
+
+
+def _neighbour_tasks(spec, templates, summaries, seeds, wanted) -> list[Job]:
+    """Warm starts of each point (of ``wanted`` keys; None: all) from the optima of the speeds
+    below (seed ``seeds[0]``) and above (``seeds[1]``) it, those not yet solved."""
+    tasks = []
+    warm = _neighbour_templates(templates)
+    for series in _series(spec):
+        for position, i in enumerate(series):
+            point = spec.points[i]
+            if wanted is not None and point.key not in wanted:
+                continue
+            store = ResultStore(warm[i].store)
+            store.check_run(RunDescription.of(warm[i], method=NEIGHBOURS))
+            done = store.completed()
+            sides = (series[position - 1] if position else None,) + (
+                series[position + 1] if position + 1 < len(series) else None,
+            )
+            for seed, j in zip(seeds, sides, strict=True):
+                best = None if j is None else summaries[j].best
+                if j is None or best is None or seed in done:
+                    continue
+                source = ResultStore(templates[j].store).store_of(best).solution_path(best.seed)
+                guess = continuation_guess(
+                    source, point.condition, spec.settings.bounds, spec.contact_threshold
+                )
+                tasks.append(replace(warm[i], seed=seed, guess=guess))
+    return tasks
+
+
+def kinks(speeds: Sequence[float], costs: Sequence[float], gaits: Sequence[str]) -> list[bool]:
+    """Which speeds of a series (increasing speeds) are kinks: J_tot more than :data:`KINK`
+    above the line through the neighbouring speeds' J_tot, all three of one gait class (a gait
+    change explains a kink). The end speeds, and speeds beside one without an optimum, are
+    never kinks."""
+    flags = [False] * len(speeds)
+    for i in range(1, len(speeds) - 1):
+        a, b, c = costs[i - 1], costs[i], costs[i + 1]
+        if not all(math.isfinite(v) for v in (a, b, c)):
+            continue
+        w = (speeds[i] - speeds[i - 1]) / (speeds[i + 1] - speeds[i - 1])
+        line = (1 - w) * a + w * c
+        flags[i] = b > line * (1 + KINK) and gaits[i - 1] == gaits[i] == gaits[i + 1]
+    return flags
+
+
+def _kinked(spec: SweepSpec, summaries: list[Summary]) -> set[str]:
+    """Keys of the points that are kinks (:func:`kinks`) in their series."""
+    flagged = set()
+    for series in _series(spec):
+        best = [summaries[i].best for i in series]
+        flags = kinks(
+            [spec.points[i].condition.speed for i in series],
+            [
+                math.nan if b is None or b.cost_of_transport is None else b.cost_of_transport
+                for b in best
+            ],
+            [b.gait if b else "" for b in best],
+        )
+        flagged |= {spec.points[i].key for i, f in zip(series, flags, strict=True) if f}
+    return flagged
+
+
+def _row(point: SweepPoint, summary: Summary, kink: bool = False) -> dict:
     """The sweep_summary.csv row of one condition (its optimum: ``summary.best``)."""
     m, c = point.morphology, point.condition
     best = summary.best.row() if summary.best else dict.fromkeys(ENTRY_COLUMNS)
@@ -373,6 +552,9 @@ def _row(point: SweepPoint, summary: Summary) -> dict:
         "guesses": summary.guesses,
         "valid_guesses": summary.valid_guesses,
         **best,
+        "method": None if summary.best is None else summary.best.method,
+        "agreement": "+".join(summary.agreement),
+        "kink": kink,
     }
 
 

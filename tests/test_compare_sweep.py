@@ -17,12 +17,12 @@ from solve_records import solve_record
 from quadgym.morphology import Condition, preset
 from quadgym.optim.guess import guess_from_trajectory
 from quadgym.optim.job import run_job
+from quadgym.optim.neighbour_starts import continuation_seeds, stretched
 from quadgym.optim.solution_file import load_trajectory
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.sweep import SweepSpec, grid
 from quadgym.optim.validate import Tolerances
 from quadgym.train import sweep_comparison
-from quadgym.train.continuation import continuation_seeds, stretched
 from quadgym.train.sweep_comparison import compare_sweep
 from quadgym.train.sweep_table import (
     METHOD_COLUMNS,
@@ -81,7 +81,7 @@ def _no_solving(patch):
     def fail(task):
         raise AssertionError(f"solved {task}")
 
-    patch.setattr("quadgym.train.compare.run_job", fail)
+    patch.setattr("quadgym.optim.multistart.run_job", fail)
     patch.setattr("quadgym.optim.polish.run_polish", fail)
 
 
@@ -160,7 +160,7 @@ def _rerun_without(out: Path, fresh: Path, method: str, **kwargs):
         return run_job(job)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr("quadgym.train.compare.run_job", recording)
+        patch.setattr("quadgym.optim.multistart.run_job", recording)
         result = compare_sweep("malinois", SPEEDS, out=fresh, **kwargs, **OPTIONS)
     return fresh, result, solved
 

@@ -1,6 +1,7 @@
 """The main job through the library API: the same stored result as ``quadgym solve``."""
 
 import json
+from dataclasses import replace
 
 import pytest
 
@@ -40,7 +41,8 @@ def test_the_library_call_finds_what_quadgym_solve_finds(tmp_path):
     )
     summary = json.loads((cli / "summary.json").read_text())
     assert status == 0 and search.best is not None
-    assert search.best.entry() == search.summary.best
+    entry = search.summary.best  # the optimum over every method, and where it lies
+    assert replace(search.best.entry(), method=entry.method, folder=entry.folder) == entry
     assert search.best.seed == summary["best"]["seed"]
     assert search.best.cost_of_transport == pytest.approx(
         summary["best"]["cost_of_transport"], rel=1e-9

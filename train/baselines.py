@@ -13,7 +13,7 @@ stride of the episode without falling and each stride after the first (which sta
 reset state) covers D' within ``tolerance``. The optimality gap is the episode's cost of
 transport (mean J_tot, Eq 19, over the strides after the first) over the optimiser's J_tot at
 the same condition: the ``optimum`` given, else the optimum the env replays
-(``quadgym/Quadruped-<Preset>-v1``'s reference stride).
+(``quadgym/QuadrupedTracking-<Preset>-v0``'s reference stride).
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
+from quadgym.envs import current_env_id
 from quadgym.tables import write_table
 from quadgym.train.config import POLICY_FILES, TrainConfig, parse_zoo_dict
 from quadgym.train.evaluate import rollout
@@ -92,7 +93,8 @@ class Agent:
 
     @classmethod
     def read(cls, folder: str | Path) -> Agent:
-        """The agent of a policy folder or zoo run folder (module docstring).
+        """The agent of a policy folder or zoo run folder (module docstring). An env id of
+        :data:`quadgym.envs.RENAMED_IDS` is read as the id of its task, with a notice.
 
         Raises:
             ValueError: if ``folder`` is neither, naming what it lacks.
@@ -127,7 +129,7 @@ class Agent:
         return cls(
             folder,
             args["algo"],
-            args["env"],
+            current_env_id(args["env"], str(stats / "args.yml")),
             parse_zoo_dict(kwargs) if isinstance(kwargs, str) else dict(kwargs),
             int(args["seed"]),
             _trained_steps(args, hyper),
@@ -208,18 +210,26 @@ def evaluate_agent(
         cost_of_transport, optimum, gap and the last stride's gait columns.
 
     Raises:
-        ValueError: if ``episodes`` < 1 or ``tolerance`` is not in (0, 1).
+        ValueError: if ``episodes`` < 1, ``tolerance`` is not in (0, 1), or the agent's env is
+            no per-step env (a footfall-pattern env steps a stride at a time).
     """
     if not (isinstance(episodes, int) and episodes >= 1):
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
     if not 0.0 < tolerance < 1.0:
         raise ValueError(f"tolerance must lie in (0, 1), got {tolerance}")
-    model, normalize = agent.load()
     env = gym.make(agent.env_id, **agent.env_kwargs)
+    if not hasattr(env.unwrapped, "dt_normalised"):
+        env.close()
+        raise ValueError(
+            f"{agent.folder}: {agent.env_id} is no per-step env (quadgym/Quadruped-*): its steps "
+            "are strides; `quadgym evaluate --policy` runs a footfall-pattern policy"
+        )
+    model, normalize = agent.load()
     if optimum is None:
         reference = getattr(env.unwrapped, "reference", None)
         optimum = reference.cost_of_transport if reference is not None else math.nan
-    full = round(env.spec.max_episode_steps * env.unwrapped.dt_normalised)  # strides
+    # strides of a full episode (dt_normalised: the strides one step lasts, in every family)
+    full = round(env.spec.max_episode_steps * env.unwrapped.dt_normalised)
     rows = []
     for seed in range(episodes):
         r, _ = rollout(model, env, seed, normalize=normalize)

@@ -127,10 +127,16 @@ class TrainConfig:
 
     @classmethod
     def read(cls, path: Path) -> TrainConfig:
-        """Read a configuration written by :meth:`write` (extra keys are ignored)."""
+        """Read a configuration written by :meth:`write` (extra keys are ignored); an env id
+        of :data:`quadgym.envs.RENAMED_IDS` is read as the id of its task, with a notice."""
+        from quadgym.envs import current_env_id
+
         data = yaml.safe_load(Path(path).read_text())
         names = cls.__dataclass_fields__
-        return cls(**{k: v for k, v in data.items() if k in names})
+        config = {k: v for k, v in data.items() if k in names}
+        if "env_id" in config:
+            config["env_id"] = current_env_id(config["env_id"], str(path))
+        return cls(**config)
 
 
 def load_config(
@@ -142,10 +148,15 @@ def load_config(
     :data:`QUADGYM_SECTION` settings and ``overrides`` (TrainConfig fields) applied.
 
     Raises:
-        ValueError: if the file has no entry for ``env_id`` (the message lists those it has),
-            or the entry is not one ``quadgym train`` can run (the message names the key).
+        ValueError: if the file is missing or no YAML mapping, has no entry for ``env_id`` (the
+            message lists those it has), or the entry is not one ``quadgym train`` can run (the
+            message names the key).
     """
+    if not Path(hyperparams).is_file():
+        raise ValueError(f"hyperparameter file {hyperparams} does not exist")
     table = yaml.safe_load(Path(hyperparams).read_text())
+    if not isinstance(table, dict):
+        raise ValueError(f"hyperparameter file {hyperparams} is no YAML mapping of env ids")
     if env_id == QUADGYM_SECTION or env_id not in table:
         known = sorted(k for k in table if k != QUADGYM_SECTION)
         raise ValueError(f"no hyperparameters for env id {env_id!r} in {hyperparams}: {known}")

@@ -8,7 +8,7 @@ cloned; round r > 0: the one cloned after round r - 1), and:
    condition (:func:`~quadgym.train.compare.policy_warm_starts`: a pattern policy's patterns
    as built strides);
 2. **solves** them without the first continuation stage
-   (:func:`~quadgym.train.compare.solve_guesses`) and **polishes** the ``polish`` best of each
+   (:func:`~quadgym.optim.multistart.solve_guesses`) and **polishes** the ``polish`` best of each
    condition on ``polish_intervals`` mesh intervals; at a held-out condition also each new best
    solve, in proposal order, until one comes within 1 % of the condition's reference J_tot, the
    count of :mod:`quadgym.train.sweep_table`; at a training condition it also solves
@@ -72,8 +72,13 @@ from quadgym.envs.gait_templates import GAIT_TEMPLATES
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT, Condition, Morphology
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import multistart, write_summary
-from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
+from quadgym.optim.multistart import multistart, solve_guesses, write_summary
+from quadgym.optim.polish import (
+    POLISH_INTERVALS,
+    check_polish_intervals,
+    polish_seeds,
+    top_polishable,
+)
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import (
@@ -86,7 +91,6 @@ from quadgym.optim.store import (
 from quadgym.optim.validate import Tolerances
 from quadgym.tables import write_table
 from quadgym.train.clone import CloneSettings
-from quadgym.train.compare import solve_guesses
 from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.sweep_table import method_at_speed, next_to_polish
 
@@ -243,8 +247,8 @@ class LoopSpec:
             ``templates`` of :func:`quadgym.train.templates.suited_templates`; templates do
             not change between rounds), 0 .. 6; held-out conditions never get any.
         polish: re-solve the ``polish`` best solves of each condition and round, >= 0, on
-            ``polish_intervals`` (>= 2) mesh intervals; held-out conditions re-solve what their
-            count to the reference needs too.
+            ``polish_intervals`` (2 to 1000) mesh intervals; held-out conditions re-solve what
+            their count to the reference needs too.
         settings, tolerances, contact_threshold: the problem's solver settings, validity
             thresholds and contact threshold [m g], as ``quadgym compare`` takes them.
         clone: how each round's policy is cloned (its ``seed`` is replaced by ``seed + r``
@@ -282,10 +286,10 @@ class LoopSpec:
             ("random", self.random, 0),
             ("templates", self.templates, 0),
             ("polish", self.polish, 0),
-            ("polish_intervals", self.polish_intervals, 2),
             ("seed", self.seed, 0),
         ):
             check_count(name, value, low)
+        check_polish_intervals(self.polish_intervals)
         for name in ("training", "heldout"):
             pairs = getattr(self, name)
             if not pairs:

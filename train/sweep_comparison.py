@@ -11,7 +11,7 @@ solves per speed (:data:`~quadgym.train.sweep_table.METHODS`):
   a preset without a shipped policy or a policy that completes no stride there is reported as
   not available;
 - ``continuation``: each speed warm-started from the best polished optima of its neighbours
-  (:mod:`quadgym.train.continuation`): the even guesses sweep up from the speed below, the odd
+  (:mod:`quadgym.optim.neighbour_starts`): the even guesses sweep up from the speed below, the odd
   ones down from the speed above, so the method runs speed by speed; where a sweep starts (the
   lowest speed upwards, the highest downwards) or a neighbour has no valid solve, a guess is
   the seeded random guess of its index;
@@ -51,19 +51,19 @@ from tqdm import tqdm
 from quadgym.checks import check_count, check_range
 from quadgym.morphology import DALMATIAN_FORCE_RATE_COEFFICIENT
 from quadgym.optim.job import Job
-from quadgym.optim.multistart import write_summary
+from quadgym.optim.multistart import solve_guesses, write_summary
+from quadgym.optim.neighbour_starts import (
+    continuation_guess,
+    continuation_seeds,
+    continuation_sources,
+)
 from quadgym.optim.polish import POLISH_INTERVALS, polish_seeds, top_polishable
 from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import SolverSettings
 from quadgym.optim.store import ResultStore, RunDescription
 from quadgym.optim.sweep import SweepPoint, SweepSpec, grid
 from quadgym.optim.validate import Tolerances
-from quadgym.train.compare import check_policy_slots, policy_folders, solve_guesses
-from quadgym.train.continuation import (
-    continuation_guess,
-    continuation_seeds,
-    continuation_sources,
-)
+from quadgym.train.compare import check_policy_slots, policy_folders
 from quadgym.train.propose import NEIGHBOUR_STEP
 from quadgym.train.reference_study import read_study, reuse_study
 from quadgym.train.sweep_table import (
@@ -93,8 +93,8 @@ class SweepComparisonSpec:
         warm: solves K of every method per speed, >= 1 (at most N).
         policy: trained policy folders proposing together
             (:func:`~quadgym.train.compare.proposer_warm_starts`), most often one; empty:
-            :func:`quadgym.train.policies.default_policy` of the sweep's morphology (the
-            preset's shipped policy, else the general proposer).
+            :func:`quadgym.train.policies.default_policy` at each speed (the preset's shipped
+            policy where it was trained at that speed, else the general proposer).
         reference: a ``quadgym sweep`` folder to read random solves from; None: none.
     """
 
@@ -194,18 +194,21 @@ def _random(spec: SweepComparisonSpec, speed: _Speed, jobs: int) -> None:
     speed.seeds |= {"random": seeds, "random_k": range(spec.warm)}
 
 
-def _policy_folders(spec: SweepComparisonSpec) -> tuple[Path, ...]:
+def _policy_folders(spec: SweepComparisonSpec, point) -> tuple[Path, ...]:
+    """The policies given, else the shipped one that applies at ``point``: the preset's where
+    it was trained at the point's condition, otherwise the general proposer
+    (:func:`quadgym.train.policies.default_policy`)."""
     from quadgym.train.policies import default_policy
 
     if spec.policy:
         return tuple(p.resolve() for p in spec.policy)
-    return (default_policy(spec.points[0].morphology),)
+    return (default_policy(point.morphology, point.condition),)
 
 
 def _policy(spec: SweepComparisonSpec, speed: _Speed, jobs: int, loader) -> None:
     job = speed.jobs["policy"]
     try:
-        folders = _policy_folders(spec)
+        folders = _policy_folders(spec, speed.point)
     except ValueError as err:
         speed.unavailable["policy"] = str(err)
         return
@@ -430,7 +433,7 @@ def compare_sweep(
         random: random guesses N per speed, >= 1.
         warm: solves K per speed of every other method, in [1, N].
         polish: re-solve at least this many of each method's best solves, >= 1, on
-            ``polish_intervals`` mesh intervals (>= 2).
+            ``polish_intervals`` mesh intervals (2 to 1000).
         policy: trained policy folder, or several proposing together
             (:func:`~quadgym.train.compare.proposer_warm_starts`); default: the preset's
             shipped policy for a preset's body, else the shipped general proposer

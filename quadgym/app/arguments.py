@@ -1,30 +1,74 @@
 """Argument groups shared by the ``quadgym`` subcommands: the problem (preset, speed, stride,
-custom morphology, force-rate coefficient), the multistart, polishing, the solver and the output
-folder, and their conversion into the library's types. Values are checked by the library, once:
-a bad one raises its ``ValueError``, which :func:`quadgym.app.cli.main` reports."""
+custom morphology, force-rate coefficient), the multistart, polishing, the portfolio's
+methods, the solver, the backend and the output folder, their conversion into the library's
+types, and the defaults every command shares. Values are checked by the library, once: a bad
+one raises its ``ValueError``, which :func:`quadgym.app.cli.main` reports."""
 
 from __future__ import annotations
 
 import argparse
 import os
 import sys
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from quadgym.morphology import (
+    CUSTOM,
+    PRESETS,
+    SPEED_STRIDE_RELATION,
+    Condition,
+    Morphology,
+    body_name,
+    preset,
+)
 from quadgym.optim.linear_solver import DEFAULT_LINEAR_SOLVER, LINEAR_SOLVERS
 from quadgym.optim.polish import POLISH_INTERVALS
 
 __all__ = [
+    "DEFAULT_GUESSES",
+    "DEFAULT_POLISH",
+    "DEFAULT_PRESET",
+    "SPEED_PRESET",
+    "NoResult",
+    "Problem",
+    "backend",
+    "backend_arguments",
+    "check_custom_sweep",
     "command",
+    "methods",
     "morphology_arguments",
     "morphology_overrides",
     "multistart_arguments",
     "output_arguments",
     "polish_arguments",
+    "portfolio_arguments",
     "problem",
     "problem_arguments",
+    "rerun_hint",
     "solver_arguments",
     "solver_options",
 ]
+
+#: The preset of the commands at one condition (solve, compare): the Dalmatian, the case the
+#: paper fits c'_1D on (Fig 3-4).
+DEFAULT_PRESET = "dalmatian"
+#: The preset of the commands over speeds (sweep, compare --speeds, evaluate): the Malinois, the
+#: one case with a stride length against speed (Table 2, Fig 8-10).
+SPEED_PRESET = "malinois"
+#: Seeded random guesses of a multistart (solve and sweep --guesses, compare --random).
+DEFAULT_GUESSES = 8
+#: Lowest-cost valid solves re-solved on the polishing mesh (solve, sweep, compare --polish).
+DEFAULT_POLISH = 5
+
+
+class NoResult(Exception):
+    """A command ran and wrote what it found, but found no answer to its question (e.g. no
+    valid solve): the command line prints the message and exits with status 1."""
+
+
+def rerun_hint(flag: str) -> str:
+    """How to go on after a :class:`NoResult` of too few guesses: a larger ``flag``."""
+    return f"a rerun with a larger {flag} keeps the stored solves and solves only the new seeds"
 
 
 def command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
@@ -37,13 +81,15 @@ def command(sub, name: str, help: str, description: str) -> argparse.ArgumentPar
     )
 
 
-def problem_arguments(p, default_preset: str) -> None:
-    """The problem: preset, speed, stride, custom morphology, force-rate coefficient."""
+def problem_arguments(p, default_preset: str | None = DEFAULT_PRESET) -> None:
+    """The problem: preset, speed, stride, custom morphology, force-rate coefficient.
+    ``default_preset`` None leaves the preset to the command (say which in its help)."""
     p.add_argument(
         "--preset",
         default=default_preset,
         help="Table 2 case supplying the morphology, speed and stride length: "
-        "ridgeback_mix, dalmatian, labrador or malinois",
+        "ridgeback_mix, dalmatian, labrador or malinois"
+        + ("" if default_preset else f"; default: {DEFAULT_PRESET}, {SPEED_PRESET} with --speeds"),
     )
     p.add_argument(
         "--speed",
@@ -52,12 +98,16 @@ def problem_arguments(p, default_preset: str) -> None:
         help="U'_H = U / sqrt(g l_Hmax), speed as the square root of the hind-leg "
         "Froude number (Eq 28); default: the preset's measured speed",
     )
+    relation = SPEED_STRIDE_RELATION.formula()
     p.add_argument(
         "--stride",
         type=float,
         default=None,
-        help="stride length D' = D / l_B; default: the preset's D'(U'_H) (fixed for "
-        "the single-speed presets, 1.04 + 1.36 U'_H for malinois)",
+        help="stride length D' = D / l_B; default: the preset's D'(U'_H) (its measured D' at "
+        f"every speed for the single-speed presets, {relation} for malinois); for a custom "
+        f"body (--fore-mass, --hind-leg or --fore-leg other than the preset's) D' = "
+        f"{relation}, the Malinois's stride length against speed (Table 2, [40]), the one "
+        "such relation of the paper",
     )
     morphology_arguments(p)
     p.add_argument(
@@ -76,7 +126,7 @@ def problem_arguments(p, default_preset: str) -> None:
 
 
 def morphology_arguments(p) -> None:
-    """The custom-morphology flags (solve, sweep)."""
+    """The custom-morphology flags (solve, sweep, compare); a body they change is "custom"."""
     p.add_argument(
         "--fore-mass",
         type=float,
@@ -99,13 +149,15 @@ def morphology_arguments(p) -> None:
 
 def multistart_arguments(p) -> None:
     """Guesses, seeds, polishing, and the solver flags (solve, sweep)."""
-    p.add_argument("--guesses", type=int, default=8, help="number of random initial guesses")
+    p.add_argument(
+        "--guesses", type=int, default=DEFAULT_GUESSES, help="number of random initial guesses"
+    )
     p.add_argument(
         "--seed", type=int, default=0, help="seed of the first guess; guess i uses seed + i"
     )
     polish_arguments(
         p,
-        5,
+        DEFAULT_POLISH,
         "re-solve this many of the lowest-cost valid solutions on a finer mesh and choose "
         "the optimum among them (0: report the multistart's own)",
     )
@@ -148,6 +200,53 @@ def polish_arguments(p, default: int, help: str) -> None:
     )
 
 
+def portfolio_arguments(p) -> None:
+    """The methods of the default search beside the random guesses (solve)."""
+    from quadgym.train.portfolio import METHODS, PROPOSALS, TEMPLATES
+
+    p.add_argument(
+        "--methods",
+        default=",".join(METHODS),
+        help="comma-separated methods of the search: random (seeded random guesses, the "
+        "paper's method), templates (the gait templates suited to the condition), proposer "
+        "(the preset's shipped policy where it was trained at the condition, else the general "
+        "proposer where the body and speed lie in its ranges); the answer is the best valid "
+        "optimum of all, and the summary names the methods within 1 %% of it",
+    )
+    p.add_argument("--templates", type=int, default=TEMPLATES, help="gait templates solved (0-6)")
+    p.add_argument("--proposals", type=int, default=PROPOSALS, help="proposer warm starts solved")
+
+
+def backend_arguments(p) -> None:
+    """Where the solves run: ``--backend`` and ``--address`` (sweep, compare --speeds, loop)."""
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
+        "--address, else a local Ray instance with --jobs CPUs)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
+        "filesystem shared by every node",
+    )
+
+
+def backend(args):
+    """The :class:`~quadgym.optim.backends.Backend` of ``--backend``, ``--jobs``, ``--address``."""
+    from quadgym.optim.backends import Backend
+
+    return Backend(args.backend, args.jobs, args.address)
+
+
+def methods(args) -> tuple[str, ...]:
+    """The ``--methods`` list (the portfolio checks it:
+    :func:`quadgym.train.portfolio.find_optimal_gait`)."""
+    return tuple(m.strip() for m in args.methods.split(",") if m.strip())
+
+
 def solver_arguments(p) -> None:
     """Workers, continuation meshes and validity flags (solve, sweep, compare)."""
     p.add_argument(
@@ -158,18 +257,18 @@ def solver_arguments(p) -> None:
     )
     p.add_argument(
         "--continuation",
-        choices=("v2", "v1"),
-        default="v2",
-        help="the continuation stages: v2 (the default) or v1, whose third stage solves again "
-        "on a mesh redistributed by its estimated error (the figures measured before v2; a "
-        "results folder resumes only with the continuation it was made with)",
+        default="fine",
+        help="the continuation stages: fine (every stage on the final mesh), coarse (8, 8, 16 "
+        "and 24 intervals, as the paper's growing meshes) or coarse-redistributed (coarse, "
+        "the third stage solved again on a mesh redistributed by its estimated error); a "
+        "results folder resumes only with the continuation it was made with",
     )
     p.add_argument(
         "--mesh",
-        default="8,8,16,24",
+        default=None,
         help="mesh intervals of the four continuation stages (no complementarity "
         "penalties; c_3 = [100, 10, 10]; twice c_3 = [1000, 100, 100]), each with 3 Radau "
-        "points",
+        "points (default: the continuation's, 24,24,24,24 for fine)",
     )
     p.add_argument(
         "--mesh-tolerance",
@@ -190,9 +289,10 @@ def solver_arguments(p) -> None:
     )
 
 
-def output_arguments(p, out: str, what: str) -> None:
-    """The results folder ``--out`` (default ``out``, holding ``what``) and ``--no-progress``."""
-    p.add_argument("--out", type=Path, default=Path(out), help=what)
+def output_arguments(p, out: str | None, what: str) -> None:
+    """The results folder ``--out`` (default ``out``, holding ``what``; None: the command
+    chooses, as ``what`` says) and ``--no-progress``."""
+    p.add_argument("--out", type=Path, default=None if out is None else Path(out), help=what)
     p.add_argument("--no-progress", action="store_true", help="hide the progress bars")
 
 
@@ -208,35 +308,106 @@ def morphology_overrides(args) -> dict[str, float]:
 
 def solver_options(args) -> dict:
     """Solver settings, tolerances and contact threshold from the multistart flags."""
-    from quadgym.optim.solve import CONTINUATIONS, SolverSettings
+    from quadgym.optim.solve import SolverSettings, continuation
     from quadgym.optim.validate import Tolerances
 
-    try:
-        mesh = tuple(int(n) for n in args.mesh.split(","))
-    except ValueError:
-        raise ValueError(f"mesh must be comma-separated integers, got {args.mesh!r}") from None
+    settings = SolverSettings(stages=continuation(args.continuation))
+    if args.mesh is not None:
+        try:
+            mesh = tuple(int(n) for n in args.mesh.split(","))
+        except ValueError:
+            raise ValueError(
+                f"--mesh must be comma-separated integers, got {args.mesh!r}"
+            ) from None
+        try:
+            settings = settings.with_mesh(mesh)
+        except ValueError as err:
+            raise ValueError(f"--mesh: {err}") from None
     return {
-        "settings": SolverSettings(stages=CONTINUATIONS[args.continuation])
-        .with_mesh(mesh)
-        .with_linear_solver(args.linear_solver),
+        "settings": settings.with_linear_solver(args.linear_solver),
         "contact_threshold": args.threshold,
         "tolerances": Tolerances(mesh_error=args.mesh_tolerance),
     }
 
 
-def problem(args):
-    from dataclasses import replace
+@dataclass(frozen=True)
+class Problem:
+    """The problem the flags describe.
 
-    from quadgym.morphology import Condition, preset
+    Attributes:
+        name: the body's name: its preset's, or ``"custom"`` for a body the morphology flags
+            changed (:func:`quadgym.morphology.body_name`).
+        morphology, condition: the problem solved.
+        speed_source, stride_source: where U'_H and D' came from, as printed after them.
+    """
 
-    base = preset(args.preset)
+    name: str
+    morphology: Morphology
+    condition: Condition
+    speed_source: str
+    stride_source: str
+
+    def describe(self) -> str:
+        """One line: the name, body, condition (U'_H and D' with their sources), T_hat and the
+        c'_1 used."""
+        m, c = self.morphology, self.condition
+        return (
+            f"{self.name}: m'_F={m.fore_mass}, l'_Hmax={m.hind_leg_length}, "
+            f"l'_Fmax={m.fore_leg_length}; U'_H={c.speed} {self.speed_source}; "
+            f"D'={c.stride_length:.3f} {self.stride_source}; T_hat={c.t_hat(m):.3f}, "
+            f"c'_1={c.force_rate_coefficient(m):.3e}"
+        )
+
+
+def problem(args, preset_name: str | None = None) -> Problem:
+    """The :class:`Problem` of the problem flags on the preset ``preset_name`` (default
+    ``--preset``). U'_H is ``--speed`` if given, else the preset's measured speed. D' is
+    ``--stride`` if given; else, for a body that is a preset's, that preset's D'(U'_H), and
+    for a custom body :data:`~quadgym.morphology.SPEED_STRIDE_RELATION`."""
+    base = preset(preset_name or args.preset)
     morph = replace(base.morphology, **morphology_overrides(args))
-    speed = base.speed if args.speed is None else args.speed
-    stride = base.stride(speed) if args.stride is None else args.stride
-    cond = Condition(
+    name = body_name(morph)
+    speed, speed_source = args.speed, "given by --speed"
+    if speed is None:
+        speed, speed_source = base.speed, f"(the {base.name}'s measured speed, Table 2)"
+    if args.stride is not None:
+        stride, stride_source = args.stride, "given by --stride"
+    elif name == CUSTOM:
+        stride = SPEED_STRIDE_RELATION(speed)
+        stride_source = (
+            f"from the Malinois's D' = {SPEED_STRIDE_RELATION.formula()} (Table 2), the stride "
+            "of a custom body; --stride sets it"
+        )
+    else:
+        relation = PRESETS[name].stride
+        stride = relation(speed)
+        stride_source = (
+            f"from the {name}'s D' = {relation.formula()} (Table 2)"
+            if relation.slope
+            else f"(the {name}'s measured D' at U'_H = {PRESETS[name].speed}, Table 2, used "
+            "at every speed)"
+        )
+    condition = Condition(
         speed=speed,
         stride_length=stride,
         force_rate_coefficient_dalmatian=args.c1d,
         force_rate_coefficient_override=args.c1,
     )
-    return morph, cond
+    return Problem(name, morph, condition, speed_source, stride_source)
+
+
+def check_custom_sweep(names: list[str], overrides: dict[str, float]) -> None:
+    """Refuse a custom body over a preset whose D' is fixed (sweep, compare --speeds): a custom
+    body strides by :data:`~quadgym.morphology.SPEED_STRIDE_RELATION`, as in ``solve``, and
+    over speeds only the Malinois preset supplies it."""
+    for name in names:
+        case = preset(name)
+        if (
+            case.stride != SPEED_STRIDE_RELATION
+            and body_name(replace(case.morphology, **overrides)) == CUSTOM
+        ):
+            raise ValueError(
+                f"--preset {name} strides by D' = {case.stride.formula()} at every speed; a "
+                f"custom body (--fore-mass, --hind-leg, --fore-leg) strides by D' = "
+                f"{SPEED_STRIDE_RELATION.formula()}: give --preset malinois"
+            )

@@ -4,9 +4,14 @@ plots a results store against the paper, ``quadgym render`` films a stored strid
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from quadgym.app import arguments
+
+if TYPE_CHECKING:
+    from quadgym.optim.summary import Summary
 
 __all__ = ["add_commands"]
 
@@ -15,53 +20,75 @@ def _solve_parser(sub) -> None:
     p = arguments.command(
         sub,
         "solve",
-        help="find the energetically optimal gait by random multistart trajectory optimisation",
+        help="find the energetically optimal gait by multistart trajectory optimisation",
         description=(
             "Optimise one periodic stride of the Polet & Bertram (2019) quadruped for limb work "
             "plus a force-rate penalty per weight and distance (J_tot, Eq 19) from N seeded "
-            "random initial guesses, validate every local optimum, and report the valid one of "
-            "lowest cost (the pseudo-global optimum) with its gait. Every solve is stored in "
-            "--out as it completes; rerunning the same command resumes where it stopped."
+            "random initial guesses and the warm starts of the gait templates and the shipped "
+            "proposer, validate every local optimum, and report the valid one of lowest cost "
+            "(the pseudo-global optimum) with its gait and the methods that agree with it. "
+            "Every solve is stored in --out as it completes; rerunning the same command "
+            "resumes where it stopped."
         ),
     )
-    arguments.problem_arguments(p, "dalmatian")
+    arguments.problem_arguments(p)
     arguments.multistart_arguments(p)
+    arguments.portfolio_arguments(p)
     arguments.output_arguments(
-        p, "runs/dalmatian", "results folder: summary.json, solves/, figures/"
+        p,
+        None,
+        "results folder: summary.json, solves/, figures/; default: runs/<body>, the body "
+        "named by its preset or custom (runs/dalmatian, runs/custom)",
     )
     p.set_defaults(func=_solve)
 
 
 def _solve(args) -> int:
-    from quadgym.optim.gait_search import find_optimal_gait
+    from quadgym.train.portfolio import find_optimal_gait
 
-    morph, cond = arguments.problem(args)
-    print(
-        f"{args.preset}: m'_F={morph.fore_mass}, l'_H={morph.hind_leg_length}, "
-        f"l'_F={morph.fore_leg_length}; U'_H={cond.speed}, D'={cond.stride_length:.3f}, "
-        f"T_hat={cond.t_hat(morph):.3f}, c'_1={cond.force_rate_coefficient(morph):.3e}"
-    )
+    problem = arguments.problem(args)
+    out = args.out or Path("runs") / problem.name
+    print(problem.describe())
     search = find_optimal_gait(
-        morph,
-        cond,
+        problem.morphology,
+        problem.condition,
         guesses=args.guesses,
+        methods=arguments.methods(args),
+        templates=args.templates,
+        proposals=args.proposals,
         polish=args.polish,
         polish_intervals=args.polish_intervals,
         seed=args.seed,
-        out=args.out,
+        out=out,
         jobs=args.jobs,
         progress=not args.no_progress,
         **arguments.solver_options(args),
     )
     print(search.table())
+    print(search.methods_table())
     best = search.best
     if best is not None:
         gait = "no gait readout" if best.gait is None else best.gait.gait
-        title = f"{args.preset}, U'_H = {cond.speed}: {gait}, J_tot = {best.cost_of_transport:.4f}"
+        title = (
+            f"{problem.name}, U'_H = {problem.condition.speed}, "
+            f"D' = {problem.condition.stride_length:.3f}: {gait}, "
+            f"J_tot = {best.cost_of_transport:.4f}"
+        )
         paths = search.save_figures(title=title)
         print("figures:", ", ".join(str(p) for p in paths))
-    print(f"results: {args.out / 'summary.json'}")
-    return 0 if best is not None else 1
+    print(f"results: {out / 'summary.json'}")
+    if best is None:
+        raise arguments.NoResult(_no_valid_solve(search.summary))
+    return 0
+
+
+def _no_valid_solve(summary: Summary) -> str:
+    """Why a store has no optimum: its solves' reasons of invalidity, and how to go on."""
+    reasons = ", ".join(f"{r} {n}" for r, n in summary.invalid_reasons.items()) or "none"
+    return (
+        f"no valid solve among {summary.guesses} guesses (invalid by: {reasons}); "
+        + arguments.rerun_hint("--guesses")
+    )
 
 
 def _sweep_parser(sub) -> None:
@@ -82,7 +109,9 @@ def _sweep_parser(sub) -> None:
         "--preset",
         action="append",
         help="Table 2 case(s) supplying the morphology and D'(U'_H), repeatable or a comma "
-        "list: ridgeback_mix, dalmatian, labrador, malinois; default: malinois",
+        f"list: ridgeback_mix, dalmatian, labrador, malinois; default: {arguments.SPEED_PRESET}; "
+        "a custom body (--fore-mass, --hind-leg, --fore-leg) strides by the Malinois's D'(U'_H), "
+        "so takes --preset malinois",
     )
     p.add_argument(
         "--speeds",
@@ -97,19 +126,14 @@ def _sweep_parser(sub) -> None:
     )
     arguments.morphology_arguments(p)
     arguments.multistart_arguments(p)
+    arguments.portfolio_arguments(p)
     p.add_argument(
-        "--backend",
-        choices=("local", "ray"),
-        default="local",
-        help="where solves run: local worker processes (--jobs), or Ray (a cluster at "
-        "--address, else a local Ray instance with --jobs CPUs)",
+        "--no-neighbours",
+        action="store_true",
+        help="do not solve each speed again from its neighbouring speeds' optima (nor re-search "
+        "kinks)",
     )
-    p.add_argument(
-        "--address",
-        default=None,
-        help="Ray cluster address HEAD:6379 (with --backend ray); OUT must then be on a "
-        "filesystem shared by every node",
-    )
+    arguments.backend_arguments(p)
     arguments.output_arguments(
         p, "runs/sweep", "sweep folder: sweep.json, sweep_summary.csv, conditions/"
     )
@@ -118,8 +142,10 @@ def _sweep_parser(sub) -> None:
 
 def _sweep(args) -> int:
     from quadgym.optim.sweep import SweepSpec, grid, parse_list, parse_speeds, run_sweep
+    from quadgym.train.portfolio import portfolio_warm_starts
 
-    names = parse_list("--preset", ",".join(args.preset or ["malinois"]), str)
+    names = parse_list("--preset", ",".join(args.preset or [arguments.SPEED_PRESET]), str)
+    arguments.check_custom_sweep(names, arguments.morphology_overrides(args))
     speeds = None if args.speeds is None else parse_speeds(args.speeds, "--speeds")
     c1d = parse_list("--c1d", args.c1d)
     spec = SweepSpec(
@@ -128,12 +154,26 @@ def _sweep(args) -> int:
         first_seed=args.seed,
         polish=args.polish,
         polish_intervals=args.polish_intervals,
+        neighbours=not args.no_neighbours,
         **arguments.solver_options(args),
     )
+    methods = arguments.methods(args)
     print(
-        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses on the {args.backend} "
-        f"backend into {args.out}"
+        f"sweep: {len(spec.points)} conditions x {spec.guesses} guesses and the warm starts of "
+        f"{', '.join(m for m in methods if m != 'random') or 'no other method'} on the "
+        f"{args.backend} backend into {args.out}"
     )
+
+    def warm_starts(point):
+        return portfolio_warm_starts(
+            point.morphology,
+            point.condition,
+            methods,
+            args.templates,
+            args.proposals,
+            spec.contact_threshold,
+        )
+
     rows = run_sweep(
         spec,
         args.out,
@@ -141,14 +181,24 @@ def _sweep(args) -> int:
         jobs=args.jobs,
         progress=not args.no_progress,
         address=args.address,
+        warm_starts=warm_starts,
     )
     for row in rows:
         found = "no valid solution"
         if row["cost_of_transport"] is not None:
-            found = f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f}"
-        print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} valid)")
+            found = (
+                f"{row['gait']}, J_tot = {row['cost_of_transport']:.4f} by {row['method']}; "
+                f"within 1 %: {row['agreement']}" + (" (kink)" if row["kink"] else "")
+            )
+        print(f"{row['key']}: {found} ({row['valid_guesses']} of {row['guesses']} random valid)")
     print(f"results: {args.out / 'sweep_summary.csv'}")
-    return 0 if all(row["cost_of_transport"] is not None for row in rows) else 1
+    missing = [row["key"] for row in rows if row["cost_of_transport"] is None]
+    if missing:
+        raise arguments.NoResult(
+            f"no valid solve at {len(missing)} of {len(rows)} conditions ({', '.join(missing)}); "
+            + arguments.rerun_hint("--guesses")
+        )
+    return 0
 
 
 def _report_parser(sub) -> None:
@@ -190,7 +240,10 @@ def _render_parser(sub) -> None:
             "offscreen (MUJOCO_GL, default egl) to an MP4 or GIF. Open loop, the gait drifts "
             "after a few strides: the video shows that too; --periodic starts on the env's "
             "own periodic orbit of the replay instead (quadgym.envs.periodic), where it holds "
-            "until its instability has grown from round-off."
+            "until its instability has grown from round-off. A rollout that falls ends there: "
+            "the video holds what was rendered up to the fall, and the command says so on "
+            "stderr and exits with status 1; so does --periodic when it finds no periodic "
+            "orbit (nothing is written then)."
         ),
     )
     p.add_argument("solution", type=Path, help="a solution .npz from a results store")
@@ -236,17 +289,29 @@ def _render(args) -> int:
     loop = OpenLoop(env, stride)
     start = loop.reset_options()
     if args.periodic:
-        from quadgym.envs.periodic import periodic_orbit
+        from quadgym.envs.periodic import NoPeriodicOrbit, periodic_orbit
 
-        orbit = periodic_orbit(loop)
+        try:
+            orbit = periodic_orbit(loop)
+        except NoPeriodicOrbit as err:
+            print(f"quadgym render: --periodic: {err}; nothing written", file=sys.stderr)
+            return 1
         moduli = ", ".join(f"{m:.2f}" for m in orbit.moduli)
         print(f"periodic orbit: {orbit.distance:.3f} l_B per stride; multiplier moduli {moduli}")
         start = orbit.options
     steps = round(args.strides / env.dt_normalised)
-    frames = record_rollout(
+    recorded = record_rollout(
         env, loop.action, steps, args.out, args.every, start, not args.no_progress
     )
-    print(f"{args.out}: {frames} frames, {env.trajectory().time[-1]:.2f} strides simulated")
+    simulated = env.trajectory().time[-1]  # [T]
+    if recorded.terminated:
+        print(
+            f"quadgym render: the trunk fell after {simulated:.2f} of {args.strides:g} strides; "
+            f"{args.out} holds the {recorded.frames} frames up to the fall",
+            file=sys.stderr,
+        )
+        return 1
+    print(f"{args.out}: {recorded.frames} frames, {simulated:.2f} strides simulated")
     return 0
 
 

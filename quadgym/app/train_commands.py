@@ -7,6 +7,7 @@ tables trained agents of the per-step env as the RL Zoo reports them."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from quadgym.app import arguments
@@ -61,9 +62,36 @@ def _train(args) -> int:
     )
     from quadgym.train.ppo import train
 
-    train(config, args.out, resume=args.resume, progress=not args.no_progress)
-    print(f"policy: {args.out / 'policy.zip'}; evaluations: {args.out / 'evaluations.csv'}")
+    model = train(config, args.out, resume=args.resume, progress=not args.no_progress)
+    for line in _run_files(args.out, model.num_timesteps, config.eval_freq):
+        print(line)
     return 0
+
+
+def _run_files(folder: Path, steps: int, eval_freq: int) -> list[str]:
+    """What a training run folder holds, one line each, only what exists; where no evaluation
+    ran, why there is no evaluations.csv."""
+    lines = [
+        f"{what}: {folder / name}"
+        for what, name in (
+            ("policy", "policy.zip"),
+            ("observation statistics", "vecnormalize.pkl"),
+            ("configuration", "config.yml"),
+            ("TensorBoard logs", "tb"),
+        )
+        if (folder / name).exists()
+    ]
+    checkpoints = sorted((folder / "checkpoints").glob("ppo_*_steps.zip"))
+    if checkpoints:
+        lines.append(f"checkpoints: {len(checkpoints)} in {folder / 'checkpoints'}")
+    if (folder / "evaluations.csv").is_file():
+        lines.append(f"evaluations: {folder / 'evaluations.csv'}")
+    else:
+        lines.append(
+            f"no evaluations.csv: the run's {steps} env steps ended before the first "
+            f"evaluation at eval_freq = {eval_freq} steps"
+        )
+    return lines
 
 
 def _clone_parser(sub) -> None:
@@ -247,6 +275,7 @@ def _loop_parser(sub) -> None:
         help="clone: the policy's action standard deviation [action units]",
     )
     arguments.solver_arguments(p)
+    arguments.backend_arguments(p)
     arguments.output_arguments(p, "runs/loop/morphologies", "loop folder")
     p.set_defaults(func=_loop)
 
@@ -338,7 +367,10 @@ def _loop(args) -> int:
         teachers=args.teachers,
         **arguments.solver_options(args),
     )
-    result = run_loop(spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress)
+    with arguments.backend(args).session():
+        result = run_loop(
+            spec, args.out, args.policy, jobs=args.jobs, progress=not args.no_progress
+        )
     print(result.table())
     print(f"table and figure: {args.out}/loop.csv, .md, .png; final policy: {result.policies[-1]}")
     return 0
@@ -352,9 +384,11 @@ def _compare_parser(sub) -> None:
         description=(
             "Solve N seeded random guesses and K guesses proposed by a trained policy's "
             "rollouts (quadgym.train.propose) at one condition; write DIR/comparison.csv, "
-            "DIR/comparison.md and DIR/anytime.png: the best J_tot of each method, gait and "
-            "lags, the policy's own cost of transport in simulation, and the solves and solver "
-            "time each needed to come within 1 % of the best found by either. With --speeds: "
+            "DIR/comparison.md (each column explained beneath the table), DIR/anytime.png and "
+            "each method's store with its summary.json (DIR/random/, DIR/warm/): the best J_tot "
+            "of each method, gait and lags, the policy's own cost of transport in simulation, "
+            "and the solves and solver time each needed to come within 1 % of the best found by "
+            "either. With --speeds: "
             "at each speed, N random guesses, and K solves each of the policy's proposals, "
             "continuation from the neighbouring speeds' optima (sweeping up and down) and the "
             "gait templates; DIR/sweep_comparison.csv, .md and .png give per speed the "
@@ -362,7 +396,7 @@ def _compare_parser(sub) -> None:
             "polished J_tot, gait, lags, and solves and seconds to within 1 % of the reference."
         ),
     )
-    arguments.problem_arguments(p, "labrador")
+    arguments.problem_arguments(p, None)
     p.add_argument(
         "--speeds",
         default=None,
@@ -376,12 +410,15 @@ def _compare_parser(sub) -> None:
         help="with --speeds: a `quadgym sweep` folder of the same preset and settings whose "
         "random solves are read, not solved again (only the seeds it lacks are solved)",
     )
-    p.add_argument("--random", type=int, default=50, help="random guesses N")
+    p.add_argument("--random", type=int, default=arguments.DEFAULT_GUESSES, help="random guesses N")
     p.add_argument("--warm", type=int, default=5, help="warm starts K from the policy")
     arguments.polish_arguments(
         p,
-        3,
-        "re-solve this many of each method's best solves on the polishing mesh (0: none)",
+        arguments.DEFAULT_POLISH,
+        "re-solve this many of each method's best solves on the polishing mesh (0: none); "
+        "counting the solves to within 1 %% of the reference (guesses_to_reference) re-solves, "
+        "beside them, each earlier running best the count needs, so a method may have more "
+        "re-solves than this (the output says how many)",
     )
     p.add_argument(
         "--policy",
@@ -397,7 +434,13 @@ def _compare_parser(sub) -> None:
         "0.80-1.10, l'_Fmax 0.70-1.05, U'_H 0.3-2.8, D' = s (1.04 + 1.36 U'_H) with s 0.7-1.2)",
     )
     arguments.solver_arguments(p)
-    arguments.output_arguments(p, "runs/compare/labrador", "comparison folder")
+    arguments.backend_arguments(p)
+    arguments.output_arguments(
+        p,
+        None,
+        "comparison folder; default: runs/compare/<body> (with --speeds runs/compare-sweep/"
+        "<body>), the body named by its preset or custom",
+    )
     p.set_defaults(func=_compare)
 
 
@@ -408,20 +451,23 @@ def _compare(args) -> int:
         raise ValueError("--reference needs --speeds (a stored sweep over speeds)")
     from quadgym.train.compare import compare_warm_starts
 
-    morph, cond = arguments.problem(args)
-    comparison = compare_warm_starts(
-        morph,
-        cond,
-        policy=args.policy,
-        random=args.random,
-        warm=args.warm,
-        polish=args.polish,
-        polish_intervals=args.polish_intervals,
-        out=args.out,
-        jobs=args.jobs,
-        progress=not args.no_progress,
-        **arguments.solver_options(args),
-    )
+    problem = arguments.problem(args, args.preset or arguments.DEFAULT_PRESET)
+    out = args.out or Path("runs/compare") / problem.name
+    print(problem.describe())
+    with arguments.backend(args).session():
+        comparison = compare_warm_starts(
+            problem.morphology,
+            problem.condition,
+            policy=args.policy,
+            random=args.random,
+            warm=args.warm,
+            polish=args.polish,
+            polish_intervals=args.polish_intervals,
+            out=out,
+            jobs=args.jobs,
+            progress=not args.no_progress,
+            **arguments.solver_options(args),
+        )
     print(
         f"{len(comparison.proposal_gaits)} proposals from "
         f"{' and '.join(map(str, args.policy or [comparison.policy]))}; the first policy's mean "
@@ -430,7 +476,25 @@ def _compare(args) -> int:
         f"{sorted(set(comparison.proposal_gaits))}"
     )
     print(comparison.table())
-    return 0 if all(r.valid_guesses for r in comparison.results) else 1
+    summaries = comparison.summaries()
+    if args.polish:
+        resolves = ", ".join(
+            f"{r.method} {s.polished}" for r, s in zip(comparison.results, summaries, strict=True)
+        )
+        print(
+            f"re-solved on the {args.polish_intervals}-interval mesh: {resolves} (--polish "
+            f"{args.polish} best of each, and the running bests the count to the reference needs)"
+        )
+    for r in comparison.results:
+        if not r.valid_guesses:
+            print(f"{r.method}: no valid solve")
+    print(f"table and figure: {out}/comparison.csv, .md, anytime.png; stores: {out}/random/, warm/")
+    if not any(r.valid_guesses for r in comparison.results):
+        raise arguments.NoResult(
+            "no method found a valid solve, so nothing is compared; "
+            + arguments.rerun_hint("--random")
+        )
+    return 0
 
 
 def _compare_sweep(args) -> int:
@@ -441,30 +505,46 @@ def _compare_sweep(args) -> int:
                 f"{flag} applies to one condition; with --speeds each speed's stride length "
                 "is the preset's D'(U'_H) and c'_1 follows --c1d"
             )
+    from quadgym.morphology import body_name, preset
     from quadgym.optim.sweep import parse_speeds
     from quadgym.train.sweep_comparison import compare_sweep
 
-    comparison = compare_sweep(
-        args.preset,
-        parse_speeds(args.speeds, "--speeds"),
-        random=args.random,
-        warm=args.warm,
-        polish=args.polish,
-        polish_intervals=args.polish_intervals,
-        policy=args.policy,
-        reference=args.reference,
-        out=args.out,
-        force_rate_coefficient_dalmatian=args.c1d,
-        morphology=arguments.morphology_overrides(args),
-        jobs=args.jobs,
-        progress=not args.no_progress,
-        **arguments.solver_options(args),
+    name = args.preset or arguments.SPEED_PRESET
+    overrides = arguments.morphology_overrides(args)
+    arguments.check_custom_sweep([name], overrides)
+    out = args.out or Path("runs/compare-sweep") / body_name(
+        replace(preset(name).morphology, **overrides)
     )
+    with arguments.backend(args).session():
+        comparison = compare_sweep(
+            name,
+            parse_speeds(args.speeds, "--speeds"),
+            random=args.random,
+            warm=args.warm,
+            polish=args.polish,
+            polish_intervals=args.polish_intervals,
+            policy=args.policy,
+            reference=args.reference,
+            out=out,
+            force_rate_coefficient_dalmatian=args.c1d,
+            morphology=overrides,
+            jobs=args.jobs,
+            progress=not args.no_progress,
+            **arguments.solver_options(args),
+        )
     if args.reference is not None:
         print(f"random solves read from {args.reference}: {sum(comparison.reused)}")
     print(comparison.table())
-    print(f"table and figure: {args.out}/sweep_comparison.csv, .md, .png")
-    return 0 if all(row["reference_cost_of_transport"] > 0 for row in comparison.rows) else 1
+    print(f"table and figure: {out}/sweep_comparison.csv, .md, .png")
+    missing = [
+        f"{row['speed']:g}" for row in comparison.rows if not row["reference_cost_of_transport"] > 0
+    ]
+    if missing:
+        raise arguments.NoResult(
+            f"no method found a valid solve at U'_H = {', '.join(missing)}; "
+            + arguments.rerun_hint("--random")
+        )
+    return 0
 
 
 def _evaluate_parser(sub) -> None:
@@ -480,7 +560,9 @@ def _evaluate_parser(sub) -> None:
             "and DIR/evaluation.png (cost, mean duty factor and Pair Lag against U'_H)."
         ),
     )
-    p.add_argument("--preset", default="malinois", help="Table 2 case (morphology, D'(U'_H))")
+    p.add_argument(
+        "--preset", default=arguments.SPEED_PRESET, help="Table 2 case (morphology, D'(U'_H))"
+    )
     p.add_argument(
         "--speeds",
         default=None,
@@ -571,8 +653,10 @@ def _baselines_parser(sub) -> None:
             "row per env id and algorithm: seeds, seeds whose every episode holds the speed, "
             "return mean +- std per seed, steps, wall time, speed ratio, cost of transport, "
             "optimality gap, gait classes). An agent is a `quadgym train` policy folder or an "
-            "RL Zoo run (`python -m rl_zoo3.train ... -f LOGS`); a folder holding several "
-            "is searched for them."
+            "RL Zoo run (`python -m rl_zoo3.train ... -f LOGS`) of a per-step env "
+            "(quadgym/Quadruped-*); a folder holding several is searched for them. The tables "
+            "are the result: the command exits 0 when it wrote them, also where no seed held "
+            "the speed (a line names those agents)."
         ),
     )
     p.add_argument("agents", type=Path, nargs="+", help="policy folders, zoo runs or log folders")
@@ -610,7 +694,13 @@ def _baselines(args) -> int:
     table = write_baselines(rows, args.out)
     print(markdown_table(table))
     print(f"tables: {args.out}/baselines.csv, .md; {args.out}/episodes.csv, .md")
-    return 0 if all(row["seeds_holding"] for row in table) else 1
+    for row in table:
+        if not row["seeds_holding"]:
+            print(
+                f"{row['env_id']} {row['algo']}: no seed held the speed in every episode "
+                f"(episodes.md: fell, strides, speed_error)"
+            )
+    return 0
 
 
 def _zoo_export_parser(sub) -> None:
@@ -625,7 +715,7 @@ def _zoo_export_parser(sub) -> None:
             "--exp-id <exp-id>` replays it."
         ),
     )
-    p.add_argument("policy", type=Path, help="policy folder, e.g. train/policies/labrador-v1")
+    p.add_argument("policy", type=Path, help="policy folder, e.g. train/policies/labrador-tracking")
     p.add_argument("--exp-id", type=int, default=1, help="the zoo's experiment id")
     p.add_argument("--out", type=Path, default=Path("logs"), help="the zoo's log folder (-f)")
     p.set_defaults(func=_zoo_export)
