@@ -17,7 +17,8 @@ At each condition it solves, into a resumable store under ``--out``:
 
 - ``--reference-guesses`` seeded random guesses with the ``fine`` continuation (the most
   exploring one: every stage on the final mesh), and ``--guesses`` with each other continuation
-  of ``--continuations`` (the same seeds);
+  of ``--continuations`` (the same seeds; ``fine@8,24,24,24`` is the fine continuation with
+  stage 1 on 8 intervals, which tells which stage's mesh sends the guesses to few basins);
 - the warm starts of the portfolio's other methods (:mod:`quadgym.train.portfolio`: the gait
   templates and the proposer) with each continuation's warm stages;
 - polishing re-solves of the best valid solves of every store.
@@ -100,6 +101,15 @@ HELD_OUT = {
 BASIN = 1e-3
 #: Fractions of the best known that count as reached.
 WITHIN = (0.01, 0.05)
+
+
+def schedule(name: str) -> SolverSettings:
+    """The settings of a continuation given as ``NAME`` (a key of
+    :data:`quadgym.optim.solve.CONTINUATIONS`) or ``NAME@N1,N2,N3,N4`` (its stages on these
+    mesh intervals, to find which stage's mesh decides the basins)."""
+    base, _, mesh = name.partition("@")
+    settings = SolverSettings(stages=CONTINUATIONS[base])
+    return settings.with_mesh(tuple(int(n) for n in mesh.split(","))) if mesh else settings
 
 
 def seconds_to_target(durations: list[float], hits: list[bool], jobs: int) -> float:
@@ -185,7 +195,7 @@ def run_condition(held: HeldOut, args) -> list[dict]:
     warm_guesses, notes = portfolio_warm_starts(m, c, templates=TEMPLATES, proposals=PROPOSALS)
     stores: dict[tuple[str, str], Path] = {}
     for name in args.continuations:
-        settings = SolverSettings(stages=CONTINUATIONS[name])
+        settings = schedule(name)
         job = problem_job(m, c, root / name / "random", settings)
         count = args.reference_guesses if name == "fine" else args.guesses
         multistart(job, count, jobs=args.jobs, progress=not args.no_progress)
@@ -203,8 +213,7 @@ def run_condition(held: HeldOut, args) -> list[dict]:
     polished = math.nan
     if args.polish:
         for (name, _), path in stores.items():
-            settings = SolverSettings(stages=CONTINUATIONS[name])
-            job = problem_job(m, c, path, settings)
+            job = problem_job(m, c, path, schedule(name))
             polish_store(job, top=args.polish, intervals=POLISH_INTERVALS, jobs=args.jobs)
         refined = [r for p in stores.values() for r in ResultStore(p, "refined").records()]
         polished = min((r.cost_of_transport for r in refined if r.valid), default=math.nan)
@@ -212,7 +221,7 @@ def run_condition(held: HeldOut, args) -> list[dict]:
     for name in args.continuations:
         random = records[name, "random"]
         warm = [r for method in warm_guesses for r in records[name, method]]
-        stages = len(CONTINUATIONS[name])
+        stages = len(schedule(name).stages)
         unrefined = [without_refinement(r, stages) for r in random]
         for method, w, rnd in (
             ("random, not refined", [], unrefined),
@@ -274,7 +283,12 @@ def main(argv=None) -> None:
         default="walk-a,run-a,walk-b,run-b",
         help=f"held-out conditions, among {', '.join(HELD_OUT)}",
     )
-    parser.add_argument("--continuations", default="coarse,fine", help="continuations to run")
+    parser.add_argument(
+        "--continuations",
+        default="coarse;fine",
+        help="continuations to run, ';'-separated: names, or NAME@N1,N2,N3,N4 for its stages on "
+        "other meshes (e.g. 'fine;fine@8,24,24,24;fine@24,8,16,24')",
+    )
     parser.add_argument(
         "--reference-guesses", type=int, default=100, help="random guesses of the fine one"
     )
@@ -285,8 +299,8 @@ def main(argv=None) -> None:
     parser.add_argument("--out", type=Path, default=Path("runs/bench-search"))
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
-    args.continuations = [n.strip() for n in args.continuations.split(",")]
-    unknown = [n for n in args.continuations if n not in CONTINUATIONS]
+    args.continuations = [n.strip() for n in args.continuations.split(";")]
+    unknown = [n for n in args.continuations if n.partition("@")[0] not in CONTINUATIONS]
     if unknown:
         parser.error(f"--continuations must be among {sorted(CONTINUATIONS)}, got {unknown}")
     names = [n.strip() for n in args.conditions.split(",")]
