@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import pytest
 
 from quadgym.optim.multistart import pool_map
-from quadgym.optim.solve import SolverSettings
+from quadgym.optim.solve import CONTINUATIONS, SolverSettings
 from quadgym.optim.transcription import NLPStructure, build_nlp
 
 TINY = NLPStructure(2, 2, "penalty", False)
@@ -47,16 +47,19 @@ def test_one_job_runs_in_this_process():
     assert [pid for pid, _ in results] == [os.getpid()]
 
 
-def test_settings_name_every_structure_a_solve_builds():
-    settings = SolverSettings()
+@pytest.mark.parametrize(("name", "count"), [("fine", 2), ("coarse", 4)])
+def test_settings_name_every_structure_a_solve_builds(name, count):
+    settings = SolverSettings(stages=CONTINUATIONS[name])
     structures = settings.structures()
     stages = [stage.structure(settings.degree) for stage in settings.stages]
     assert set(stages) <= set(structures)
     assert len(set(structures)) == len(structures)
-    # the relaxed stages start from the unrelaxed 8-interval structure of stage 1
-    assert NLPStructure(8, settings.degree, "penalty", False) in structures
-    assert settings.warm().structures()[0] == NLPStructure(8, settings.degree, "penalty", False)
+    # the relaxed stages start from the unrelaxed structure of stage 1
+    first = NLPStructure(settings.stages[0].intervals, settings.degree, "penalty", False)
+    assert first in structures
+    warm = settings.warm()
+    assert warm.structures()[0] == replace(first, intervals=warm.stages[0].intervals)
     # and only they: the later relaxed stages start from relaxed strides
-    assert not any(s.intervals > 8 and not s.relaxed for s in structures)
-    assert len(structures) == 4
+    assert not any(s.intervals > first.intervals and not s.relaxed for s in structures)
+    assert len(structures) == count
     assert settings.refine_structure(48) == NLPStructure(48, settings.degree, "penalty", True)
