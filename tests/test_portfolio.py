@@ -21,22 +21,24 @@ SMALL = SolverSettings().with_mesh((6, 6, 8, 12))
 LOOSE = Tolerances(mesh_error=1e-2)
 
 
-@pytest.fixture(scope="module")
-def search(tmp_path_factory):
-    out = tmp_path_factory.mktemp("portfolio")
+def small_search(out, **methods):
+    """The Dalmatian's search on a small mesh, one worker, polishing on 12 intervals."""
     return quadgym.find_optimal_gait(
         "dalmatian",
-        guesses=2,
-        templates=2,
-        proposals=1,
-        polish=1,
         polish_intervals=12,
         out=out,
         jobs=1,
         settings=SMALL,
         tolerances=LOOSE,
         progress=False,
+        **methods,
     )
+
+
+@pytest.fixture(scope="module")
+def search(tmp_path_factory):
+    out = tmp_path_factory.mktemp("portfolio")
+    return small_search(out, guesses=2, templates=2, proposals=1, polish=1)
 
 
 def test_every_method_has_its_store_and_its_line_in_the_summary(search):
@@ -65,17 +67,7 @@ def test_the_optimum_is_the_best_valid_solve_of_any_method_and_agreement_is_with
 
 
 def test_random_alone_is_the_papers_method(tmp_path):
-    found = quadgym.find_optimal_gait(
-        "dalmatian",
-        guesses=1,
-        methods=("random",),
-        polish=0,
-        out=tmp_path,
-        jobs=1,
-        settings=SMALL,
-        tolerances=LOOSE,
-        progress=False,
-    )
+    found = small_search(tmp_path, guesses=1, methods=("random",), polish=0)
     assert list(found.summary["methods"]) == ["random"]
     assert not (tmp_path / "templates").exists()
 
