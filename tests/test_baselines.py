@@ -112,18 +112,14 @@ def test_the_command_exits_0_naming_the_agents_that_held_no_speed(tmp_path, caps
     tolerance no stride meets) is named in a line, and the command succeeds."""
     from quadgym.app.cli import main
 
-    args = ["baselines", str(POLICIES / "labrador-v1"), "--episodes", "1", "--no-progress"]
+    args = ["baselines", str(POLICIES / "labrador-tracking"), "--episodes", "1", "--no-progress"]
     assert main([*args, "--tolerance", "1e-12", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "| quadgym/Quadruped-Labrador-v1 | ppo | 1 | 0 |" in out
-    assert "quadgym/Quadruped-Labrador-v1 ppo: no seed held the speed in every episode" in out
+    assert "| quadgym/QuadrupedTracking-Labrador-v0 | ppo | 1 | 0 |" in out
+    assert "quadgym/QuadrupedTracking-Labrador-v0 ppo: no seed held the speed" in out
 
 
-def test_a_footfall_pattern_policy_is_refused_naming_its_env(tmp_path, capsys):
-    from quadgym.app.cli import main
-
-    with pytest.raises(SystemExit) as exc:
-        main(["baselines", str(POLICIES / "labrador"), "--out", str(tmp_path), "--no-progress"])
-    assert exc.value.code == 2
-    err = capsys.readouterr().err
-    assert "quadgym/Footfall-Labrador-v0 is no per-step env" in err and err.count("\n") == 1
+def test_an_agent_of_an_env_other_than_quadgyms_is_refused_naming_its_env(tmp_path):
+    agent = Agent(tmp_path, "ppo", "CartPole-v1", {}, 0, 1, math.nan, tmp_path / "a.zip", None)
+    with pytest.raises(ValueError, match="CartPole-v1 is no quadgym env"):
+        evaluate_agent(agent, episodes=1)

@@ -1,6 +1,7 @@
-"""The warm-start comparison over speeds: a tiny end-to-end run (2 Malinois speeds, the policy
-available at one), its table, resume, a stored random study read not re-solved, the
-continuation order, the 1 % count, bad input (quadgym.train.sweep_comparison)."""
+"""The warm-start comparison over speeds: a tiny end-to-end run (2 Malinois speeds, the preset's
+policy applying at one, the general proposer at the other), its table, resume, a stored random
+study read not re-solved, the continuation order, the 1 % count, bad input
+(quadgym.train.sweep_comparison)."""
 
 import csv
 import json
@@ -33,7 +34,8 @@ from quadgym.train.sweep_table import (
 )
 
 TROT = Path(__file__).parent / "data" / "labrador_trot.npz"
-#: Two speeds: the shipped Malinois policy (U'_H 0.4-1.2) applies at the first only.
+#: Two speeds: the shipped Malinois policy (U'_H 0.4-1.2) applies at the first, the general
+#: proposer at the second.
 SPEEDS = (1.0, 1.5)
 KEYS = ("malinois/U1.000_c1D3.0e-03", "malinois/U1.500_c1D3.0e-03")
 SETTINGS = SolverSettings().with_mesh((4, 4, 6, 8))  # tiny meshes: seconds per solve
@@ -96,14 +98,11 @@ def test_the_table_has_a_row_per_speed_and_a_column_set_per_method(run):
     assert markdown[0] == "| " + " | ".join(rows[0]) + " |" and len(markdown) >= 4
     assert (out / "sweep_comparison.png").stat().st_size > 10_000
     slow, fast = result.rows
-    # the policy applies at U'_H 1.0 only, and says why not at 1.5
-    assert slow["policy_guesses"] == 2 and math.isfinite(slow["policy_cost_of_transport"])
-    assert fast["policy_guesses"] == 0 and fast["policy_polished_gait"] == "not available"
-    assert result.notes[0] == (
-        "policy not available at U'_H = 1.5: speed U'_H = 1.5 is outside the policy's "
-        "trained speed_range [0.4, 1.2]"
-    )
-    assert result.notes[1:] == solve_totals(result.rows)  # then the sums of solves
+    # the preset's policy proposes at U'_H 1.0, the general proposer at 1.5 (outside the
+    # preset's policy's trained speeds): a policy applies at both
+    assert slow["policy_guesses"] == fast["policy_guesses"] == 2
+    assert math.isfinite(slow["policy_cost_of_transport"])
+    assert result.notes == solve_totals(result.rows)  # the sums of solves, no method missing
     assert [line[2:] for line in markdown[-len(result.notes) :]] == result.notes
     for row in result.rows:
         assert row["random_guesses"] == 2 and row["random_k_guesses"] == 2

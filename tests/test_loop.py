@@ -197,7 +197,7 @@ def test_a_loop_written_with_the_earlier_keys_resumes_in_its_folders(looped, tmp
     def fail(*args, **kwargs):
         raise AssertionError("solved or cloned again")
 
-    monkeypatch.setattr("quadgym.train.compare.run_job", fail)
+    monkeypatch.setattr("quadgym.optim.multistart.run_job", fail)
     monkeypatch.setattr("quadgym.optim.polish.run_polish", fail)
     monkeypatch.setattr("quadgym.train.clone.clone", fail)
     again = run_loop(_spec(), out, policy, progress=False)

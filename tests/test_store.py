@@ -12,6 +12,7 @@ from solve_records import solve_record
 from quadgym import Condition, Morphology, preset
 from quadgym.optim.job import Job
 from quadgym.optim.multistart import multistart
+from quadgym.optim.record import Entry, finite
 from quadgym.optim.store import (
     COMPARISON,
     CONDITIONS,
@@ -25,7 +26,7 @@ from quadgym.optim.store import (
     condition_folder,
     condition_key,
 )
-from quadgym.optim.summary import CostSpread, Summary, gait_table, summarise
+from quadgym.optim.summary import CostSpread, MethodSummary, Summary, gait_table, summarise
 
 #: A labrador store as the code before format versions wrote it (2 guesses, 1 polished).
 FORMAT1 = Path(__file__).parent / "data" / "format1"
@@ -383,6 +384,46 @@ def test_a_summary_written_with_refined_counts_and_older_entries_reads(tmp_path)
     (tmp_path / "summary.json").write_text('{"guesses": 2}')
     with pytest.raises(ValueError, match="summary.json: not a summary"):
         _ = ResultStore(tmp_path).summary
+
+
+def test_a_search_summary_keeps_its_methods_and_finds_the_best_below_its_method(tmp_path):
+    """summary.json of a search over several methods (as ``quadgym solve`` writes it, and as it
+    was written when polished re-solves were in ``refined/``): its methods, agreement and the
+    best's method and folder relative to the search's folder."""
+    polished = solve_record(3, 0.27, polished_from=0.28)
+    ResultStore(tmp_path / "templates").polished.write(polished)
+    random = summarise(RECORDS)
+    best = replace(polished.entry(), method="templates", folder="templates/polished")
+    lines = {
+        "random": MethodSummary(3, 2, 0.28, "walk", agrees=True, excess=0.28 / 0.27 - 1),
+        "templates": MethodSummary(1, 1, 0.27, "walk", agrees=True, excess=0.0),
+        "proposer": MethodSummary(note="not installed: torch"),
+    }
+    search = replace(random, best=best, agreement=("random", "templates"), methods=lines)
+    data = json.loads(json.dumps(finite(search.to_dict())))
+    assert list(data)[-2:] == ["agreement", "methods"]
+    assert data["best"]["method"] == "templates" and data["best"]["folder"] == best.folder
+    assert data["methods"]["proposer"] == {
+        "solves": 0,
+        "valid": 0,
+        "cost_of_transport": None,
+        "gait": None,
+        "note": "not installed: torch",
+        "agrees": False,
+        "excess": None,
+    }
+    assert Summary.from_dict(data) == search
+    assert "methods" not in random.to_dict() and "method" not in data["best_multistart"]
+    store = ResultStore(tmp_path)
+    assert store.store_of(best).solves == tmp_path / "templates" / "polished"
+    assert store.record_of(best) == polished
+    # written when the folder was refined/: read as polished, found in refined/
+    data["best"]["folder"] = "templates/refined"
+    (tmp_path / "templates" / "polished").rename(tmp_path / "templates" / "refined")
+    earlier = Entry.from_dict(data["best"])
+    assert earlier.folder == "templates/polished" and earlier.polished
+    assert store.store_of(earlier).solves == tmp_path / "templates" / "refined"
+    assert store.record_of(earlier) == polished
 
 
 def test_gait_table_with_a_best_gait():

@@ -211,7 +211,7 @@ def evaluate_agent(
 
     Raises:
         ValueError: if ``episodes`` < 1, ``tolerance`` is not in (0, 1), or the agent's env is
-            no per-step env (a footfall-pattern env steps a stride at a time).
+            no quadgym env (it does not say the stride periods one step lasts).
     """
     if not (isinstance(episodes, int) and episodes >= 1):
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
@@ -221,8 +221,8 @@ def evaluate_agent(
     if not hasattr(env.unwrapped, "dt_normalised"):
         env.close()
         raise ValueError(
-            f"{agent.folder}: {agent.env_id} is no per-step env (quadgym/Quadruped-*): its steps "
-            "are strides; `quadgym evaluate --policy` runs a footfall-pattern policy"
+            f"{agent.folder}: {agent.env_id} is no quadgym env (it has no dt_normalised, the "
+            "stride periods one step lasts)"
         )
     model, normalize = agent.load()
     if optimum is None:
