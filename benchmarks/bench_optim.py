@@ -6,10 +6,11 @@ Run from the repository root:
     python benchmarks/bench_optim.py --preset labrador --guesses 20
 
 For each preset it solves the same seeded guesses in this process on one core with the default
-settings, with IPOPT's other linear solver (``quadgym.optim.linear_solver``: MUMPS, where QDLDL
-is the default) and with the v1 continuation (``--continuation v1``: the stages of the figures
-measured before the v2 default), interleaved guess by guess so that all meet the machine in the
-same state. For each it prints the median wall time per guess (all stages, validation
+settings (the ``fine`` continuation: every stage on 24 intervals), with IPOPT's other linear
+solver (``quadgym.optim.linear_solver``: MUMPS, where QDLDL is the default) and with the
+``coarse`` continuation (``--continuation coarse``: stages on 8, 8, 16 and 24 intervals) and the
+default's linear solver, interleaved guess by guess so that all meet the machine in the same
+state. For each it prints the median wall time per guess (all stages, validation
 included), IPOPT iterations, the fraction of valid solutions, the fraction within 5 % of the
 best and the best J_tot; then the ratio of each median to the default's. It solves
 ``--throughput-guesses`` seeded guesses (32; the first of them those of the one-core pass, the
@@ -27,11 +28,11 @@ It times the Hessian of the Lagrangian per evaluation on the 8- and 24-interval 
 side: as IPOPT evaluates it, summed from the compiled per-point Hessian
 (``quadgym.optim.point_hessian``), the same sum with the per-point Hessian interpreted (as
 without a C compiler), and CasADi's Hessian of the whole stride's Lagrangian, its common
-subexpressions merged (how it was derived before).
+subexpressions merged (``casadi.hessian`` of the NLP's Lagrangian, interpreted).
 
 It also times, side by side, what a fresh process pays to build the solvers of every stage:
 with the on-disk derivative cache (``quadgym.optim.derivative_cache``, warm after the first
-build) and without it (``QUADGYM_CACHE=off``, as before the cache existed); a multistart pays
+build) and without it (``QUADGYM_CACHE=off``: every derivative derived afresh); a multistart pays
 this once, in the parent, before it forks its workers. What a forked worker pays before its
 first solve is timed as well (the same builds, found already done).
 """
@@ -58,10 +59,14 @@ from quadgym.optim.point_hessian import lagrangian_hessian
 from quadgym.optim.polish import POLISH_INTERVALS, top_polishable
 from quadgym.optim.record import best
 from quadgym.optim.solution_file import load_multipliers, load_stride
-from quadgym.optim.solve import PAPER_STAGES_V1, SolverSettings, refine
+from quadgym.optim.solve import COARSE_STAGES, DEFAULT_CONTINUATION, SolverSettings, refine
 from quadgym.optim.store import ResultStore
 from quadgym.optim.transcription import NLPStructure, build_nlp, lagrangian_seeds
 from quadgym.optim.validate import validate
+
+#: Labels of the Hessian table: the default's way, and CasADi's Hessian of the whole stride.
+SUMMED_COMPILED = "summed, compiled (default)"
+WHOLE_STRIDE = "whole stride (CasADi's Hessian)"
 
 
 def nlp_sizes(settings: SolverSettings) -> list[str]:
@@ -147,9 +152,9 @@ def hessian_milliseconds(intervals: int, rounds: int = 300) -> dict[str, float]:
         ca.DM(rng.normal(size=nlp["g"].numel())),
     ]
     functions = {
-        "summed, compiled (default)": transcription.derivatives["nlp_hess_l"],
+        SUMMED_COMPILED: transcription.derivatives["nlp_hess_l"],
         "summed, interpreted": interpreted,
-        "whole stride (before)": whole,
+        WHOLE_STRIDE: whole,
     }
     out = {}
     for label, function in functions.items():
@@ -203,13 +208,16 @@ def one_core_figures(records: list) -> dict:
 
 
 def ways(default: SolverSettings) -> dict[str, SolverSettings]:
-    """The settings compared guess by guess, by label: the default first, then each other
-    linear solver, then the v1 continuation (``--continuation v1``) with the default's solver."""
-    found = {f"{default.linear_solver} (default)": default}
+    """The settings compared guess by guess, by label (linear solver, continuation): the
+    default first (``default``: the ``fine`` continuation), then each other linear solver
+    with the default's continuation, then the ``coarse`` continuation with the default's
+    linear solver."""
+    solver = default.linear_solver
+    found = {f"{solver}, {DEFAULT_CONTINUATION} (default)": default}
     for name in LINEAR_SOLVERS:
-        if name != default.linear_solver:
-            found[name] = default.with_linear_solver(name)
-    found[f"{default.linear_solver}, continuation v1"] = replace(default, stages=PAPER_STAGES_V1)
+        if name != solver:
+            found[f"{name}, {DEFAULT_CONTINUATION}"] = default.with_linear_solver(name)
+    found[f"{solver}, coarse"] = replace(default, stages=COARSE_STAGES)
     return found
 
 
@@ -260,8 +268,10 @@ def print_polishing(rows: list[dict], top: int) -> None:
             costs = ", ".join(f"{j:.4f}" for j in p["costs"])
             median = np.median(p["seconds"]) if p["seconds"] else float("nan")
             print(f"| {r['preset']} | {label} | {median:.1f} | {costs} | {p['valid']} |")
-        before, after = (np.median(p["seconds"] or [np.nan]) for p in r["polishing"].values())
-        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {before / after:.1f} | | |")
+        mumps, qdldl = (
+            np.median(r["polishing"][name]["seconds"] or [np.nan]) for name in ("mumps", "qdldl")
+        )
+        print(f"| {r['preset']} | ratio of medians, MUMPS / QDLDL | {mumps / qdldl:.1f} | | |")
 
 
 def main() -> None:
@@ -323,7 +333,7 @@ def main() -> None:
     print("| --- |" + " --- |" * (len(hessians[8]) + 1))
     for n, times in hessians.items():
         values = " | ".join(f"{t:.3f}" for t in times.values())
-        ratio = times["whole stride (before)"] / times["summed, compiled (default)"]
+        ratio = times[WHOLE_STRIDE] / times[SUMMED_COMPILED]
         print(f"| {n} | {values} | {ratio:.1f} |")
     print("\nNLP size per stage:", "; ".join(rows[0]["nlp"]))
     print(

@@ -177,27 +177,24 @@ class SolverSettings:
             ``("linear_solver", "qdldl")`` factorises with QDLDL (where its interface is
             built: :data:`quadgym.optim.linear_solver.DEFAULT_LINEAR_SOLVER`); without a
             ``linear_solver`` entry IPOPT factorises with MUMPS (:meth:`with_linear_solver`),
-            on the approximate minimum degree ordering (mumps_pivot_order 0), which factorises
-            this KKT system fastest (measured: 31 ms against 54 ms per iteration at 40
-            intervals).
+            on the approximate minimum degree ordering (``mumps_pivot_order`` 0) in place
+            of the ordering MUMPS would choose itself.
         warm_start: IPOPT options added when a solve starts from the multipliers of a
             previous solve of the same NLP.
         carried_start: IPOPT options of a polishing re-solve that starts from an optimum's
             multipliers carried onto a finer mesh (:func:`refine`): a monotone barrier from
             mu = 1e-6 with every push off the bounds at 1e-6, so that the re-solve begins
-            near the optimum instead of at the default barrier (0.1) that first pushes every
-            variable off its bounds (measured on 48 intervals: 1-7 s against 30-70 s from the
-            primal optimum alone, the same optimum on 96 intervals within 0.1 %).
+            near the optimum instead of at IPOPT's default barrier (0.1), which first pushes
+            every variable off its bounds and so takes many times the iterations (docs:
+            benchmarks, "Design choices and the figures behind them").
         carry_multipliers: whether a stage on another mesh than the previous stage's (and a
             mesh redistribution) starts from the previous optimum's multipliers carried onto
             its mesh (:func:`quadgym.optim.multipliers.carry`), with the ``stage_start``
             options. False: from the resampled stride alone, at IPOPT's default start.
         stage_start: IPOPT options of such a stage: as ``carried_start`` but from mu = 1e-5,
-            which leaves the stage room to move off the previous stage's optimum, whose
-            penalty weights or mesh it changes (measured on the same seeded guesses at the
-            presets and three other conditions: from 1e-6 a corner morphology's run ended
-            valid in 4 of 30 guesses against 12 of 30 from the stride alone, from 1e-5 in 14;
-            from 1e-4 the Dalmatian's guesses took 2.3x the iterations).
+            a decade above ``carried_start``'s barrier, which leaves the stage room to move
+            off the previous stage's optimum, whose penalty weights or mesh it changes, while
+            it still starts near that optimum rather than at IPOPT's default barrier (0.1).
     """
 
     stages: tuple[Stage, ...] = FINE_STAGES
@@ -279,8 +276,7 @@ class SolverSettings:
 class StageReport:
     """What one IPOPT call did: its stage (1-based; the polishing re-solve is the stage after
     the last), mesh intervals, IPOPT's return status, iterations, seconds, objective, and the
-    linear solver it factorised with (records written before the choice existed read
-    ``"mumps"``)."""
+    linear solver it factorised with (``"mumps"`` where a stored record names none)."""
 
     stage: int
     intervals: int
@@ -600,10 +596,14 @@ def tighten(
     settings' ``carried_start`` options and the further IPOPT options ``ipopt``.
 
     A step further along the paper's continuation, which raises c_3 from stage to stage: a
-    larger c_3 leaves less slack in Eq 22-24, so less violation of Eq 7, 8 and 10 (measured at
-    Malinois U'_H = 2.8, the polished trot: Eq 7 product 1.15e-3 at the paper's weights, 6.0e-4
-    at x 2 and 1.6e-4 at x 10, J_tot 0.5768, 0.5817, 0.5884). The returned solution's
-    ``reports`` are ``solution``'s followed by this solve's.
+    larger c_3 leaves less slack in Eq 22-24, so less violation of Eq 7, 8 and 10, at a higher
+    J_tot (docs: results, "The highest speed", tabulates both against the factor at the
+    Malinois' U'_H = 2.8). The returned solution's ``reports`` are ``solution``'s followed by
+    this solve's.
+
+    Raises:
+        ValueError: for ``factor`` < 1, or if ``solution`` is not of the last stage's NLP on
+            its mesh or holds no multipliers.
     """
     check_range("factor", factor, 1.0, math.inf, open_low=False)
     settings = settings or SolverSettings()

@@ -1,7 +1,7 @@
 """Slow scientific checks against the paper (run with ``python -m pytest -m slow``).
 
-Each runs real multistarts or fine meshes and takes minutes on 2 cores; their measured figures
-are reported in the README's "Results against the paper".
+Each runs real multistarts or fine meshes and takes minutes on 2 cores; docs/results.md,
+"Against the paper", has the figures of 50-guess runs at the same conditions.
 """
 
 import os
@@ -24,8 +24,8 @@ JOBS = os.cpu_count() or 1
 
 
 def _first_valid_solve(morphology, condition, seeds=range(8)):
-    """The default solve of the first of ``seeds`` whose guess ends valid (measured: all of
-    seeds 0-7 at both presets; at the Dalmatian 3 of them before the hand-over term)."""
+    """The default solve of the first of ``seeds`` whose guess ends valid (fails the test if
+    none does)."""
     for seed in seeds:
         guess = random_guess(
             np.random.default_rng(seed),
@@ -77,7 +77,8 @@ def fifty_guesses(name, store):
 def test_dalmatian_optimum_is_a_singlefoot_walk(tmp_path):
     summary = fifty_guesses("dalmatian", tmp_path)
     best = summary["best"]
-    # Measured: 24 of 50 valid; 21 load a limb through both footholds at once (rejected).
+    # Some guesses end invalid, most for loading a limb through both footholds at once
+    # (docs/results.md, "Against the paper").
     assert summary["valid_guesses"] >= 20
     assert best["gait"] == "singlefoot"
     assert 0.18 <= best["pair_lag"] <= 0.32
@@ -91,6 +92,6 @@ def test_labrador_optimum_is_a_single_hump_trot(tmp_path):
     assert summary["valid_guesses"] >= 35
     assert best["mechanics"] == "run"
     assert best["grf_humps"] == {"fore": 1, "hind": 1}
-    # Measured: PL 0.559, inside the trot class (7/16, 9/16] by 0.004 (README, "Results
-    # against the paper").
+    # The trots among the Labrador's optima have pair lags from 0.44 to 0.55 (docs/results.md,
+    # "Against the paper"), near the edges of the trot class (7/16, 9/16].
     assert best["gait"] == "trot"

@@ -47,11 +47,12 @@ the neutral point (the stance centred below the shoulder/hip) plus the pattern's
 per-stride integral ``trim`` of the speed error and a Raibert-style speed correction. After
 each stride of mean speed s D', trim -= k_s (1 - s) (clipped to +-``TRIM_MAX``): feet land
 further back, so the legs push more, after a stride that was too slow. The env's leg rules
-then apply (Eq 7, reach, ``min_swing``). The gains were tuned by hand on scripted walks and
-trots (Dalmatian and Labrador presets) to hold them for 15 strides and more at the target
-speed; without the trim the steady speed depends on the offsets (measured: Labrador trot, an
-offset of -0.05 l_B changes it by about 12 %). A continuous integral of the speed error
-destabilised the trots (measured), hence the per-stride one.
+then apply (Eq 7, reach, ``min_swing``). The gains (:class:`GeneratorGains`) keep the
+scripted walk and trot of ``tests/test_footfall.py`` (Dalmatian and Labrador presets) running
+for 30 strides and more. For that trot the trim brings the mean stride speed to D' whatever
+the pattern's offsets, which set the speed without it (docs: benchmarks, "Design choices and
+the figures behind them"); it changes once per stride, since a continuous integral of the
+speed error destabilises the trots.
 """
 
 from __future__ import annotations

@@ -14,13 +14,14 @@ duty factor is DF = 1 - t_sw / T_H, the form of the paper's Eq 31 (DF = 1 - T_n 
 with T_H = T sqrt(g / l_Hmax) = D' / (U'_H l'_Hmax) the stride period in units of the hind
 leg's pendulum time and t_sw = :data:`SWING_TIME` = 1.13 in the same units. Why: the
 optimiser's pseudo-global optima hold their swing time nearly constant across gaits and
-speeds while the duty factor falls from 0.67 to 0.29: (1 - DF) T_H is 1.15 for the Dalmatian's
-singlefoot walk (U'_H 0.39, DF 0.67), 1.03 for the Labrador's trot (1.15, DF 0.49) and 1.22 for
-the Malinois' asymmetric optimum at U'_H 2.8 (DF 0.29) (the README's results), and t_sw is
-their mean. So the walk gets DF 0.68 at the Dalmatian, the trot 0.44 at the Labrador, a
-gallop 0.34 at the Malinois' U'_H 2.8; the rule clips to [0.25, 0.8]. It describes these
-optima, it does not predict: at the Malinois' slowest walks it gives more than the paper's
-nearly constant 0.6 below U'_H 0.5 (Fig 8A: 0.76 at U'_H 0.3).
+speeds while the duty factor falls from 0.67 to 0.29 (docs: results): (1 - DF) T_H is 1.15 for
+the Dalmatian's singlefoot walk (U'_H 0.39, DF 0.67, ``tests/data/dalmatian_singlefoot.npz``),
+1.03 for the Labrador's trot (1.15, DF 0.49, ``tests/data/labrador_trot.npz``) and 1.22 for an
+asymmetric optimum of the Malinois at U'_H 2.8 (DF 0.29), and t_sw is their mean. So the
+walk gets DF 0.68 at the Dalmatian, the trot 0.44 at the Labrador, a gallop 0.34 at the
+Malinois' U'_H 2.8; the rule clips to [0.25, 0.8]. It describes these optima, it does not
+predict: at the Malinois' slowest walks it gives more than the paper's nearly constant 0.6
+below U'_H 0.5 (Fig 8A: 0.76 at U'_H 0.3).
 
 The held heights follow from the duty factor (:func:`held_height`): the hip or shoulder at
 h l'_max = sqrt(l'_max^2 - (D' DF / 2)^2), the height at which a stance centred below it (the

@@ -26,8 +26,9 @@ they act with (:func:`limb_constants`) and the sanitising of actions (:func:`san
 :func:`action_array` checks the shape of every quadgym env's action).
 
 ``min_swing`` is not part of the paper's model, whose massless legs swing in no time: it keeps
-a policy from re-planting a foot every step (PPO does exactly that without it, measured). The
-optimiser's optima swing for 0.3-0.5 T, so the default 0.15 T excludes none.
+a policy from re-planting a foot every step, which PPO learns to do without it. The
+optimiser's optima swing for a third of the stride or more (duty factors up to 0.66, docs:
+results), so the default 0.15 T excludes none.
 
 The action: entries 0-3 (:data:`FORCE_COMMAND`) ask for the axial forces of LH, RH, LF, RF,
 F'_cmd = clip(F'_stand + a F'_max, 0, F'_max) [m g], with F'_stand the leg's share of body

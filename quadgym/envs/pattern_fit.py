@@ -12,13 +12,14 @@ stance if several), and its stance force is fitted with the generator's model
 
 linear least squares in (a, b), whose hump weight is w = b / a
 (:func:`~quadgym.envs.gait_generator.stance_shape` with amplitude a). The model's force
-crosses the threshold a little after its touchdown and before its lift-off (measured at
-0.01 m g on the templates' strides: by the crossings alone the duty factors read 0.0014 to
-0.0098 short, most for the lighter hind pair in slow trots): the touchdown and duty factor
-are the model's, placed so that its threshold crossings are the observed ones. So a stride
-built from a pattern reads back as that pattern, and on an optimum the touchdowns are
-:mod:`quadgym.gait`'s, moved earlier by the fitted model's onset (measured on the stored
-trot and walk optima: at most 0.004 T, the duty factors 0.007 longer).
+crosses the threshold a little after its touchdown and before its lift-off, so the crossings
+alone would read each duty factor short (by up to about 0.01 at the default 0.01 m g, most
+for the lighter hind pair in slow trots): the touchdown and duty factor are the model's,
+placed so that its threshold crossings are the observed ones. So a stride built from a
+pattern reads back as that pattern, and on an optimum the touchdowns are
+:mod:`quadgym.gait`'s moved earlier by the fitted model's onset, and the duty factors longer,
+each by a few thousandths of the stride (``tests/test_pattern_fit.py`` holds the stored trot
+and walk optima to :mod:`quadgym.gait`'s reading within 0.01).
 
 Every value is clipped into its :data:`~quadgym.envs.gait_generator.ASYMMETRIC_ACTION`
 range (lags wrapped into [0, 1)), as an optimum can lie outside the ranges the env's actions
@@ -101,8 +102,9 @@ def pattern_from_trajectory(
 
     Each value is clipped into its :data:`~quadgym.envs.gait_generator.ASYMMETRIC_ACTION`
     range. A stride that :func:`~quadgym.envs.gait_generator.feedforward_stride` built from a
-    pattern reads back as that pattern (measured at 801 samples a stride: within 1e-4 in lags
-    and duty factors, 2e-4 in offsets and hump weights, 1e-15 in heights).
+    pattern reads back as that pattern: at 801 samples a stride, within 1e-4 in lags, 2e-4 in
+    duty factors, 5e-4 in offsets and hump weights and 1e-6 in heights
+    (``tests/test_pattern_fit.py``).
 
     Args:
         trajectory: one stride; its time span is the stride, every signal periodic over it

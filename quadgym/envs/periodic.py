@@ -13,8 +13,9 @@ stride, close to D' when the trajectory is an optimum at the env's condition.
 The Floquet multipliers (eigenvalues of the stride map's Jacobian at the orbit, by central
 differences) tell how a perturbation grows per stride: a multiplier of modulus > 1 makes the
 open-loop gait unstable, so a replay from the orbit holds only until round-off has grown to
-the size of the motion. Measured for the shipped Labrador trot: moduli 3.3, 3.3, 1.9, 0.5,
-0.3, 0, 0 (the two zeros: the planted feet, which the replay re-places at each touchdown).
+the size of the motion. The Labrador trot of ``tests/data/labrador_trot.npz`` has the moduli
+3.3, 3.3, 1.9, 0.5, 0.3, 0, 0 (the two zeros: the planted feet, which the replay re-places at
+each touchdown).
 """
 
 from __future__ import annotations

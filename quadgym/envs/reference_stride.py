@@ -10,10 +10,10 @@ offsets that ask the leg rules for the optimum's), and ``trunk[k]``, ``foot[k]``
 where the states come from:
 
 - ``"orbit"``: the env's periodic orbit of that open-loop replay
-  (:func:`~quadgym.envs.periodic.periodic_orbit`), stepped through one stride. Measured: the
-  Labrador trot's orbit has Floquet moduli 3.3, 3.3, 1.9 and costs 0.442 per stride (optimum
-  0.4405), the replay from it runs 18 strides; the Dalmatian walk's has moduli 11.2, 11.2,
-  6.8, costs 0.1907 (optimum 0.1904), runs 9 strides;
+  (:func:`~quadgym.envs.periodic.periodic_orbit`), stepped through one stride. The Labrador
+  trot's orbit has Floquet moduli 3.3, 3.3, 1.9 and costs 0.442 per stride (its optimum
+  0.4405), and the replay from it runs 18 strides before the trunk falls; the Dalmatian
+  walk's has moduli 11.2, 11.2, 6.8, costs 0.1907 (0.1904) and runs 9 strides;
 - ``"optimum"``: the optimum's own samples at t' = k / 50 (for an optimum without an orbit).
 
 :func:`build_reference` makes an entry from a trajectory, :func:`write_references` the file
@@ -63,9 +63,10 @@ class TouchdownReplay(OpenLoop):
     threshold, and OpenLoop's command is the force at the step's end; so a stance that begins
     within a step is commanded in that step, while OpenLoop's offset (the trajectory's foot
     just after the step's start) is still the previous stance's. The foot then lands a stride
-    behind, Eq 7 unloads the over-long leg, it lifts off and waits ``min_swing`` (measured: the
-    Dalmatian walk's replay falls within its first stride so, and has no periodic orbit; with
-    this offset it has one). Where no stance begins within a step both offsets are equal.
+    behind, Eq 7 unloads the over-long leg, it lifts off and waits ``min_swing``: so the
+    Dalmatian walk's OpenLoop replay falls within its first stride and has no periodic orbit,
+    while with this offset it has one. Where no stance begins within a step both offsets are
+    equal.
     """
 
     def action(self, step: int) -> np.ndarray:
