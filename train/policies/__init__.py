@@ -14,8 +14,7 @@ optima at those speeds, continuation and the gait templates, compared there by `
 compare --speeds 0.425:2.675:0.25`` (``quadgym clone --study runs/compare-sweep/train-speeds``,
 :mod:`quadgym.train.clone`; its ``demonstrations.csv`` lists each optimum and the method that
 found it), so the 11 speeds 0.3, 0.55, ..., 2.8 of the comparison over speeds are ones it
-never saw. ``quadgym compare --policy
-train/policies/malinois-clone`` uses it.
+never saw. ``quadgym compare --policy train/policies/malinois-clone`` uses it.
 
 ``malinois-clone-asymmetric/`` is its companion for the asymmetric gaits: cloned the same way
 from the best valid asymmetric solve (gait class "asymmetric", Hind or Fore Lag more than 0.1
@@ -32,15 +31,14 @@ U'_H) with s 0.7-1.2) cloned from 27 optima, every one on the stride relation: t
 every method at the 11 Malinois speeds of the comparison over speeds, and at 16 training
 conditions (the 8 Latin-hypercube bodies of ``quadgym loop``'s ``training_morphologies(8)``
 at U'_H 0.5 and 1.8), each solved by every method of ``quadgym compare --speeds 0.5,1.8
---random 20 --warm 5``, the proposals those of a general proposer cloned from 37 optima of the
-same 9 bodies (``quadgym clone --study runs/compare-sweep/clone2-nb-100 runs/general/mF* --env
-quadgym/FootfallMorphology-v0``; docs/training.md, "What the warm starts achieve", gives the
-commands); ``demonstrations.csv`` lists each with its body, condition and the method that
-found it. No Dalmatian, Labrador or Ridgeback mix optimum and no held-out body of the loop is
-among them.
-:func:`default_policy` proposes with it wherever no preset policy was trained at the
-condition, e.g. ``quadgym compare --fore-mass ... --hind-leg ... --fore-leg ... --speed ...
---stride ...``.
+--random 20 --warm 5`` (the proposals those of a general proposer cloned from 37 optima of 9
+bodies), and cloned by ``quadgym clone --study runs/compare-sweep/clone2-nb-100
+runs/general/mF* --env quadgym/FootfallMorphology-v0`` (docs/training.md, "What the warm
+starts achieve", gives the commands); ``demonstrations.csv`` lists each with its body,
+condition and the method that found it. No Dalmatian, Labrador or Ridgeback mix optimum and
+no held-out body of the loop is among them. :func:`default_policy` proposes with it wherever
+no preset policy was trained at the condition, e.g. ``quadgym compare --fore-mass ...
+--hind-leg ... --fore-leg ... --speed ... --stride ...``.
 
 ``labrador-tracking/`` and ``dalmatian-tracking/`` are no proposers: PPO agents (seed 1,
 1.5 M steps) of the per-step env ``quadgym/QuadrupedTracking-<Preset>-v0``, which adds the
