@@ -34,7 +34,7 @@ __all__ = [
     "METHODS",
     "PROPOSALS",
     "TEMPLATES",
-    "check_methods",
+    "check_portfolio",
     "find_optimal_gait",
     "portfolio_warm_starts",
     "proposer_guesses",
@@ -97,9 +97,10 @@ def portfolio_warm_starts(
         and a note saying why.
 
     Raises:
-        ValueError: for an unknown method or none (the message lists :data:`METHODS`).
+        ValueError: for an unknown method or none (the message lists :data:`METHODS`), or a
+            count out of range (:func:`check_portfolio`).
     """
-    check_methods(methods)
+    check_portfolio(methods, templates, proposals)
     makers = {
         "templates": lambda: template_guesses(morphology, condition, templates, threshold),
         "proposer": lambda: proposer_guesses(morphology, condition, proposals),
@@ -118,16 +119,25 @@ def portfolio_warm_starts(
     return guesses, notes
 
 
-def check_methods(methods: Sequence[str]) -> None:
-    """Refuse ``methods`` that are not a non-empty subset of :data:`METHODS`.
+def check_portfolio(
+    methods: Sequence[str], templates: int = TEMPLATES, proposals: int = PROPOSALS
+) -> None:
+    """Refuse ``methods`` that are not a non-empty subset of :data:`METHODS`, ``templates``
+    outside 0 to :data:`TEMPLATES` or ``proposals`` < 0.
 
     Raises:
-        ValueError: naming the parameter and the methods allowed.
+        ValueError: naming the parameter and its allowed values.
     """
     if not methods or any(m not in METHODS for m in methods):
         raise ValueError(
             f"methods must be among {list(METHODS)} (at least one), got {list(methods)}"
         )
+    if not (isinstance(templates, int) and 0 <= templates <= TEMPLATES):
+        raise ValueError(
+            f"templates must be an integer in [0, {TEMPLATES}] (the gait templates), "
+            f"got {templates!r}"
+        )
+    check_count("proposals", proposals, 0)
 
 
 def find_optimal_gait(
@@ -175,15 +185,9 @@ def find_optimal_gait(
         ValueError: naming the parameter, for an unknown method, a count or threshold out of
             range, or a bad problem; all before anything is solved.
     """
-    check_methods(methods)
+    check_portfolio(methods, templates, proposals)
     if RANDOM in methods:
         check_count("guesses", guesses, 1)
-    if not (isinstance(templates, int) and 0 <= templates <= TEMPLATES):
-        raise ValueError(
-            f"templates must be an integer in [0, {TEMPLATES}] (the gait templates), "
-            f"got {templates!r}"
-        )
-    check_count("proposals", proposals, 0)
     random = guesses if RANDOM in methods else 0
     check_search(random, polish, polish_intervals, seed, jobs, contact_threshold)
     if isinstance(morphology, str):
