@@ -35,10 +35,11 @@ fraction of solves within 1 % and 5 % of the best known, the median seconds per 
 of one worker's job, validation and mesh refinement included) and the **seconds to within 1 %**:
 the wall time on ``--jobs`` workers until the first solve within 1 % of the best known
 completes, each worker taking the next solve when free, as the median over
-``--orders`` shuffled orders of the random guesses (warm starts, which are few and deterministic,
-are solved first, in their order, as ``quadgym solve`` does). "never" where no solve of the sample
-reaches it. The rows ``portfolio`` are the default search (random guesses after the templates'
-and the proposer's warm starts) and ``random`` the paper's method alone; the default
+``--orders`` shuffled orders of the random guesses, the warm starts (few and deterministic)
+interleaved with them in their order, the proposer's first, as ``quadgym solve`` solves them;
+"never" where no solve of the sample reaches it. The rows ``portfolio`` are the default search
+(random guesses with the proposer's and the templates' warm starts) and ``random`` the paper's
+method alone; the default
 ``quadgym solve`` is ``portfolio`` with the ``fine`` continuation.
 
 Timings are of this machine while the benchmark runs (every solve on ``--jobs`` workers); compare
@@ -58,7 +59,7 @@ import numpy as np
 
 from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.gait_search import problem_job
-from quadgym.optim.multistart import multistart, solve_guesses
+from quadgym.optim.multistart import interleave, multistart, solve_guesses
 from quadgym.optim.polish import POLISH_INTERVALS
 from quadgym.optim.polish import polish as polish_store
 from quadgym.optim.record import SolveRecord
@@ -131,12 +132,13 @@ def seconds_to_target(durations: list[float], hits: list[bool], jobs: int) -> fl
 def median_seconds(
     warm: list[SolveRecord], random: list[SolveRecord], target: float, jobs: int, orders: int
 ) -> float:
-    """Median over shuffled orders of ``random`` (after ``warm`` in order) of
-    :func:`seconds_to_target`."""
+    """Median over shuffled orders of ``random`` of :func:`seconds_to_target`, the warm starts
+    interleaved with them in their order as :func:`quadgym.optim.gait_search.search_gait`
+    solves them (:func:`quadgym.optim.multistart.interleave`)."""
     rng = np.random.default_rng(0)
     times = []
     for _ in range(orders):
-        order = warm + [random[i] for i in rng.permutation(len(random))]
+        order = interleave([random[i] for i in rng.permutation(len(random))], warm)
         hits = [r.valid and r.cost_of_transport <= target for r in order]
         times.append(seconds_to_target([r.seconds for r in order], hits, jobs))
     return float(np.median(times))
@@ -201,11 +203,15 @@ def run_condition(held: HeldOut, args) -> list[dict]:
         multistart(job, count, jobs=args.jobs, progress=not args.no_progress)
         stores[name, "random"] = root / name / "random"
         for method, guesses in warm_guesses.items():
-            warm = replace(job, store=str(root / name / method), settings=settings.warm())
-            ResultStore(warm.store).check_run(
-                RunDescription.of(warm, method=method, warm_starts=len(guesses))
+            store = str(root / name / method)
+            ResultStore(store).check_run(
+                RunDescription.of(
+                    replace(job, store=store, settings=settings.warm()),
+                    method=method,
+                    warm_starts=len(guesses),
+                )
             )
-            solve_guesses(warm, dict(enumerate(guesses)), args.jobs)
+            solve_guesses(replace(job, store=store), dict(enumerate(guesses)), args.jobs)
             stores[name, method] = root / name / method
     records = {key: ResultStore(path).records() for key, path in stores.items()}
     valid = [r.cost_of_transport for rs in records.values() for r in rs if r.valid]

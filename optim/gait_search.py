@@ -32,11 +32,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from tqdm import tqdm
+
 from quadgym.checks import check_count, check_range
 from quadgym.morphology import Condition, Morphology, preset
 from quadgym.optim.guess import Guess
-from quadgym.optim.job import Job
-from quadgym.optim.multistart import multistart, solve_guesses, write_summary
+from quadgym.optim.job import Job, run_job
+from quadgym.optim.multistart import interleave, pool_map, random_tasks, write_summary
 from quadgym.optim.polish import POLISH_INTERVALS, check_polish_intervals
 from quadgym.optim.polish import polish as polish_store
 from quadgym.optim.record import Entry, SolveRecord
@@ -207,13 +209,19 @@ def search_gait(
     job = problem_job(morphology, condition, out, settings, tolerances, contact_threshold, seed)
     morphology, condition = job.morphology, job.condition
     jobs = jobs or os.cpu_count() or 1
-    warm_jobs = []
-    for method, starts in warm_starts.items():
-        warm = warm_job(job, method, len(starts))
-        solve_guesses(warm, dict(enumerate(starts)), jobs)
-        warm_jobs.append(warm)
-    if guesses:
-        multistart(job, guesses, first_seed=seed, jobs=jobs, progress=progress)
+    warm_jobs = [warm_job(job, method, len(starts)) for method, starts in warm_starts.items()]
+    warm_tasks = []
+    for warm, starts in zip(warm_jobs, warm_starts.values(), strict=True):
+        done = ResultStore(warm.store).completed()
+        warm_tasks += [
+            replace(warm, seed=i, guess=g) for i, g in enumerate(starts) if i not in done
+        ]
+    tasks = interleave(random_tasks(job, guesses, seed) if guesses else [], warm_tasks)
+    total = guesses + sum(len(starts) for starts in warm_starts.values())
+    with tqdm(
+        total=total, initial=total - len(tasks), desc="solves", unit="solve", disable=not progress
+    ) as bar:
+        pool_map(run_job, tasks, jobs, lambda record: bar.update())
     if polish:
         for warm in warm_jobs:
             polish_store(warm, top=min(polish, WARM_POLISH), intervals=polish_intervals, jobs=jobs)

@@ -19,9 +19,10 @@ import multiprocessing as mp
 import os
 import signal
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
+from itertools import zip_longest
 from pathlib import Path
 from typing import TypeVar
 
@@ -126,12 +127,10 @@ def multistart(
     if not (isinstance(jobs, int) and jobs >= 1):
         raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
     store = ResultStore(template.store)
-    store.check_run(RunDescription.of(template))
-    done = store.completed()
-    seeds = [s for s in range(first_seed, first_seed + guesses) if s not in done]
+    tasks = random_tasks(template, guesses, first_seed)
     bar = tqdm(
         total=guesses,
-        initial=guesses - len(seeds),
+        initial=guesses - len(tasks),
         desc="guesses",
         unit="solve",
         disable=not progress,
@@ -146,9 +145,30 @@ def multistart(
                 cost_of_transport=f"{summary.best.cost_of_transport:.4f}",
             )
 
-    pool_map(run_job, [replace(template, seed=s) for s in seeds], jobs, finish)
+    pool_map(run_job, tasks, jobs, finish)
     bar.close()
     return write_summary(store)
+
+
+def random_tasks(template: Job, guesses: int, first_seed: int = 0) -> list[Job]:
+    """The jobs of seeds ``first_seed .. first_seed + guesses - 1`` not yet in the store
+    (whose run.json is written, or checked against ``template``'s run)."""
+    store = ResultStore(template.store)
+    store.check_run(RunDescription.of(template))
+    done = store.completed()
+    seeds = range(first_seed, first_seed + guesses)
+    return [replace(template, seed=s) for s in seeds if s not in done]
+
+
+def interleave(first: Sequence[T], second: Sequence[T]) -> list[T]:
+    """``first[0], second[0], first[1], second[1], ...``, then the rest of the longer one."""
+    merged: list[T] = []
+    for a, b in zip_longest(first, second, fillvalue=_NOTHING):
+        merged += [x for x in (a, b) if x is not _NOTHING]
+    return merged
+
+
+_NOTHING = object()
 
 
 def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:

@@ -98,7 +98,7 @@ def test_a_method_that_cannot_propose_says_why():
     [
         (
             {"methods": ("annealing",)},
-            r"methods must be among \['random', 'templates', 'proposer'\]",
+            r"methods must be among \['random', 'proposer', 'templates'\]",
         ),
         ({"methods": ()}, r"methods must be among .* \(at least one\), got \[\]"),
         ({"templates": 7}, r"templates must be an integer in \[0, 6\]"),
@@ -203,3 +203,19 @@ def test_compare_over_speeds_proposes_with_the_general_proposer_outside_the_pres
     assert _policy_folders(Spec, points[0.675]) == (POLICIES / "malinois",)
     assert _policy_folders(Spec, points[2.175]) == (GENERAL,)
     assert malinois.morphology == points[2.175].morphology
+
+
+def test_warm_starts_run_the_continuation_without_its_first_stage(search):
+    from quadgym.optim.store import ResultStore
+
+    for method in ("templates", "proposer"):
+        for record in ResultStore(search.out / method).records():
+            # three stages (2-4 of the continuation, numbered 1-3), a mesh refinement after them
+            assert [s.stage for s in record.stages][:3] == [1, 2, 3], method
+            assert record.stages[0].intervals == SMALL.stages[1].intervals
+
+
+def test_the_search_interleaves_warm_starts_with_the_random_guesses():
+    assert multistart.interleave([1, 2, 3, 4], ["a", "b"]) == [1, "a", 2, "b", 3, 4]
+    assert multistart.interleave([], ["a"]) == ["a"]
+    assert multistart.interleave([1], []) == [1]

@@ -198,7 +198,7 @@ BAD_INPUT = [
     (["--fore-mass", "1.5"], r"fore_mass \(m'_F\) must lie in \(0.0, 1.0\), got 1.5"),
     (["--address", "head:6379"], r"an address needs the ray backend, got backend 'local'"),
     (["--mesh", "6,x"], r"mesh must be comma-separated integers"),
-    (["--methods", "annealing"], r"methods must be among \['random', 'templates', 'proposer'\]"),
+    (["--methods", "annealing"], r"methods must be among \['random', 'proposer', 'templates'\]"),
     (["--templates", "7"], r"templates must be an integer in \[0, 6\]"),
     (["--proposals", "-1"], r"proposals must be an integer >= 0, got -1"),
 ]

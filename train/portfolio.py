@@ -42,7 +42,7 @@ __all__ = [
 ]
 
 #: The methods of the default search.
-METHODS = (RANDOM, "templates", "proposer")
+METHODS = (RANDOM, "proposer", "templates")
 #: Gait templates solved by default: every template of the library.
 TEMPLATES = 6
 #: Proposer warm starts solved by default.
