@@ -219,3 +219,18 @@ def test_the_search_interleaves_warm_starts_with_the_random_guesses():
     assert multistart.interleave([1, 2, 3, 4], ["a", "b"]) == [1, "a", 2, "b", 3, 4]
     assert multistart.interleave([], ["a"]) == ["a"]
     assert multistart.interleave([1], []) == [1]
+
+
+def test_the_report_reads_every_methods_store_and_names_the_agreement(search, tmp_path):
+    from quadgym.app.report.page import conditions_rows
+    from quadgym.app.store_reader import load_store
+
+    table = load_store(search.out)
+    (run,) = table.conditions
+    best = table.best(run.key)
+    assert best.cost_of_transport == pytest.approx(search.best.cost_of_transport, rel=1e-12)
+    methods = {o.folder.split("/")[0] for o in table.of(run.key) if "/" in o.folder}
+    assert methods <= {"templates", "proposer"} and methods  # warm-start optima are read
+    (row,) = conditions_rows(table)
+    assert row["agreement"] == "+".join(search.agreement)
+    assert row["best_method"] == search.summary.best.method and row["kink"] is False

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from quadgym.app.store_table import ConditionRun, Optimum, StoreTable, preset_of
+from quadgym.optim.gait_search import RANDOM
 from quadgym.optim.record import SolveRecord, best
 from quadgym.optim.store import CONDITIONS, SINGLE_RUN, SWEEP, ResultStore
 
@@ -79,18 +80,39 @@ def _records(store: ResultStore, notes: list[str]) -> dict[int, tuple[SolveRecor
     return out
 
 
+def method_stores(folder: Path) -> dict[str, ResultStore]:
+    """The stores of one condition folder by method: the random multistart's (``"random"``,
+    the folder itself) and each warm-start method's below it (``templates/``, ``proposer/``,
+    ``neighbours/``: :mod:`quadgym.optim.gait_search`)."""
+    stores = {RANDOM: ResultStore(folder)}
+    if folder.is_dir():
+        for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
+            if (sub / "run.json").is_file() and (sub / "solves").is_dir():
+                stores[sub.name] = ResultStore(sub)
+    return stores
+
+
 def _condition_optima(run: ConditionRun, notes: list[str]) -> tuple[ConditionRun, list[Optimum]]:
-    """Read one condition folder: its counts and its valid optima, relative costs filled in."""
-    store = ResultStore(run.folder)
-    coarse = _records(store, notes)
-    polished = _records(store.polished, notes)
-    chosen = best([r for r, _ in coarse.values()], [r for r, _ in polished.values()])
+    """Read one condition folder, every method's store: its counts (the random multistart's)
+    and its valid optima, relative costs filled in; the best is over every method."""
+    stores = method_stores(run.folder)
+    read = {m: (_records(s, notes), _records(s.polished, notes)) for m, s in stores.items()}
+    chosen = best(
+        [r for coarse, _ in read.values() for r, _ in coarse.values()],
+        [r for _, polished in read.values() for r, _ in polished.values()],
+    )
     rows = []
-    for seed in sorted(set(coarse) | set(polished)):
-        usable = [polished.get(seed), coarse.get(seed)]
-        found = next((pair for pair in usable if pair is not None and pair[0].valid), None)
-        if found is not None and chosen is not None:
-            rows.append(Optimum.of(run, *found, chosen))
+    for method, (coarse, polished) in read.items():
+        for seed in sorted(set(coarse) | set(polished)):
+            usable = [polished.get(seed), coarse.get(seed)]
+            found = next((pair for pair in usable if pair is not None and pair[0].valid), None)
+            if found is not None and chosen is not None:
+                row = Optimum.of(run, *found, chosen)
+                if method != RANDOM:
+                    row = replace(row, folder=f"{method}/{row.folder}")
+                rows.append(row)
+    store = stores[RANDOM]
+    coarse, polished = read[RANDOM]
     if rows and not store.polished.solves.is_dir():
         notes.append(f"{run.key}: no polished/ folder; optima are the multistart's own solves")
     counts = replace(

@@ -17,6 +17,8 @@ from quadgym.app.report.lag_space import lag_space_section
 from quadgym.app.report.speed import cost_section, speed_section
 from quadgym.app.report.table2_cases import table2_section
 from quadgym.app.store_table import OPTIMUM_COLUMNS, StoreTable
+from quadgym.optim.store import ResultStore
+from quadgym.optim.sweep import kinks
 from quadgym.tables import markdown_table, write_csv
 
 __all__ = ["SECTIONS", "conditions_rows", "write_report"]
@@ -33,10 +35,16 @@ SECTIONS = (
 
 
 def conditions_rows(table: StoreTable) -> list[dict]:
-    """One row per condition: its problem, solve counts and best optimum."""
+    """One row per condition: its problem, solve counts, best optimum (over every method of
+    the search, the method named), the methods within 1 % of it (its summary's agreement),
+    and whether it is a kink of its speed series (:func:`quadgym.optim.sweep.kinks`: more than
+    1 % above the line through its neighbouring speeds' optima, all three of one gait class)."""
+    flagged = _kinks(table)
     rows = []
     for c in table.conditions:
         best = table.best(c.key)
+        summary = ResultStore(c.folder).summary if c.folder.is_dir() else None
+        folder = best.folder if best else None
         rows.append(
             {
                 "condition": c.key,
@@ -50,11 +58,25 @@ def conditions_rows(table: StoreTable) -> list[dict]:
                 "valid_optima": len(table.of(c.key)),
                 "best_cost_of_transport": best and best.cost_of_transport,
                 "best_gait": best and best.gait,
-                "best_folder": best and best.folder,
+                "best_method": folder and (folder.split("/")[0] if "/" in folder else "random"),
+                "best_folder": folder,
                 "best_seed": best and best.seed,
+                "agreement": "+".join(summary.agreement) if summary else "",
+                "kink": c.key in flagged,
             }
         )
     return rows
+
+
+def _kinks(table: StoreTable) -> set[str]:
+    """Keys of the conditions of the store's speed series that are kinks."""
+    runs = [c for c in table.speed_sweep() if table.best(c.key)]
+    flags = kinks(
+        [c.speed for c in runs],
+        [table.best(c.key).cost_of_transport for c in runs],
+        [table.best(c.key).gait for c in runs],
+    )
+    return {c.key for c, flag in zip(runs, flags, strict=True) if flag}
 
 
 def write_report(table: StoreTable, out_dir) -> Path:
