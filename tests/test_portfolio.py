@@ -152,15 +152,24 @@ def test_a_sweep_solves_each_speed_from_its_neighbours_optima(tmp_path):
         tolerances=LOOSE,
         neighbours=True,
     )
-    rows = run_sweep(spec, tmp_path, jobs=1, progress=False)
+
+    def templates(point):
+        return portfolio_warm_starts(
+            point.morphology, point.condition, ("random", "templates"), templates=1
+        )
+
+    rows = run_sweep(spec, tmp_path, jobs=1, progress=False, warm_starts=templates)
     summaries = [
         json.loads((tmp_path / "conditions" / p.key / "summary.json").read_text())
         for p in spec.points
     ]
-    # before the neighbours' round a speed's optimum is its random multistart's (no other
-    # method here); a side whose speed had one gives a warm start
-    had = [s["methods"]["random"]["cost_of_transport"] is not None for s in summaries]
-    assert all(set(s["methods"]) <= {"random", NEIGHBOURS} for s in summaries)
+    # before the neighbours' round a speed's optimum is its random multistart's or its
+    # template's; a side whose speed had one gives a warm start
+    had = [
+        any(s["methods"][m]["cost_of_transport"] is not None for m in ("random", "templates"))
+        for s in summaries
+    ]
+    assert all(set(s["methods"]) <= {"random", "templates", NEIGHBOURS} for s in summaries)
     assert any(had)  # the precondition: something to continue from
     for i, (point, row) in enumerate(zip(spec.points, rows, strict=True)):
         store = tmp_path / "conditions" / point.key / NEIGHBOURS
@@ -168,7 +177,8 @@ def test_a_sweep_solves_each_speed_from_its_neighbours_optima(tmp_path):
         # the lower speed starts from the one above (seed 1), the upper from the one below (0)
         assert seeds == ({1} if i == 0 and had[1] else {0} if i == 1 and had[0] else set())
         assert NEIGHBOURS in summaries[i]["methods"] or not seeds
-        assert row["kink"] is False and row["method"] in ("random", NEIGHBOURS)
+        assert summaries[i]["methods"]["templates"]["solves"] == 1
+        assert row["kink"] is False and row["method"] in ("random", "templates", NEIGHBOURS)
 
 
 # -- backends ----------------------------------------------------------------------------------

@@ -35,7 +35,20 @@ TINY = [
     "--polish-intervals",
     "12",
 ]
-ARGS = ["--preset", "malinois", "--speeds", "0.5,1.0", "--guesses", "2", *TINY, "--no-progress"]
+#: Random guesses alone: the portfolio's other methods in sweeps are tested in test_portfolio.
+ARGS = [
+    "--preset",
+    "malinois",
+    "--speeds",
+    "0.5,1.0",
+    "--guesses",
+    "2",
+    "--methods",
+    "random",
+    "--no-neighbours",
+    *TINY,
+    "--no-progress",
+]
 
 
 def sweep(out: Path, *extra: str) -> int:
