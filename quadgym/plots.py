@@ -20,6 +20,7 @@ from quadgym.gait import contact_intervals, longest_stance, stance_samples
 from quadgym.trajectory import FORE, HIND, LIMBS, Trajectory
 
 __all__ = [
+    "STICK_STYLE",
     "force_length_figure",
     "gait_diagram",
     "grf_figure",
@@ -27,6 +28,9 @@ __all__ = [
     "stick_figures",
 ]
 
+#: Line style and foot marker of each limb's leg in the stick figures: left solid, right
+#: dashed; hind foot a circle, fore foot a square.
+STICK_STYLE = {"LH": ("-", "o"), "RH": ("--", "o"), "LF": ("-", "s"), "RF": ("--", "s")}
 #: Line style of each limb: left solid blue, right dashed red (as in Fig 5).
 _STYLE = {
     "LH": ("tab:blue", "-"),
@@ -116,8 +120,11 @@ def stick_figures(
     stride by default; t0 is left-hind touchdown in the optimiser's convention), the states
     linearly interpolated, coloured from purple (first) to yellow. Each still shows the trunk as a
     line from hip to shoulder, the COM as "x" and each leg in stance (force > ``threshold``
-    [m g]) as a solid line from its shoulder or hip to its foot on the ground, and is shifted
-    so that its COM lies ``spacing`` [l_B] right of the previous one. Axes scales are equal.
+    [m g]) as a line from its shoulder or hip to its foot on the ground, in the line style of
+    its limb (:data:`STICK_STYLE`: left solid, right dashed; a hind foot a circle, a fore foot a
+    square, named in the legend), and is shifted so that its COM lies ``spacing`` [l_B] right
+    of the previous one. Legs in swing are not drawn (their length is not a state of the
+    model). Axes scales are equal.
     """
     t = trajectory.time
     stills = _resample(trajectory, np.linspace(t[0], t[-1], snapshots))
@@ -135,13 +142,20 @@ def stick_figures(
         ax.plot(*attachment[k, [hip, shoulder]].T, color=color, lw=2.5)
         ax.plot(spacing * k, stills.trunk[k, 1], "x", color=color, ms=7)
         for j in np.flatnonzero(stills.force[k] > threshold):
+            style, marker = STICK_STYLE[LIMBS[j]]
             ax.plot(
                 [attachment[k, j, 0], foot[k, j]],
                 [attachment[k, j, 1], 0.0],
-                "-",
+                style,
+                marker=marker,
+                markevery=[1],
+                ms=4,
                 color=color,
                 lw=1.2,
             )
+    for limb, (style, marker) in STICK_STYLE.items():
+        ax.plot([], [], style, marker=marker, color="0.2", lw=1.2, ms=4, label=limb)
+    fig.legend(loc="outside right center", fontsize="small", title="legs in stance")
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.set_aspect("equal")
     ax.set(
