@@ -57,7 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
-from quadgym.morphology import Condition, Morphology, preset
+from quadgym.morphology import SPEED_STRIDE_RELATION, Condition, Morphology, preset
 from quadgym.optim.gait_search import problem_job
 from quadgym.optim.multistart import interleave, multistart, solve_guesses
 from quadgym.optim.polish import POLISH_INTERVALS
@@ -66,11 +66,6 @@ from quadgym.optim.record import SolveRecord
 from quadgym.optim.solve import CONTINUATIONS, SolverSettings
 from quadgym.optim.store import ResultStore, RunDescription
 from quadgym.train.portfolio import PROPOSALS, TEMPLATES, portfolio_warm_starts
-
-
-def stride_relation(speed: float) -> float:
-    """D' = 1.04 + 1.36 U'_H, the stride relation of the Malinois study and the proposer."""
-    return 1.04 + 1.36 * speed
 
 
 @dataclass(frozen=True)
@@ -83,7 +78,7 @@ class HeldOut:
 
     @property
     def condition(self) -> Condition:
-        return Condition(speed=self.speed, stride_length=stride_relation(self.speed))
+        return Condition(speed=self.speed, stride_length=SPEED_STRIDE_RELATION(self.speed))
 
 
 _BODY_A = Morphology(fore_mass=0.60, hind_leg_length=0.95, fore_leg_length=0.85)

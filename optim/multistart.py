@@ -22,7 +22,6 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
-from itertools import zip_longest
 from pathlib import Path
 from typing import TypeVar
 
@@ -163,12 +162,9 @@ def random_tasks(template: Job, guesses: int, first_seed: int = 0) -> list[Job]:
 def interleave(first: Sequence[T], second: Sequence[T]) -> list[T]:
     """``first[0], second[0], first[1], second[1], ...``, then the rest of the longer one."""
     merged: list[T] = []
-    for a, b in zip_longest(first, second, fillvalue=_NOTHING):
-        merged += [x for x in (a, b) if x is not _NOTHING]
+    for i in range(max(len(first), len(second))):
+        merged += [*first[i : i + 1], *second[i : i + 1]]
     return merged
-
-
-_NOTHING = object()
 
 
 def solve_guesses(template: Job, guesses: Mapping[int, Guess | None], jobs: int = 1) -> None:
