@@ -1,23 +1,26 @@
 """Solve one stride from one initial guess by the paper's continuation (Methods, "Implementation").
 
-Stage 1 finds a stride without complementarity penalties (c_2 = c_3 = 0, Eq 21 through the
-cost); later stages add the penalties of Eq 25-27 with growing c_3. Each stage starts from the
-previous one's polynomials sampled on its own mesh; within a stage the mesh may be
-redistributed to equalise the estimated discretisation error.
+Stage 1 finds a stride under no or weak complementarity penalties; later stages add the
+penalties of Eq 25-27 with growing c_3. Each stage starts from the previous one's polynomials
+sampled on its own mesh; within a stage the mesh may be redistributed to equalise the
+estimated discretisation error.
 
-The continuations by name (:data:`CONTINUATIONS`): ``fine``, the default, solves every stage on
-the final mesh (24 intervals); ``coarse`` solves the first two stages on 8 intervals and the
-third on 16, as the paper's growing meshes do; ``coarse-redistributed`` is ``coarse`` with the
-third stage solved once more on a mesh that equalises its error. On coarse meshes most random
-guesses of a condition fall into a few basins in the first two stages (docs: benchmarks,
-"Search at held-out conditions"), so the default keeps every stage on the final mesh.
+The continuations by name (:data:`CONTINUATIONS`): ``fine-relaxed``, the default, solves every
+stage on the final mesh (24 intervals) and imposes the relaxed Eq 22-24 in stage 1 under weak
+penalties; ``fine`` is the same with the paper's stage 1 (c_2 = c_3 = 0, Eq 22-24 left out);
+``coarse`` is ``fine`` with the first two stages on 8 intervals and the third on 16, as the
+paper's growing meshes; ``coarse-redistributed`` is ``coarse`` with the third stage solved once
+more on a mesh that equalises its error. Most random guesses leave the paper's stage 1 near one
+and the same stride, and on coarse meshes they end in a few basins (docs: benchmarks, "Search
+at held-out conditions"); the default keeps more of each guess through stage 1 and every stage
+on the final mesh.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -45,6 +48,7 @@ __all__ = [
     "COARSE_STAGES",
     "CONTINUATIONS",
     "DEFAULT_CONTINUATION",
+    "FINE_RELAXED_STAGES",
     "FINE_STAGES",
     "Stage",
     "SolverSettings",
@@ -58,7 +62,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Stage:
     """One continuation stage.
 
@@ -72,6 +76,13 @@ class Stage:
         redistributions: mesh redistribution passes after the first solve of this stage.
         tol: IPOPT tolerance of this stage; ``None`` for the settings' ``tol``. Stages that
             only prepare the next need not converge tightly.
+        retry_with_mumps: whether this stage, failing with another linear solver than MUMPS,
+            is solved again with MUMPS before the run stops (:func:`solve_stride`). False ends
+            the run at the first failure: from a random guess, MUMPS's pivoting can make such a
+            re-solve take a hundred times the solve's time.
+
+    The ``repr`` (which results stores are keyed by) leaves ``retry_with_mumps`` out where it
+    is True, so that a stage that retries prints as stores hold it.
     """
 
     intervals: int
@@ -82,6 +93,13 @@ class Stage:
     max_iter: int = 1000
     redistributions: int = 0
     tol: float | None = None
+    retry_with_mumps: bool = True
+
+    def __repr__(self) -> str:
+        shown = [f.name for f in fields(self) if f.name != "retry_with_mumps"]
+        if not self.retry_with_mumps:
+            shown.append("retry_with_mumps")
+        return f"Stage({', '.join(f'{name}={getattr(self, name)!r}' for name in shown)})"
 
     def structure(self, degree: int, extensible: bool = False) -> NLPStructure:
         """This stage's NLP structure with ``degree`` Radau points, for a rigid or an
@@ -109,16 +127,25 @@ COARSE_REDISTRIBUTED_STAGES = (
     replace(COARSE_STAGES[2], redistributions=1),
     COARSE_STAGES[3],
 )
-#: The default: the same four stages, every one on the final mesh of 24 intervals.
+#: The same four stages, every one on the final mesh of 24 intervals.
 FINE_STAGES = tuple(replace(stage, intervals=24) for stage in COARSE_STAGES)
+#: :data:`FINE_STAGES` with a first stage that imposes the relaxed Eq 22-24 under weak
+#: penalties, c_3 = [1, 0.1, 0.1] (c_2 = 0), instead of leaving them out: the guesses keep more
+#: of their identity through stage 1 and end in more distinct local optima. A guess whose first
+#: stage fails is abandoned (``retry_with_mumps`` False).
+FINE_RELAXED_STAGES = (
+    replace(FINE_STAGES[0], relaxed=True, c3=(1.0, 0.1, 0.1), retry_with_mumps=False),
+    *FINE_STAGES[1:],
+)
 #: The continuations by name (``--continuation``).
 CONTINUATIONS = {
     "fine": FINE_STAGES,
+    "fine-relaxed": FINE_RELAXED_STAGES,
     "coarse": COARSE_STAGES,
     "coarse-redistributed": COARSE_REDISTRIBUTED_STAGES,
 }
 #: The default continuation's name.
-DEFAULT_CONTINUATION = "fine"
+DEFAULT_CONTINUATION = "fine-relaxed"
 
 
 def continuation(name: str) -> tuple[Stage, ...]:
@@ -133,9 +160,10 @@ def continuation(name: str) -> tuple[Stage, ...]:
 
 
 #: Stages for a warm start (a guess that already has a footfall pattern, e.g. from a policy):
-#: the default continuation without its first stage. Stage 1 (no complementarity penalties)
-#: exists to let a random guess find a footfall structure; from a good guess it wanders off.
-WARM_STAGES = FINE_STAGES[1:]
+#: the default continuation without its first stage. Stage 1 (weak or no complementarity
+#: penalties) exists to let a random guess find a footfall structure; from a good guess it
+#: wanders off.
+WARM_STAGES = FINE_RELAXED_STAGES[1:]
 
 
 def _start_near_optimum(mu_init: float) -> tuple[tuple[str, object], ...]:
@@ -185,7 +213,7 @@ class SolverSettings:
             it still starts near that optimum rather than at IPOPT's default barrier (0.1).
     """
 
-    stages: tuple[Stage, ...] = FINE_STAGES
+    stages: tuple[Stage, ...] = FINE_RELAXED_STAGES
     degree: int = 3
     bounds: Bounds = field(default_factory=Bounds)
     tol: float = 1e-6
@@ -467,7 +495,8 @@ def solve_stride(
     the previous stage's NLP starts from its multipliers (the settings' ``warm_start``); one
     on another mesh of the same NLP form, from its multipliers carried onto the new mesh
     (``carry_multipliers``). A stage that fails with another linear solver than MUMPS is solved
-    again from the same start with MUMPS (both calls reported), before the run stops: QDLDL's
+    again from the same start with MUMPS where the stage's ``retry_with_mumps`` says so (both
+    calls reported), before the run stops: QDLDL's
     factorisations without pivoting can lose accuracy from a random start where MUMPS's do not.
     """
     settings = settings or SolverSettings()
@@ -504,7 +533,8 @@ def solve_stride(
                 index, stage, stride, morphology, condition, settings, warm, warm_options=options
             )
             reports.append(report)
-            if not report.success and settings.linear_solver != "mumps":
+            retry = stage.retry_with_mumps and settings.linear_solver != "mumps"
+            if not report.success and retry:
                 current, report = _solve_on_mesh(
                     index, stage, stride, morphology, condition, mumps, warm, warm_options=options
                 )

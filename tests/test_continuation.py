@@ -13,6 +13,7 @@ from quadgym.optim.solve import (
     COARSE_REDISTRIBUTED_STAGES,
     COARSE_STAGES,
     CONTINUATIONS,
+    FINE_RELAXED_STAGES,
     FINE_STAGES,
     SolverSettings,
     continuation,
@@ -30,7 +31,8 @@ def test_stored_settings_keep_their_repr():
     )
     reprs = {repr(SolverSettings(stages=stages)) for stages in CONTINUATIONS.values()}
     assert len(reprs) == len(CONTINUATIONS)
-    assert SolverSettings().stages == FINE_STAGES
+    assert SolverSettings().stages == FINE_RELAXED_STAGES
+    assert "retry_with_mumps=False" in repr(FINE_RELAXED_STAGES[0])
 
 
 def test_the_continuations_differ_in_their_meshes_and_the_redistribution_of_stage_3():
@@ -43,9 +45,22 @@ def test_the_continuations_differ_in_their_meshes_and_the_redistribution_of_stag
     assert [replace(s, intervals=24) for s in COARSE_STAGES] == list(FINE_STAGES)
 
 
+def test_fine_relaxed_differs_from_fine_in_its_first_stage_alone():
+    """Stage 1 imposes the relaxed Eq 22-24 under weak penalties, c_2 = 0, and ends the run
+    where it fails; stages 2-4 and every mesh are fine's."""
+    first = FINE_RELAXED_STAGES[0]
+    assert first.relaxed and first.c3 == (1.0, 0.1, 0.1) and first.c2 == 0.0
+    assert not first.retry_with_mumps
+    assert replace(first, relaxed=False, c3=(0.0, 0.0, 0.0), retry_with_mumps=True) == (
+        FINE_STAGES[0]
+    )
+    assert FINE_RELAXED_STAGES[1:] == FINE_STAGES[1:]
+
+
 def test_continuations_are_found_by_name_and_unknown_ones_refused():
     assert continuation("coarse") == COARSE_STAGES
     assert continuation("coarse-redistributed") == COARSE_REDISTRIBUTED_STAGES
+    assert continuation("fine-relaxed") == FINE_RELAXED_STAGES
     with pytest.raises(ValueError, match="continuation must be one of"):
         continuation("medium")
 
@@ -65,6 +80,7 @@ def test_each_continuation_solves_its_stages_in_order():
         calls[name] = [r.stage for r in solution.reports]
     assert calls == {
         "fine": [1, 2, 3, 4],
+        "fine-relaxed": [1, 2, 3, 4],
         "coarse": [1, 2, 3, 4],
         "coarse-redistributed": [1, 2, 3, 3, 4],
     }
@@ -76,6 +92,6 @@ def test_the_command_line_chooses_the_continuation():
     chosen = arguments.solver_options(parser.parse_args(["--continuation", "coarse"]))
     assert chosen["settings"].stages == COARSE_STAGES
     default = arguments.solver_options(parser.parse_args([]))["settings"]
-    assert default.stages == FINE_STAGES
+    assert default.stages == FINE_RELAXED_STAGES
     meshed = arguments.solver_options(parser.parse_args(["--mesh", "6,6,8,12"]))["settings"]
     assert [s.intervals for s in meshed.stages] == [6, 6, 8, 12]

@@ -266,3 +266,19 @@ def test_a_stage_failing_with_qdldl_is_solved_again_with_mumps(monkeypatch):
     assert called[:3] == [(1, "qdldl", True), (2, "qdldl", False), (2, "mumps", True)]
     assert all(name == "qdldl" for _, name, _ in called[3:]) and solution.success
     assert starts[2] is starts[1]  # the same start
+
+
+def test_a_stage_that_does_not_retry_ends_the_run_at_its_qdldl_failure():
+    """Stage 1 given ``retry_with_mumps=False`` and one iteration fails with QDLDL: the run
+    stops there with that one report, where the retrying stage makes a second, MUMPS call."""
+    p = preset("labrador")
+    m, c = p.morphology, p.condition()
+    settings = SolverSettings().with_mesh((6, 6, 8, 14)).with_linear_solver("qdldl")
+    calls = {}
+    for retry in (True, False):
+        first = replace(settings.stages[0], max_iter=1, retry_with_mumps=retry)
+        tried = replace(settings, stages=(first, *settings.stages[1:]))
+        solution = solve_stride(m, c, stride_guess(m, c, 2), tried)
+        calls[retry] = [(r.stage, r.linear_solver, r.success) for r in solution.reports]
+        assert not solution.success
+    assert calls == {True: [(1, "qdldl", False), (1, "mumps", False)], False: [(1, "qdldl", False)]}

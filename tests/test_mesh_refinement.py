@@ -13,7 +13,7 @@ from quadgym.optim.validate import Tolerances, validate
 PRESET = preset("dalmatian")
 MORPH, COND = PRESET.morphology, PRESET.condition()
 SMALL = SolverSettings().with_mesh((6, 6, 8, 16))
-#: Tighter than the 16-interval optimum of seed 0's error (5.1e-4), looser than a refined one's.
+#: Tighter than the 16-interval optimum of seed 0's error (5.8e-4), looser than a refined one's.
 TIGHT = Tolerances(mesh_error=2.5e-4)
 
 
@@ -32,15 +32,18 @@ def test_the_excess_is_the_worst_discretisation_check(coarse):
     assert discretisation_excess(validity, Tolerances()) < 1  # a valid solve has none
 
 
-@pytest.fixture(scope="module")
-def coarse():
-    guess = random_guess(
-        np.random.default_rng(0),
+def seeded_guess(seed):
+    return random_guess(
+        np.random.default_rng(seed),
         COND.stride_length,
         (MORPH.hind_leg_length, MORPH.fore_leg_length),
         Bounds(),
     )
-    return solve_stride(MORPH, COND, guess, SMALL)
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    return solve_stride(MORPH, COND, seeded_guess(0), SMALL)
 
 
 def test_a_solve_failing_only_the_mesh_error_is_refined_and_judged_there(coarse, tmp_path):
@@ -57,16 +60,18 @@ def test_a_solve_failing_only_the_mesh_error_is_refined_and_judged_there(coarse,
     assert abs(record.cost_of_transport - before.cost.total) < 0.02 * before.cost.total
 
 
-def test_a_solve_failing_only_the_cost_gap_is_refined_and_judged_there(coarse, tmp_path):
-    # the 16-interval optimum's NLP quadrature of J_tot lies 6.5e-4 from its dense recomputation
-    loose_gap = Tolerances(cost_gap=4e-4)
-    before = validate(coarse, MORPH, COND, loose_gap)
+def test_a_solve_failing_only_the_cost_gap_is_refined_and_judged_there(tmp_path):
+    # seed 2's 16-interval optimum: its NLP quadrature of J_tot lies 8.4e-4 from its dense
+    # recomputation, the refined optimum's 1.4e-4 from its own (the gap need not fall with
+    # every refinement: it depends on where the contacts end between mesh points)
+    loose_gap = Tolerances(cost_gap=6.5e-4)
+    before = validate(solve_stride(MORPH, COND, seeded_guess(2), SMALL), MORPH, COND, loose_gap)
     assert before.solver_success and [r.split()[0] for r in before.reasons] == ["cost_gap"]
-    job = Job(MORPH, COND, seed=0, store=str(tmp_path), settings=SMALL, tolerances=loose_gap)
+    job = Job(MORPH, COND, seed=2, store=str(tmp_path), settings=SMALL, tolerances=loose_gap)
     record = run_job(job)
     assert record.mesh_intervals > 16 and len(record.stages) > 4
     assert record.valid, record.validity.reasons
-    assert record.validity.cost_gap < 4e-4
+    assert record.validity.cost_gap < 6.5e-4
     assert abs(record.cost_of_transport - before.cost.total) < 0.02 * before.cost.total
 
 

@@ -34,10 +34,10 @@ def guess(seed):
 
 @pytest.fixture(scope="module")
 def solved():
-    # a seed whose solve passes every check on this coarse mesh (mesh error 5.1e-4 < 1e-3),
-    # so that the physics below is checked on a valid stride; seeds 0-3 all end valid, the
-    # forward integration of their trunk within 1.1e-3 to 3.1e-3 l_B of it (1.6e-3 this one)
-    solution = solve_stride(MORPH, COND, guess(0), SMALL)
+    # a seed whose solve passes every check on this coarse mesh (mesh error 6.1e-4 < 1e-3),
+    # so that the physics below is checked on a valid stride; seeds 0 and 2-4 all end valid,
+    # the forward integration of their trunk within 2.1e-3 to 6.3e-3 l_B of it (2.1e-3 this one)
+    solution = solve_stride(MORPH, COND, guess(4), SMALL)
     return solution, to_trajectory(solution.stride, MORPH, COND)
 
 

@@ -117,7 +117,7 @@ def test_an_optimum_is_replayed_and_its_spring_energy_read(tmp_path):
     p = PRESETS["dalmatian"]
     m, c = replace(p.morphology, trunk=Trunk("elastic", stiffness=5.0)), p.condition()
     guess = random_guess(
-        np.random.default_rng(2),
+        np.random.default_rng(4),  # valid on this coarse mesh
         c.stride_length,
         (m.hind_leg_length, m.fore_leg_length),
         SolverSettings().bounds,

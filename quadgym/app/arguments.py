@@ -258,18 +258,20 @@ def solver_arguments(p) -> None:
     )
     p.add_argument(
         "--continuation",
-        default="fine",
-        help="the continuation stages: fine (every stage on the final mesh), coarse (8, 8, 16 "
-        "and 24 intervals, as the paper's growing meshes) or coarse-redistributed (coarse, "
-        "the third stage solved again on a mesh redistributed by its estimated error); a "
-        "results folder resumes only with the continuation it was made with",
+        default="fine-relaxed",
+        help="the continuation stages: fine-relaxed (every stage on the final mesh, the first "
+        "under weak complementarity penalties), fine (the same with the paper's first stage, "
+        "without them), coarse (fine on 8, 8, 16 and 24 intervals, as the paper's growing "
+        "meshes) or coarse-redistributed (coarse, the third stage solved again on a mesh "
+        "redistributed by its estimated error); a results folder resumes only with the "
+        "continuation it was made with",
     )
     p.add_argument(
         "--mesh",
         default=None,
-        help="mesh intervals of the four continuation stages (no complementarity "
+        help="mesh intervals of the four continuation stages (weak or no complementarity "
         "penalties; c_3 = [100, 10, 10]; twice c_3 = [1000, 100, 100]), each with 3 Radau "
-        "points (default: the continuation's, 24,24,24,24 for fine)",
+        "points (default: the continuation's, 24,24,24,24 for fine-relaxed)",
     )
     p.add_argument(
         "--mesh-tolerance",
