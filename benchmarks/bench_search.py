@@ -2,23 +2,25 @@
 
 Run from the repository root:
 
-    python benchmarks/bench_search.py                          # every held-out condition
+    python benchmarks/bench_search.py                          # bodies A and B
     python benchmarks/bench_search.py --conditions walk-a --reference-guesses 100 --guesses 40
 
 A search is judged by the **time to come within 1 % of the best known optimum** at conditions
 that no grid, preset or tuning of this project contains, not by seconds per guess. The held-out
-conditions (:data:`HELD_OUT`) are two bodies off the Table 2 presets, inside the general
+conditions (:data:`HELD_OUT`) are three bodies off the Table 2 presets, inside the general
 proposer's ranges (m'_F 0.55-0.70, l'_Hmax 0.80-1.10, l'_Fmax 0.70-1.05), each at a walking and
 a running speed between the grid points of the Malinois study (U'_H 0.3, 0.425, ..., 2.8), and
 the Malinois body at U'_H 0.5; the stride length is the stride relation's, D' = 1.04 + 1.36
-U'_H.
+U'_H. The default runs those of bodies A and B; ``walk-c``, ``run-c`` and ``malinois-0.5`` are
+for checking a choice made on them.
 
 At each condition it solves, into a resumable store under ``--out``:
 
-- ``--reference-guesses`` seeded random guesses with the ``fine`` continuation (the most
-  exploring one: every stage on the final mesh), and ``--guesses`` with each other continuation
-  of ``--continuations`` (the same seeds; ``fine@8,24,24,24`` is the fine continuation with
-  stage 1 on 8 intervals, which tells which stage's mesh sends the guesses to few basins);
+- ``--reference-guesses`` seeded random guesses with the ``fine`` continuation (the paper's
+  stages, every one on the final mesh: the slowest per solve), and ``--guesses`` with each
+  other continuation of ``--continuations`` (the same seeds; ``fine@8,24,24,24`` is the fine
+  continuation with stage 1 on 8 intervals, which tells which stage's mesh sends the guesses to
+  few basins);
 - the warm starts of the portfolio's other methods (:mod:`quadgym.train.portfolio`: the gait
   templates and the proposer) with each continuation's warm stages;
 - polishing re-solves of the best valid solves of every store.
@@ -40,7 +42,7 @@ interleaved with them in their order, the proposer's first, as ``quadgym solve``
 "never" where no solve of the sample reaches it. The rows ``portfolio`` are the default search
 (random guesses with the proposer's and the templates' warm starts) and ``random`` the paper's
 method alone; the default
-``quadgym solve`` is ``portfolio`` with the ``fine`` continuation.
+``quadgym solve`` is ``portfolio`` with the ``fine-relaxed`` continuation.
 
 Timings are of this machine while the benchmark runs (every solve on ``--jobs`` workers); compare
 rows of one run only. The table is written to ``OUT/search.md`` and ``OUT/search.csv``.
@@ -83,6 +85,7 @@ class HeldOut:
 
 _BODY_A = Morphology(fore_mass=0.60, hind_leg_length=0.95, fore_leg_length=0.85)
 _BODY_B = Morphology(fore_mass=0.67, hind_leg_length=1.05, fore_leg_length=0.98)
+_BODY_C = Morphology(fore_mass=0.57, hind_leg_length=0.88, fore_leg_length=0.75)
 HELD_OUT = {
     c.name: c
     for c in (
@@ -90,6 +93,8 @@ HELD_OUT = {
         HeldOut("run-a", _BODY_A, 1.60),
         HeldOut("walk-b", _BODY_B, 0.60),
         HeldOut("run-b", _BODY_B, 2.30),
+        HeldOut("walk-c", _BODY_C, 0.35),
+        HeldOut("run-c", _BODY_C, 1.10),
         HeldOut("malinois-0.5", preset("malinois").morphology, 0.50),
     )
 }
@@ -286,7 +291,7 @@ def main(argv=None) -> None:
     )
     parser.add_argument(
         "--continuations",
-        default="coarse;fine",
+        default="coarse;fine;fine-relaxed",
         help="continuations to run, ';'-separated: names, or NAME@N1,N2,N3,N4 for its stages on "
         "other meshes (e.g. 'fine;fine@8,24,24,24;fine@24,8,16,24')",
     )

@@ -12,8 +12,8 @@ penalties; ``fine`` is the same with the paper's stage 1 (c_2 = c_3 = 0, Eq 22-2
 paper's growing meshes; ``coarse-redistributed`` is ``coarse`` with the third stage solved once
 more on a mesh that equalises its error. Most random guesses leave the paper's stage 1 near one
 and the same stride, and on coarse meshes they end in a few basins (docs: benchmarks, "Search
-at held-out conditions"); the default keeps more of each guess through stage 1 and every stage
-on the final mesh.
+at held-out conditions"); the default's stage 1 ends near strides that satisfy Eq 22-24, and
+every stage is on the final mesh.
 """
 
 from __future__ import annotations
@@ -130,9 +130,9 @@ COARSE_REDISTRIBUTED_STAGES = (
 #: The same four stages, every one on the final mesh of 24 intervals.
 FINE_STAGES = tuple(replace(stage, intervals=24) for stage in COARSE_STAGES)
 #: :data:`FINE_STAGES` with a first stage that imposes the relaxed Eq 22-24 under weak
-#: penalties, c_3 = [1, 0.1, 0.1] (c_2 = 0), instead of leaving them out: the guesses keep more
-#: of their identity through stage 1 and end in more distinct local optima. A guess whose first
-#: stage fails is abandoned (``retry_with_mumps`` False).
+#: penalties, c_3 = [1, 0.1, 0.1] (c_2 = 0), instead of leaving them out, so that stage 1 ends
+#: near strides that satisfy them rather than at one stride for most guesses. A guess whose
+#: first stage fails is abandoned (``retry_with_mumps`` False).
 FINE_RELAXED_STAGES = (
     replace(FINE_STAGES[0], relaxed=True, c3=(1.0, 0.1, 0.1), retry_with_mumps=False),
     *FINE_STAGES[1:],
