@@ -51,8 +51,8 @@ def test_fine_relaxed_differs_from_fine_in_its_first_stage_alone():
     first = FINE_RELAXED_STAGES[0]
     assert first.relaxed and first.c3 == (1.0, 0.1, 0.1) and first.c2 == 0.0
     assert not first.retry_with_mumps
-    assert replace(first, relaxed=False, c3=(0.0, 0.0, 0.0), retry_with_mumps=True) == (
-        FINE_STAGES[0]
+    assert (
+        replace(first, relaxed=False, c3=(0.0, 0.0, 0.0), retry_with_mumps=True) == (FINE_STAGES[0])
     )
     assert FINE_RELAXED_STAGES[1:] == FINE_STAGES[1:]
 
