@@ -78,8 +78,8 @@ class Stage:
             only prepare the next need not converge tightly.
         retry_with_mumps: whether this stage, failing with another linear solver than MUMPS,
             is solved again with MUMPS before the run stops (:func:`solve_stride`). False ends
-            the run at the first failure: from a random guess, MUMPS's pivoting can make such a
-            re-solve take a hundred times the solve's time.
+            the run at the first failure: from some random guesses such a MUMPS re-solve takes
+            a hundred times the solve's time.
 
     The ``repr`` (which results stores are keyed by) leaves ``retry_with_mumps`` out where it
     is True, so that a stage that retries prints as stores hold it.
@@ -496,8 +496,8 @@ def solve_stride(
     on another mesh of the same NLP form, from its multipliers carried onto the new mesh
     (``carry_multipliers``). A stage that fails with another linear solver than MUMPS is solved
     again from the same start with MUMPS where the stage's ``retry_with_mumps`` says so (both
-    calls reported), before the run stops: QDLDL's
-    factorisations without pivoting can lose accuracy from a random start where MUMPS's do not.
+    calls reported), before the run stops: QDLDL's factorisations without pivoting can lose
+    accuracy from a random start where MUMPS's do not.
     """
     settings = settings or SolverSettings()
     mumps = settings.with_linear_solver("mumps")
