@@ -10,11 +10,11 @@ import casadi as ca
 import numpy as np
 import pytest
 from numpy.ctypeslib import ndpointer
+from seeded_guesses import seeded_guess
 
 from quadgym.app import arguments
 from quadgym.morphology import preset
 from quadgym.optim import solve
-from quadgym.optim.guess import random_guess
 from quadgym.optim.linear_solver import (
     DEFAULT_LINEAR_SOLVER,
     LINEAR_SOLVERS,
@@ -22,7 +22,6 @@ from quadgym.optim.linear_solver import (
     qdldl_library,
 )
 from quadgym.optim.solve import SolverSettings, refine, solve_stride
-from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import Tolerances, validate
 
 _INT = ndpointer(np.int32, flags="C")
@@ -218,15 +217,6 @@ def test_hs071_reaches_its_published_optimum_with_either_solver():
         assert f == pytest.approx(17.0140173, abs=1e-6)
 
 
-def stride_guess(m, c, seed: int):
-    return random_guess(
-        np.random.default_rng(seed),
-        c.stride_length,
-        (m.hind_leg_length, m.fore_leg_length),
-        Bounds(),
-    )
-
-
 def test_a_mumps_optimum_is_an_optimum_for_qdldl_too():
     """A Labrador stride solved with MUMPS, re-solved with QDLDL on the same mesh from its
     optimum and multipliers, stays there: the same J_tot and stride. (From a random guess the
@@ -235,7 +225,7 @@ def test_a_mumps_optimum_is_an_optimum_for_qdldl_too():
     p = preset("labrador")
     m, c = p.morphology, p.condition()
     small = SolverSettings().with_mesh((6, 6, 8, 14))
-    mumps = solve_stride(m, c, stride_guess(m, c, 2), small.with_linear_solver("mumps"))
+    mumps = solve_stride(m, c, seeded_guess(m, c, 2), small.with_linear_solver("mumps"))
     assert all(r.success for r in mumps.reports)
     qdldl = refine(mumps.stride, m, c, 14, small, "uniform", mumps.multipliers)
     assert [(r.linear_solver, r.success) for r in qdldl.reports] == [("qdldl", True)]
@@ -261,7 +251,7 @@ def test_a_stage_failing_with_qdldl_is_solved_again_with_mumps(monkeypatch):
     p = preset("labrador")
     m, c = p.morphology, p.condition()
     settings = SolverSettings().with_mesh((6, 6, 8, 14)).with_linear_solver("qdldl")
-    solution = solve_stride(m, c, stride_guess(m, c, 2), settings)
+    solution = solve_stride(m, c, seeded_guess(m, c, 2), settings)
     called = [(r.stage, r.linear_solver, r.success) for r in solution.reports]
     assert called[:3] == [(1, "qdldl", True), (2, "qdldl", False), (2, "mumps", True)]
     assert all(name == "qdldl" for _, name, _ in called[3:]) and solution.success
@@ -278,7 +268,7 @@ def test_a_stage_that_does_not_retry_ends_the_run_at_its_qdldl_failure():
     for retry in (True, False):
         first = replace(settings.stages[0], max_iter=1, retry_with_mumps=retry)
         tried = replace(settings, stages=(first, *settings.stages[1:]))
-        solution = solve_stride(m, c, stride_guess(m, c, 2), tried)
+        solution = solve_stride(m, c, seeded_guess(m, c, 2), tried)
         calls[retry] = [(r.stage, r.linear_solver, r.success) for r in solution.reports]
         assert not solution.success
     assert calls == {True: [(1, "qdldl", False), (1, "mumps", False)], False: [(1, "qdldl", False)]}

@@ -1,13 +1,11 @@
 """A converged solve that fails discretisation checks alone is refined, not discarded."""
 
-import numpy as np
 import pytest
+from seeded_guesses import seeded_guess
 
 from quadgym import preset
-from quadgym.optim.guess import random_guess
 from quadgym.optim.job import Job, discretisation_excess, refined_intervals, run_job
 from quadgym.optim.solve import SolverSettings, solve_stride
-from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import Tolerances, validate
 
 PRESET = preset("dalmatian")
@@ -32,18 +30,9 @@ def test_the_excess_is_the_worst_discretisation_check(coarse):
     assert discretisation_excess(validity, Tolerances()) < 1  # a valid solve has none
 
 
-def seeded_guess(seed):
-    return random_guess(
-        np.random.default_rng(seed),
-        COND.stride_length,
-        (MORPH.hind_leg_length, MORPH.fore_leg_length),
-        Bounds(),
-    )
-
-
 @pytest.fixture(scope="module")
 def coarse():
-    return solve_stride(MORPH, COND, seeded_guess(0), SMALL)
+    return solve_stride(MORPH, COND, seeded_guess(MORPH, COND, 0), SMALL)
 
 
 def test_a_solve_failing_only_the_mesh_error_is_refined_and_judged_there(coarse, tmp_path):
@@ -65,7 +54,9 @@ def test_a_solve_failing_only_the_cost_gap_is_refined_and_judged_there(tmp_path)
     # recomputation, the refined optimum's 1.4e-4 from its own (the gap need not fall with
     # every refinement: it depends on where the contacts end between mesh points)
     loose_gap = Tolerances(cost_gap=6.5e-4)
-    before = validate(solve_stride(MORPH, COND, seeded_guess(2), SMALL), MORPH, COND, loose_gap)
+    before = validate(
+        solve_stride(MORPH, COND, seeded_guess(MORPH, COND, 2), SMALL), MORPH, COND, loose_gap
+    )
     assert before.solver_success and [r.split()[0] for r in before.reasons] == ["cost_gap"]
     job = Job(MORPH, COND, seed=2, store=str(tmp_path), settings=SMALL, tolerances=loose_gap)
     record = run_job(job)

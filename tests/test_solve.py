@@ -7,11 +7,11 @@ import sys
 import numpy as np
 import pytest
 from scipy.integrate import trapezoid
+from seeded_guesses import seeded_guess
 
 from quadgym import cost_of_transport, preset
 from quadgym.dynamics import integrate_trunk
 from quadgym.gait import analyse_gait
-from quadgym.optim.guess import random_guess
 from quadgym.optim.solution_file import load_trajectory, read_metadata, save_solution
 from quadgym.optim.solve import SolverSettings, solve_stride
 from quadgym.optim.stride_trajectory import to_trajectory
@@ -23,29 +23,20 @@ MORPH, COND = PRESET.morphology, PRESET.condition()
 SMALL = SolverSettings().with_mesh((6, 6, 8, 16))
 
 
-def guess(seed):
-    return random_guess(
-        np.random.default_rng(seed),
-        COND.stride_length,
-        (MORPH.hind_leg_length, MORPH.fore_leg_length),
-        Bounds(),
-    )
-
-
 @pytest.fixture(scope="module")
 def solved():
     # a seed whose solve passes every check on this coarse mesh (mesh error 6.1e-4 < 1e-3),
     # so that the physics below is checked on a valid stride; seeds 0 and 2-4 all end valid,
     # the forward integration of their trunk within 2.1e-3 to 6.3e-3 l_B of it (2.1e-3 this one)
-    solution = solve_stride(MORPH, COND, guess(4), SMALL)
+    solution = solve_stride(MORPH, COND, seeded_guess(MORPH, COND, 4), SMALL)
     return solution, to_trajectory(solution.stride, MORPH, COND)
 
 
 def test_random_guess_is_reproducible_and_within_bounds():
-    a, b = guess(7), guess(7)
+    a, b = seeded_guess(MORPH, COND, 7), seeded_guess(MORPH, COND, 7)
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.controls, b.controls)
-    assert not np.array_equal(a.states, guess(8).states)
+    assert not np.array_equal(a.states, seeded_guess(MORPH, COND, 8).states)
     np.testing.assert_allclose(a.states[0], COND.stride_length * a.times)  # x' from 0 to D'
     assert np.all((a.states[6:13] >= 0) & (a.states[6:13] <= Bounds().max_force))
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from seeded_guesses import seeded_guess
 
 from quadgym import cost_of_transport, preset
 from quadgym.cost import trunk_spring_energy
@@ -21,11 +22,10 @@ from quadgym.optim.equations import (
     ModelParameters,
     dynamics,
 )
-from quadgym.optim.guess import Guess, random_guess
+from quadgym.optim.guess import Guess
 from quadgym.optim.solution_file import load_trajectory, save_solution
 from quadgym.optim.solve import FINE_STAGES, SolverSettings, solve_stride
 from quadgym.optim.stride_trajectory import to_trajectory
-from quadgym.optim.transcription import Bounds
 from quadgym.optim.validate import validate
 from quadgym.trajectory import Trajectory
 
@@ -193,14 +193,7 @@ REFERENCE = SolverSettings(stages=FINE_STAGES).with_mesh((6, 6, 8, 16))
 
 
 def dalmatian_guess(seed, trunk=RIGID):
-    m, c = DALMATIAN.morphology, DALMATIAN.condition()
-    return random_guess(
-        np.random.default_rng(seed),
-        c.stride_length,
-        (m.hind_leg_length, m.fore_leg_length),
-        Bounds(),
-        trunk=trunk,
-    )
+    return seeded_guess(replace(DALMATIAN.morphology, trunk=trunk), DALMATIAN.condition(), seed)
 
 
 @pytest.fixture(scope="module")
